@@ -1,0 +1,347 @@
+//! The lookup-table controller of the thesis (§3.3, Appendix C), behind a
+//! [`Controller`] trait so other strategies can join.
+//!
+//! Semantics (reading notes §5), at a sample rate of 100 Hz on the unsprung
+//! acceleration `u`:
+//!
+//! 1. A moving window holds the last `window` (1002) samples of `u`.
+//! 2. Once the window is full, at every sample and for each of the current
+//!    state's three thresholds (C↔D, B↔C, A↔B) count the window's samples
+//!    with `|u| > threshold`. A count `>= count_rule` (335, ≈ 1/3 of the
+//!    window: `P(|u| > σ) ≈ 0.32` for Gaussian `u`) says "rougher than that
+//!    boundary".
+//! 3. Temporal deadband: after `deadband` (500) such samples, decide: if the
+//!    C↔D count said "rougher" on at least `deadband` of them → state 1
+//!    (class D design); else the same for B↔C → state 2; else A↔B → state 3;
+//!    else state 4 (class A design). Then clear the counting history (the
+//!    window itself is kept) and start over.
+//!
+//! States are 1 = D, 2 = C, 3 = B, 4 = A; the controller starts in state 3.
+//! The window is updated incrementally: the per-threshold counts change by
+//! at most one per sample, and are recounted only when the state (and with
+//! it the thresholds) changes.
+//!
+//! The thesis switches `(ks, cs)` instantly. The pneumatic spring is slow, so
+//! [`Switched`] can give the stiffness a first-order lag (time constant
+//! `tau` \[s\], updated at the controller rate); damping still switches at
+//! once.
+
+use crate::error::{ModelError, positive};
+use crate::sim::{Outputs, Policy};
+use crate::vehicle::Suspension;
+use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
+
+/// A controller samples the car's outputs at its own rate and commands one
+/// of a fixed set of suspension states.
+pub trait Controller {
+    /// Sample period \[s\].
+    fn sample_period(&self) -> f64;
+    /// The commanded state (an index into the design table).
+    fn state(&self) -> usize;
+    /// Feeds one sample; returns the commanded state after it.
+    fn update(&mut self, out: &Outputs) -> usize;
+}
+
+/// Settings of the lookup-table controller (defaults are Appendix C's).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LookupSettings {
+    /// Sample rate of the unsprung acceleration \[Hz\] (100).
+    pub sample_rate_hz: f64,
+    /// Window length in samples (1002).
+    pub window: usize,
+    /// Count of window samples above a threshold that says "rougher" (335).
+    pub count_rule: usize,
+    /// Samples per deadband decision (500).
+    pub deadband: usize,
+    /// Initial state, 1..=4 (3).
+    pub initial_state: usize,
+}
+
+impl Default for LookupSettings {
+    fn default() -> Self {
+        Self {
+            sample_rate_hz: 100.0,
+            window: 1002,
+            count_rule: 335,
+            deadband: 500,
+            initial_state: 3,
+        }
+    }
+}
+
+/// Thresholds \[m/s²\] per state: `t[state-1] = [C↔D, B↔C, A↔B]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Thresholds(pub [[f64; 3]; 4]);
+
+impl Thresholds {
+    /// Validates every threshold finite and > 0 and decreasing within a
+    /// state (C↔D > B↔C > A↔B).
+    pub fn new(t: [[f64; 3]; 4]) -> Result<Self, ModelError> {
+        for row in &t {
+            for &v in row {
+                positive("controller threshold", "thresholds", v, "m/s^2")?;
+            }
+            if !(row[0] > row[1] && row[1] > row[2]) {
+                return Err(ModelError {
+                    quantity: "controller thresholds of a state",
+                    symbol: "thresholds",
+                    value: row[1],
+                    unit: "m/s^2",
+                    allowed: "strictly decreasing from C<->D to A<->B".into(),
+                });
+            }
+        }
+        Ok(Self(t))
+    }
+}
+
+/// The lookup-table controller (module doc).
+#[derive(Debug, Clone)]
+pub struct LookupTable {
+    settings: LookupSettings,
+    thresholds: Thresholds,
+    state: usize,
+    window: VecDeque<f64>,
+    /// Window samples above each of the current state's thresholds.
+    above: [usize; 3],
+    /// Samples in the current deadband period, and how many said "rougher"
+    /// per boundary.
+    period: usize,
+    rougher: [usize; 3],
+    switches: usize,
+}
+
+impl LookupTable {
+    /// Builds the controller; settings are validated.
+    pub fn new(settings: LookupSettings, thresholds: Thresholds) -> Result<Self, ModelError> {
+        positive("controller sample rate", "sample_rate_hz", settings.sample_rate_hz, "Hz")?;
+        let count = |name: &'static str, v: usize, lo: usize, hi: usize| -> Result<(), ModelError> {
+            if v < lo || v > hi {
+                Err(ModelError {
+                    quantity: "controller setting",
+                    symbol: name,
+                    value: v as f64,
+                    unit: "samples",
+                    allowed: format!("an integer in [{lo}, {hi}]"),
+                })
+            } else {
+                Ok(())
+            }
+        };
+        count("window", settings.window, 2, 10_000_000)?;
+        count("count_rule", settings.count_rule, 1, settings.window)?;
+        count("deadband", settings.deadband, 1, 10_000_000)?;
+        count("initial_state", settings.initial_state, 1, 4)?;
+        Ok(Self {
+            settings,
+            thresholds,
+            state: settings.initial_state,
+            window: VecDeque::with_capacity(settings.window + 1),
+            above: [0; 3],
+            period: 0,
+            rougher: [0; 3],
+            switches: 0,
+        })
+    }
+
+    /// Number of state changes so far.
+    pub fn switches(&self) -> usize {
+        self.switches
+    }
+
+    fn thr(&self) -> [f64; 3] {
+        self.thresholds.0[self.state - 1]
+    }
+
+    fn recount(&mut self) {
+        let t = self.thr();
+        self.above = [0; 3];
+        for &u in &self.window {
+            for b in 0..3 {
+                self.above[b] += (u.abs() > t[b]) as usize;
+            }
+        }
+    }
+}
+
+impl Controller for LookupTable {
+    fn sample_period(&self) -> f64 {
+        1.0 / self.settings.sample_rate_hz
+    }
+
+    fn state(&self) -> usize {
+        self.state
+    }
+
+    fn update(&mut self, out: &Outputs) -> usize {
+        let u = out.unsprung_accel;
+        let t = self.thr();
+        self.window.push_back(u);
+        for b in 0..3 {
+            self.above[b] += (u.abs() > t[b]) as usize;
+        }
+        if self.window.len() > self.settings.window {
+            let old = self.window.pop_front().unwrap_or(0.0);
+            for b in 0..3 {
+                self.above[b] -= (old.abs() > t[b]) as usize;
+            }
+        }
+        if self.window.len() < self.settings.window {
+            return self.state;
+        }
+        self.period += 1;
+        for b in 0..3 {
+            self.rougher[b] += (self.above[b] >= self.settings.count_rule) as usize;
+        }
+        if self.period >= self.settings.deadband {
+            let need = self.settings.deadband;
+            let next = if self.rougher[0] >= need {
+                1
+            } else if self.rougher[1] >= need {
+                2
+            } else if self.rougher[2] >= need {
+                3
+            } else {
+                4
+            };
+            self.period = 0;
+            self.rougher = [0; 3];
+            if next != self.state {
+                self.state = next;
+                self.switches += 1;
+                self.recount();
+            }
+        }
+        self.state
+    }
+}
+
+/// A [`Policy`] that runs a [`Controller`] at its sample rate and applies
+/// its state's design, optionally with a first-order lag on stiffness.
+#[derive(Debug, Clone)]
+pub struct Switched<C: Controller> {
+    /// The controller.
+    pub controller: C,
+    designs: [Suspension; 4],
+    decimation: usize,
+    lag: Option<(f64, f64)>,
+    ks_now: f64,
+}
+
+impl<C: Controller> Switched<C> {
+    /// `designs[state-1]` is applied in each state; `dt` is the simulation
+    /// step \[s\]; `stiffness_lag_s` an optional time constant \[s\].
+    pub fn new(controller: C, designs: [Suspension; 4], dt: f64, stiffness_lag_s: Option<f64>) -> Result<Self, ModelError> {
+        let decimation = (controller.sample_period() / dt).round().max(1.0) as usize;
+        let lag = match stiffness_lag_s {
+            Some(tau) => {
+                positive("stiffness lag time constant", "stiffness_lag_s", tau, "s")?;
+                let tick = decimation as f64 * dt;
+                Some((tau, 1.0 - (-tick / tau).exp()))
+            }
+            None => None,
+        };
+        let ks_now = designs[controller.state() - 1].ks();
+        Ok(Self {
+            controller,
+            designs,
+            decimation,
+            lag,
+            ks_now,
+        })
+    }
+
+    fn setting(&self) -> Suspension {
+        let target = self.designs[self.controller.state() - 1];
+        Suspension::new(self.ks_now, target.cs()).unwrap_or(target)
+    }
+}
+
+impl<C: Controller> Policy for Switched<C> {
+    fn decide(&mut self, n: usize, out: &Outputs) -> (Suspension, u8) {
+        if n % self.decimation == 0 {
+            let state = self.controller.update(out);
+            let target = self.designs[state - 1].ks();
+            self.ks_now = match self.lag {
+                None => target,
+                Some((_, alpha)) => {
+                    let next = self.ks_now + alpha * (target - self.ks_now);
+                    // Snap once within 0.5 N/m so the discretisation cache
+                    // stops growing.
+                    if (next - target).abs() < 0.5 { target } else { next }
+                }
+            };
+        }
+        (self.setting(), self.controller.state() as u8)
+    }
+
+    fn decide_initial(&mut self) -> (Suspension, u8) {
+        (self.setting(), self.controller.state() as u8)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn thresholds() -> Thresholds {
+        Thresholds::new([[20.0, 10.0, 5.0], [16.0, 8.0, 4.0], [15.0, 7.5, 3.75], [12.0, 6.0, 3.0]]).unwrap()
+    }
+
+    fn feed(c: &mut LookupTable, amp: f64, n: usize) -> Vec<usize> {
+        // A deterministic signal whose |u| exceeds `amp` on exactly half the
+        // samples: alternate 2·amp and 0.
+        (0..n)
+            .map(|i| {
+                let u = if i % 2 == 0 { 2.0 * amp } else { 0.0 };
+                c.update(&Outputs { unsprung_accel: u, ..Default::default() })
+            })
+            .collect()
+    }
+
+    /// Timing of Appendix C: no decision before the window (1002) and one
+    /// deadband (500) are full; then the state follows the roughest
+    /// boundary that holds on every sample of the period.
+    #[test]
+    fn decides_after_window_and_deadband() {
+        let mut c = LookupTable::new(LookupSettings::default(), thresholds()).unwrap();
+        // |u| = 2·16 = 32 on half the samples: above every state-3 threshold
+        // on 501 of 1002 samples ≥ 335 → state 1 after 1002 + 500 - 1 samples.
+        let s = feed(&mut c, 16.0, 1600);
+        assert!(s[..1500].iter().all(|&x| x == 3));
+        assert_eq!(s[1501], 1);
+        assert_eq!(c.switches(), 1);
+    }
+
+    #[test]
+    fn quiet_signal_goes_to_state_4() {
+        let mut c = LookupTable::new(LookupSettings::default(), thresholds()).unwrap();
+        let s = feed(&mut c, 0.1, 1600);
+        assert_eq!(*s.last().unwrap(), 4);
+    }
+
+    /// Exactly at the count rule: 335 of 1002 above → "rougher"; 334 → not.
+    #[test]
+    fn count_rule_is_inclusive() {
+        for (above, expect) in [(335usize, 3usize), (334, 4)] {
+            let mut c = LookupTable::new(LookupSettings::default(), thresholds()).unwrap();
+            let mut last = 0;
+            for i in 0..1501 {
+                // a periodic pattern with exactly `above` large samples per 1002
+                let u = if (i % 1002) < above { 5.0 } else { 0.0 };
+                last = c.update(&Outputs { unsprung_accel: u, ..Default::default() });
+            }
+            // In state 3, A<->B = 3.75 < 5 < B<->C: only the A<->B count can say rougher.
+            assert_eq!(last, expect, "above = {above}");
+        }
+    }
+
+    #[test]
+    fn rejects_bad_settings() {
+        let s = LookupSettings { initial_state: 5, ..Default::default() };
+        assert!(LookupTable::new(s, thresholds()).is_err());
+        assert!(Thresholds::new([[1.0, 2.0, 3.0]; 4]).is_err());
+    }
+}

@@ -1,0 +1,25 @@
+//! # susplab-stages: the domain, as pure functions
+//!
+//! Everything susplab knows about suspensions lives here: the quarter-car
+//! model, ISO 8608 roads, the ISO 2631-1 comfort weighting, exact
+//! time-domain stepping, the thesis' four objectives, the multi-objective
+//! GA, trade-off selection, threshold derivation and the lookup-table
+//! controller.
+//!
+//! **This crate knows nothing about files, Parquet, YAML, rerun or progress
+//! bars.** Every function is deterministic: the same inputs (and the same
+//! seed, where randomness is involved) give the same bits out. Long-running
+//! algorithms report through observer callbacks and never print.
+
+pub mod ga;
+pub mod pareto;
+pub mod controller;
+pub mod error;
+pub mod freq;
+pub mod iso2631;
+pub mod road;
+pub mod sim;
+pub mod vehicle;
+
+pub use error::ModelError;
+pub use road::Band;

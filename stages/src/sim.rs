@@ -1,0 +1,271 @@
+//! Exact time-domain simulation of the quarter car with switchable
+//! `(ks, cs)`.
+//!
+//! **State space.** `x = [xs, vs, xus, vus]`, input road elevation `r`:
+//!
+//! ```text
+//! x' = A x + B r,   A = [[0, 1, 0, 0],
+//!                        [-ks/ms, -cs/ms, ks/ms, cs/ms],
+//!                        [0, 0, 0, 1],
+//!                        [ks/mus, cs/mus, -(ks+kt)/mus, -cs/mus]],
+//!                   B = [0, 0, 0, kt/mus]ᵀ
+//! ```
+//!
+//! **Discretisation** (first-order hold on `r`: the road is linear between
+//! samples, reading notes §2). With step `h`, the 6×6 exponential
+//!
+//! ```text
+//! exp([[A h, B h, 0], [0, 0, 1], [0, 0, 0]]) = [[Φ, Γ1, Γ2], [0, 1, 1], [0, 0, 1]]
+//! x[n+1] = Φ x[n] + Γ1 r[n] + Γ2 (r[n+1] - r[n])
+//! ```
+//!
+//! is exact for a piecewise-linear road (nalgebra's Padé scaling-and-squaring
+//! `exp`). `(ks, cs)` may change between steps: each distinct pair is
+//! discretised once and cached, and the state carries over unchanged (the
+//! masses' positions and velocities are continuous through a switch).
+//!
+//! **Outputs** at each sample: sprung acceleration
+//! `(ks (xus-xs) + cs (vus-vs))/ms`, unsprung acceleration
+//! `(kt (r-xus) - ks (xus-xs) - cs (vus-vs))/mus`, suspension deflection
+//! `z = xs - xus`, tire deflection `y = xus - r`.
+//!
+//! **Initial state.** The simulation starts in the exact stationary response
+//! to the first segment's harmonics (each harmonic's FRF evaluated at t = 0),
+//! so there is no start-up transient to discard.
+
+use crate::error::{ModelError, within};
+use crate::freq::frf;
+use crate::road::Profile;
+use crate::vehicle::{QuarterCar, Suspension, Vehicle};
+use nalgebra::SMatrix;
+use std::f64::consts::TAU;
+
+/// Discrete-time model of one `(ks, cs)` at one step.
+#[derive(Debug, Clone, Copy)]
+pub struct Discrete {
+    phi: [[f64; 4]; 4],
+    g1: [f64; 4],
+    g2: [f64; 4],
+    suspension: Suspension,
+}
+
+impl Discrete {
+    /// Discretises `car` at step `dt` \[s\] (module doc).
+    pub fn new(car: &QuarterCar, dt: f64) -> Self {
+        let (ms, mus, kt) = (car.vehicle.ms(), car.vehicle.mus(), car.vehicle.kt());
+        let (ks, cs) = (car.suspension.ks(), car.suspension.cs());
+        let mut m = SMatrix::<f64, 6, 6>::zeros();
+        let a = [
+            [0.0, 1.0, 0.0, 0.0],
+            [-ks / ms, -cs / ms, ks / ms, cs / ms],
+            [0.0, 0.0, 0.0, 1.0],
+            [ks / mus, cs / mus, -(ks + kt) / mus, -cs / mus],
+        ];
+        for i in 0..4 {
+            for j in 0..4 {
+                m[(i, j)] = a[i][j] * dt;
+            }
+        }
+        m[(3, 4)] = kt / mus * dt;
+        m[(4, 5)] = 1.0;
+        let e = m.exp();
+        let mut phi = [[0.0; 4]; 4];
+        let (mut g1, mut g2) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            for j in 0..4 {
+                phi[i][j] = e[(i, j)];
+            }
+            g1[i] = e[(i, 4)];
+            g2[i] = e[(i, 5)];
+        }
+        Self {
+            phi,
+            g1,
+            g2,
+            suspension: car.suspension,
+        }
+    }
+
+    /// One step: `x <- Φ x + Γ1 r0 + Γ2 (r1 - r0)`.
+    #[inline(always)]
+    pub fn step(&self, x: &mut [f64; 4], r0: f64, r1: f64) {
+        let dr = r1 - r0;
+        let p = &self.phi;
+        let n0 = p[0][0] * x[0] + p[0][1] * x[1] + p[0][2] * x[2] + p[0][3] * x[3] + self.g1[0] * r0 + self.g2[0] * dr;
+        let n1 = p[1][0] * x[0] + p[1][1] * x[1] + p[1][2] * x[2] + p[1][3] * x[3] + self.g1[1] * r0 + self.g2[1] * dr;
+        let n2 = p[2][0] * x[0] + p[2][1] * x[1] + p[2][2] * x[2] + p[2][3] * x[3] + self.g1[2] * r0 + self.g2[2] * dr;
+        let n3 = p[3][0] * x[0] + p[3][1] * x[1] + p[3][2] * x[2] + p[3][3] * x[3] + self.g1[3] * r0 + self.g2[3] * dr;
+        *x = [n0, n1, n2, n3];
+    }
+}
+
+/// Outputs at one sample (module doc).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Outputs {
+    /// Sprung acceleration \[m/s²\].
+    pub sprung_accel: f64,
+    /// Unsprung acceleration \[m/s²\].
+    pub unsprung_accel: f64,
+    /// Suspension deflection `xs - xus` \[m\].
+    pub suspension_deflection: f64,
+    /// Tire deflection `xus - r` \[m\].
+    pub tire_deflection: f64,
+}
+
+#[inline(always)]
+fn outputs(v: &Vehicle, s: &Suspension, x: &[f64; 4], r: f64) -> Outputs {
+    let f_susp = s.ks() * (x[2] - x[0]) + s.cs() * (x[3] - x[1]);
+    Outputs {
+        sprung_accel: f_susp / v.ms(),
+        unsprung_accel: (v.kt() * (r - x[2]) - f_susp) / v.mus(),
+        suspension_deflection: x[0] - x[2],
+        tire_deflection: x[2] - r,
+    }
+}
+
+/// Decides the suspension setting as the simulation runs. The simulator
+/// calls [`Policy::decide`] once before every step with the outputs at the
+/// current sample; the returned setting is used for the step.
+pub trait Policy {
+    /// The setting for the step starting at sample `n` (time `n dt`), given
+    /// the outputs there. `index` is an opaque, small id of the setting
+    /// (e.g. the controller state) recorded in the history.
+    fn decide(&mut self, n: usize, out: &Outputs) -> (Suspension, u8);
+    /// The setting before the first sample (the simulation starts in its
+    /// stationary response).
+    fn decide_initial(&mut self) -> (Suspension, u8);
+}
+
+/// A fixed suspension: the passive car.
+#[derive(Debug, Clone, Copy)]
+pub struct Passive(pub Suspension);
+
+impl Policy for Passive {
+    fn decide(&mut self, _n: usize, _out: &Outputs) -> (Suspension, u8) {
+        (self.0, 0)
+    }
+    fn decide_initial(&mut self) -> (Suspension, u8) {
+        (self.0, 0)
+    }
+}
+
+/// Time histories of a simulation, one entry per sample `n = 0..N-1`.
+#[derive(Debug, Clone, Default)]
+pub struct History {
+    /// Step \[s\].
+    pub dt: f64,
+    /// Sprung acceleration \[m/s²\].
+    pub sprung_accel: Vec<f64>,
+    /// Unsprung acceleration \[m/s²\].
+    pub unsprung_accel: Vec<f64>,
+    /// Suspension deflection \[m\].
+    pub suspension_deflection: Vec<f64>,
+    /// Tire deflection \[m\].
+    pub tire_deflection: Vec<f64>,
+    /// Setting id chosen by the policy for the step from each sample.
+    pub state: Vec<u8>,
+    /// Stiffness in force during the step from each sample \[N/m\].
+    pub ks: Vec<f64>,
+}
+
+/// Largest time step accepted \[s\]: the comfort filter's 100 Hz section
+/// needs a rate well above 200 Hz.
+pub const MAX_DT: f64 = 2e-3;
+
+/// Simulates `vehicle` over `profile` under `policy`.
+///
+/// `sink(n, outputs, id, ks)` observes every sample `n = 0..N-1`: the
+/// outputs there (computed with the setting in force before the policy's
+/// decision at `n`, i.e. what a sensor reads), the id of the setting the
+/// policy chose for the step from `n`, and its stiffness \[N/m\].
+pub fn simulate(
+    vehicle: &Vehicle,
+    profile: &Profile,
+    policy: &mut dyn Policy,
+    mut sink: impl FnMut(usize, &Outputs, u8, f64),
+) -> Result<(), ModelError> {
+    let dt = within("time step", "dt", profile.dt, "s", 1e-6, MAX_DT)?;
+    let r = &profile.elevation;
+    // The first decision sees the stationary outputs of the initial setting.
+    let (first, _) = policy.decide_initial();
+    let car0 = QuarterCar::new(*vehicle, first);
+    let mut cache: Vec<Discrete> = vec![Discrete::new(&car0, dt)];
+    let mut current = 0usize;
+    let mut x = stationary_state(&car0, profile).unwrap_or([0.0; 4]);
+    for n in 0..profile.steps() {
+        let out = outputs(vehicle, &cache[current].suspension, &x, r[n]);
+        let (s, id) = policy.decide(n, &out);
+        if s != cache[current].suspension {
+            current = match cache.iter().position(|d| d.suspension == s) {
+                Some(i) => i,
+                None => {
+                    cache.push(Discrete::new(&QuarterCar::new(*vehicle, s), dt));
+                    cache.len() - 1
+                }
+            };
+        }
+        sink(n, &out, id, s.ks());
+        cache[current].step(&mut x, r[n], r[n + 1]);
+    }
+    Ok(())
+}
+
+/// Runs [`simulate`] and records every output.
+pub fn simulate_history(
+    vehicle: &Vehicle,
+    profile: &Profile,
+    policy: &mut dyn Policy,
+) -> Result<History, ModelError> {
+    let n = profile.steps();
+    let mut h = History {
+        dt: profile.dt,
+        sprung_accel: Vec::with_capacity(n),
+        unsprung_accel: Vec::with_capacity(n),
+        suspension_deflection: Vec::with_capacity(n),
+        tire_deflection: Vec::with_capacity(n),
+        state: Vec::with_capacity(n),
+        ks: Vec::with_capacity(n),
+    };
+    simulate(vehicle, profile, policy, |_, o, id, ks| {
+        h.sprung_accel.push(o.sprung_accel);
+        h.unsprung_accel.push(o.unsprung_accel);
+        h.suspension_deflection.push(o.suspension_deflection);
+        h.tire_deflection.push(o.tire_deflection);
+        h.state.push(id);
+        h.ks.push(ks);
+    })?;
+    Ok(h)
+}
+
+/// The stationary state at `t = 0` for the first segment's harmonics:
+/// `x(0) = Σ_k A_k Im(H_x(f_k) e^{jθ_k})` for displacements and
+/// `Σ_k A_k Im(jω_k H_x(f_k) e^{jθ_k})` for velocities (plus the segment's
+/// constant offset on both displacements).
+pub fn stationary_state(car: &QuarterCar, profile: &Profile) -> Option<[f64; 4]> {
+    let h = &profile.harmonics;
+    let amps = h.amplitudes.first()?;
+    let mut x = [0.0; 4];
+    for (j, (&a, &th)) in amps.iter().zip(&h.phases).enumerate() {
+        let f = (h.k_lo + j) as f64 * h.df;
+        let w = TAU * f;
+        let hf = frf(car, f);
+        let e = rustfft::num_complex::Complex64::from_polar(a, th);
+        let xs = hf.xs * e;
+        let xus = hf.xus * e;
+        x[0] += xs.im;
+        x[1] += (xs * rustfft::num_complex::Complex64::new(0.0, w)).im;
+        x[2] += xus.im;
+        x[3] += (xus * rustfft::num_complex::Complex64::new(0.0, w)).im;
+    }
+    x[0] += h.offsets[0];
+    x[2] += h.offsets[0];
+    Some(x)
+}
+
+/// Root mean square of a slice (`sqrt(mean(x²))`; 0 for an empty slice).
+pub fn rms(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+}
