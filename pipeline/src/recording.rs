@@ -49,7 +49,7 @@ use rerun::log::{Chunk, LogMsg};
 /// Name of the timeline every series is logged on: a duration timeline, in seconds.
 pub const TIMELINE: &str = "time";
 
-/// One scalar time series: an entity path such as "passive/sprung_accel" and its samples (one per time stamp).
+/// One scalar time series: an entity path such as `passive/sprung_accel` and its samples (one per time stamp).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
     /// Rerun entity path, e.g. `passive/sprung_accel`: parts made of letters, digits, `_`, `-`
@@ -62,13 +62,19 @@ pub struct Series {
 impl Series {
     /// A series from an entity path and its samples.
     pub fn new(entity_path: impl Into<String>, values: Vec<f64>) -> Self {
-        Self { entity_path: entity_path.into(), values }
+        Self {
+            entity_path: entity_path.into(),
+            values,
+        }
     }
 
     /// A discrete-state series (for instance the controller state, numbered 1 to 4), stored as
     /// scalars like any other series. Pass its entity path in [`WriteOptions::stepped`] as well
     /// to have the viewer draw it as a staircase.
-    pub fn from_states(entity_path: impl Into<String>, states: impl IntoIterator<Item = u8>) -> Self {
+    pub fn from_states(
+        entity_path: impl Into<String>,
+        states: impl IntoIterator<Item = u8>,
+    ) -> Self {
         Self::new(entity_path, states.into_iter().map(f64::from).collect())
     }
 }
@@ -181,11 +187,19 @@ impl RecordingError {
         action: &'static str,
         source: impl Into<Box<dyn std::error::Error + Send + Sync + 'static>>,
     ) -> Self {
-        Self::Rerun { path: path.to_path_buf(), action, source: source.into() }
+        Self::Rerun {
+            path: path.to_path_buf(),
+            action,
+            source: source.into(),
+        }
     }
 
     fn io(path: &Path, action: &'static str, source: std::io::Error) -> Self {
-        Self::Io { path: path.to_path_buf(), action, source }
+        Self::Io {
+            path: path.to_path_buf(),
+            action,
+            source,
+        }
     }
 }
 
@@ -193,11 +207,23 @@ impl RecordingError {
 ///
 /// The recording is validated before anything touches the disk; on any error `path` is left as
 /// it was and the temporary file is removed. Same as [`write_rrd_with`] with default options.
+///
+/// # Errors
+///
+/// [`RecordingError::LengthMismatch`] if a series does not have one value per time stamp, the
+/// other validation variants for bad ids, entity paths or time stamps,
+/// [`RecordingError::Rerun`] if the SDK fails to encode, and [`RecordingError::Io`] if the
+/// temporary file cannot be written, synced or renamed.
 pub fn write_rrd(path: &Path, rec: &Recording) -> Result<(), RecordingError> {
     write_rrd_with(path, rec, &WriteOptions::default())
 }
 
 /// [`write_rrd`] with presentation options, e.g. step lines for the controller state.
+///
+/// # Errors
+///
+/// As [`write_rrd`], plus [`RecordingError::UnknownSteppedSeries`] if
+/// [`WriteOptions::stepped`] names an entity path that no series has.
 pub fn write_rrd_with(
     path: &Path,
     rec: &Recording,
@@ -214,6 +240,11 @@ pub fn write_rrd_with(
 /// Only temporal rows of recordings are counted: static data (such as the step-line style of
 /// [`WriteOptions::stepped`]) and blueprints are not. Entities that were logged with zero rows
 /// do not appear.
+///
+/// # Errors
+///
+/// [`RecordingError::Io`] if the file cannot be opened and [`RecordingError::Rerun`] if it is
+/// not a readable `.rrd` stream (including a truncated one).
 pub fn rrd_row_counts(path: &Path) -> Result<BTreeMap<String, usize>, RecordingError> {
     let file = File::open(path).map_err(|e| RecordingError::io(path, "opening", e))?;
     let messages = DecoderApp::decode_eager(BufReader::new(file))
@@ -253,10 +284,14 @@ fn validate(
     options: &WriteOptions,
 ) -> Result<Vec<rerun::EntityPath>, RecordingError> {
     if rec.application_id.is_empty() {
-        return Err(RecordingError::EmptyId { field: "application_id" });
+        return Err(RecordingError::EmptyId {
+            field: "application_id",
+        });
     }
     if rec.recording_id.is_empty() {
-        return Err(RecordingError::EmptyId { field: "recording_id" });
+        return Err(RecordingError::EmptyId {
+            field: "recording_id",
+        });
     }
     if let Some((index, &value)) = rec.time_s.iter().enumerate().find(|(_, t)| !t.is_finite()) {
         return Err(RecordingError::NonFiniteTime { index, value });
@@ -284,7 +319,9 @@ fn validate(
     for stepped in &options.stepped {
         let known = parse_entity_path(stepped).is_ok_and(|p| seen.contains(&entity_key(&p)));
         if !known {
-            return Err(RecordingError::UnknownSteppedSeries { entity_path: stepped.clone() });
+            return Err(RecordingError::UnknownSteppedSeries {
+                entity_path: stepped.clone(),
+            });
         }
     }
     Ok(parsed)
@@ -390,7 +427,10 @@ fn write_atomically(
         return Err(RecordingError::io(
             path,
             "writing",
-            std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path does not name a file"),
+            std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "the path does not name a file",
+            ),
         ));
     };
     let dir = match path.parent() {
@@ -412,9 +452,12 @@ fn write_atomically(
         .create_new(true)
         .open(&temp_path)
         .map_err(|e| RecordingError::io(&temp_path, "creating the temporary file", e))?;
-    let mut guard = TempFile { path: Some(temp_path.clone()) };
+    let mut guard = TempFile {
+        path: Some(temp_path.clone()),
+    };
 
-    write(&mut file).map_err(|e| RecordingError::io(&temp_path, "writing the temporary file", e))?;
+    write(&mut file)
+        .map_err(|e| RecordingError::io(&temp_path, "writing the temporary file", e))?;
     file.sync_all()
         .map_err(|e| RecordingError::io(&temp_path, "syncing the temporary file", e))?;
     drop(file);
@@ -466,7 +509,11 @@ mod tests {
     fn written_file_decodes_to_the_rows_logged() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("run.rrd");
-        let names = ["passive/sprung_accel", "passive/suspension_travel", "passive/tyre_load"];
+        let names = [
+            "passive/sprung_accel",
+            "passive/suspension_travel",
+            "passive/tyre_load",
+        ];
         write_rrd(&path, &sample_recording(1_000, &names)).unwrap();
 
         let counts = rrd_row_counts(&path).unwrap();
@@ -485,12 +532,17 @@ mod tests {
         let file = BufReader::new(File::open(&path).unwrap());
         let mut chunks = 0;
         for message in DecoderApp::decode_eager(file).unwrap() {
-            let LogMsg::ArrowMsg(store_id, arrow_msg) = message.unwrap() else { continue };
+            let LogMsg::ArrowMsg(store_id, arrow_msg) = message.unwrap() else {
+                continue;
+            };
             assert_eq!(store_id.recording_id().as_str(), "recording-test");
             assert_eq!(store_id.application_id().as_str(), "susplab_test");
             let chunk = Chunk::from_arrow_msg(&arrow_msg).unwrap();
-            let names: Vec<String> =
-                chunk.timelines().keys().map(|name| name.as_str().to_owned()).collect();
+            let names: Vec<String> = chunk
+                .timelines()
+                .keys()
+                .map(|name| name.as_str().to_owned())
+                .collect();
             assert_eq!(names, [TIMELINE]);
             let column = &chunk.timelines()[&rerun::TimelineName::from_static_str(TIMELINE)];
             assert_eq!(column.timeline().typ(), rerun::time::TimeType::DurationNs);
@@ -510,7 +562,11 @@ mod tests {
 
         let err = write_rrd(&path, &rec).unwrap_err();
         match &err {
-            RecordingError::LengthMismatch { entity_path, values_len, time_len } => {
+            RecordingError::LengthMismatch {
+                entity_path,
+                values_len,
+                time_len,
+            } => {
                 assert_eq!(entity_path, "active/sprung_accel");
                 assert_eq!((*values_len, *time_len), (99, 100));
             }
@@ -518,7 +574,10 @@ mod tests {
         }
         let message = err.to_string();
         assert!(message.contains("active/sprung_accel"), "{message}");
-        assert!(message.contains("99") && message.contains("100"), "{message}");
+        assert!(
+            message.contains("99") && message.contains("100"),
+            "{message}"
+        );
         assert!(dir_entries(dir.path()).is_empty(), "nothing may be written");
     }
 
@@ -548,7 +607,9 @@ mod tests {
         ));
 
         let rec = sample_recording(5, &["a/x"]);
-        let options = WriteOptions { stepped: vec!["a/missing".to_owned()] };
+        let options = WriteOptions {
+            stepped: vec!["a/missing".to_owned()],
+        };
         assert!(matches!(
             write_rrd_with(&path, &rec, &options),
             Err(RecordingError::UnknownSteppedSeries { entity_path }) if entity_path == "a/missing"
@@ -558,7 +619,9 @@ mod tests {
         rec.recording_id.clear();
         assert!(matches!(
             write_rrd(&path, &rec),
-            Err(RecordingError::EmptyId { field: "recording_id" })
+            Err(RecordingError::EmptyId {
+                field: "recording_id"
+            })
         ));
         assert!(dir_entries(dir.path()).is_empty());
     }
@@ -617,9 +680,14 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("run.rrd");
         let mut rec = sample_recording(8, &["active/sprung_accel"]);
-        rec.series.push(Series::from_states("active/controller_state", [1, 1, 2, 3, 4, 4, 3, 1]));
+        rec.series.push(Series::from_states(
+            "active/controller_state",
+            [1, 1, 2, 3, 4, 4, 3, 1],
+        ));
         assert_eq!(rec.series[1].values[4], 4.0);
-        let options = WriteOptions { stepped: vec!["active/controller_state".to_owned()] };
+        let options = WriteOptions {
+            stepped: vec!["active/controller_state".to_owned()],
+        };
         write_rrd_with(&path, &rec, &options).unwrap();
 
         // The static style row is not counted: only the time stamps are.
@@ -632,7 +700,9 @@ mod tests {
         let mut styled = Vec::new();
         let file = BufReader::new(File::open(&path).unwrap());
         for message in DecoderApp::decode_eager(file).unwrap() {
-            let LogMsg::ArrowMsg(_, arrow_msg) = message.unwrap() else { continue };
+            let LogMsg::ArrowMsg(_, arrow_msg) = message.unwrap() else {
+                continue;
+            };
             let chunk = Chunk::from_arrow_msg(&arrow_msg).unwrap();
             if chunk.component_descriptors().any(|d| *d == wanted) {
                 assert!(chunk.is_static());
@@ -660,12 +730,18 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let missing = dir.path().join("missing.rrd");
         let err = rrd_row_counts(&missing).unwrap_err();
-        assert!(matches!(&err, RecordingError::Io { path, .. } if *path == missing), "{err:?}");
+        assert!(
+            matches!(&err, RecordingError::Io { path, .. } if *path == missing),
+            "{err:?}"
+        );
 
         let corrupt = dir.path().join("corrupt.rrd");
         std::fs::write(&corrupt, b"this is not an rrd file").unwrap();
         let err = rrd_row_counts(&corrupt).unwrap_err();
-        assert!(matches!(&err, RecordingError::Rerun { path, .. } if *path == corrupt), "{err:?}");
+        assert!(
+            matches!(&err, RecordingError::Rerun { path, .. } if *path == corrupt),
+            "{err:?}"
+        );
         assert!(err.to_string().contains("corrupt.rrd"));
     }
 }

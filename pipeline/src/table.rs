@@ -404,10 +404,11 @@ impl Table {
         if let Some(first) = self.columns.first()
             && first.len() != column.len()
         {
+            let found = column.len();
             return Err(TableError::LengthMismatch {
                 column: column.name,
                 expected: first.len(),
-                found: column.len(),
+                found,
             });
         }
         self.columns.push(column);

@@ -23,3 +23,6 @@ pub mod vehicle;
 
 pub use error::ModelError;
 pub use road::Band;
+pub mod objectives;
+pub mod select;
+pub mod thresholds;

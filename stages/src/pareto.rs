@@ -7,7 +7,7 @@
 //! | function | what it computes | cost (n points, d objectives) |
 //! |---|---|---|
 //! | [`dominates`] | `a ≺ b` | `O(d)` |
-//! | [`non_dominated_sort`] | all fronts, Deb's fast non-dominated sort | `O(d n²)` time and memory |
+//! | [`non_dominated_sort`] | all fronts (Deb's ranking) by ENS-SS | `O(d n²)` worst case, `O(n)` memory |
 //! | [`non_dominated_indices`] | first front only | `O(n log n)` for d ≤ 3, `O(n log^(d-2) n)` for d ≥ 4 |
 //! | [`igd`] | inverted generational distance | `O(d · n_ref · n_approx)` |
 //! | [`hypervolume_exact`] | exact dominated volume | `O(n log n)` for d ≤ 3, `O(n^(d-2) log n)` for d ≥ 4 |
@@ -28,7 +28,10 @@
 //!
 //! * K. Deb, A. Pratap, S. Agarwal, T. Meyarivan (2002), "A fast and elitist
 //!   multiobjective genetic algorithm: NSGA-II", *IEEE Trans. Evol. Comput.*
-//!   6(2), 182–197 (fast non-dominated sort).
+//!   6(2), 182–197 (non-dominated fronts).
+//! * X. Zhang, Y. Tian, R. Cheng, Y. Jin (2015), "An efficient approach to
+//!   nondominated sorting for evolutionary multiobjective optimization",
+//!   *IEEE Trans. Evol. Comput.* 19(2), 201–213 (ENS-SS).
 //! * H. T. Kung, F. Luccio, F. P. Preparata (1975), "On finding the maxima of a
 //!   set of vectors", *J. ACM* 22(4), 469–476; J. L. Bentley (1980),
 //!   "Multidimensional divide-and-conquer", *Commun. ACM* 23(4), 214–229
@@ -84,60 +87,27 @@ pub fn dominates(a: &[f64], b: &[f64]) -> bool {
     strict
 }
 
-/// Outcome of comparing two points in both directions at once.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Dom {
-    /// The first point dominates the second.
-    First,
-    /// The second point dominates the first.
-    Second,
-    /// Neither dominates (incomparable, equal, or `NaN` involved).
-    Neither,
-}
-
-/// Compares `a` and `b` in one pass: equivalent to checking
-/// `dominates(a, b)` and `dominates(b, a)`.
-#[inline]
-pub(crate) fn compare(a: &[f64], b: &[f64]) -> Dom {
-    debug_assert_eq!(a.len(), b.len(), "compare: length mismatch");
-    let mut a_better = false;
-    let mut b_better = false;
-    for (x, y) in a.iter().zip(b) {
-        match x.partial_cmp(y) {
-            Some(Ordering::Less) => a_better = true,
-            Some(Ordering::Greater) => b_better = true,
-            Some(Ordering::Equal) => {}
-            None => return Dom::Neither,
-        }
-        if a_better && b_better {
-            return Dom::Neither;
-        }
-    }
-    match (a_better, b_better) {
-        (true, false) => Dom::First,
-        (false, true) => Dom::Second,
-        _ => Dom::Neither,
-    }
-}
-
 // ---------------------------------------------------------------------------
 // Non-dominated sorting
 // ---------------------------------------------------------------------------
 
-/// Deb's fast non-dominated sort: partitions `points` into fronts
-/// `F_1, F_2, …` where `F_1` is the non-dominated set and `F_k` is the
-/// non-dominated set once `F_1 … F_{k-1}` are removed.
+/// Non-dominated sorting: partitions `points` into fronts `F_1, F_2, …`
+/// where `F_1` is the non-dominated set and `F_k` is the non-dominated set
+/// once `F_1 … F_{k-1}` are removed (the ranking of Deb et al. 2002).
 ///
 /// Returns the fronts in order, each as point indices sorted ascending; every
-/// index appears exactly once. Equal points share a front.
+/// index appears exactly once. Equal points share a front; points containing
+/// `NaN` are in the first front.
 ///
-/// Algorithm (Deb et al. 2002, §III-A): one pass over all pairs records, for
-/// each point `p`, the count `n_p` of points dominating it and the list `S_p`
-/// of points it dominates; the first front is `{p : n_p = 0}`, and each later
-/// front collects the points whose count drops to zero when the previous
-/// front's `S_p` are decremented. Cost `O(d n²)` time and up to `O(n²)`
-/// memory, which is right for GA populations (a few hundred points); use
-/// [`non_dominated_indices`] for the first front of large sets.
+/// The fronts are exactly those of Deb's fast non-dominated sort, computed
+/// with the cheaper efficient non-dominated sort with sequential search
+/// (ENS-SS, Zhang et al. 2015): after a lexicographic sort no point can
+/// dominate one that precedes it, so points are placed one at a time into
+/// the first front holding none of their dominators (scanning each front
+/// from its most recent member, the likeliest dominator). Worst case
+/// `O(d n²)` dominance tests like Deb's, but each test is one-directional and
+/// usually fails at its first or second coordinate, no `O(n²)` domination
+/// lists are stored, and a point stops at the first front it fits.
 pub fn non_dominated_sort(points: &[Vec<f64>]) -> Vec<Vec<usize>> {
     let refs: Vec<&[f64]> = points.iter().map(Vec::as_slice).collect();
     fast_non_dominated_sort(&refs)
@@ -145,39 +115,28 @@ pub fn non_dominated_sort(points: &[Vec<f64>]) -> Vec<Vec<usize>> {
 
 /// [`non_dominated_sort`] over borrowed points.
 pub(crate) fn fast_non_dominated_sort(points: &[&[f64]]) -> Vec<Vec<usize>> {
-    let n = points.len();
-    let mut dominator_count = vec![0usize; n];
-    let mut dominated: Vec<Vec<usize>> = vec![Vec::new(); n];
-    for p in 0..n {
-        for q in (p + 1)..n {
-            match compare(points[p], points[q]) {
-                Dom::First => {
-                    dominated[p].push(q);
-                    dominator_count[q] += 1;
-                }
-                Dom::Second => {
-                    dominated[q].push(p);
-                    dominator_count[p] += 1;
-                }
-                Dom::Neither => {}
-            }
+    let (mut order, incomparable): (Vec<usize>, Vec<usize>) =
+        (0..points.len()).partition(|&i| points[i].iter().all(|v| !v.is_nan()));
+    order.sort_by(|&a, &b| lex_cmp(points[a], points[b]).then(a.cmp(&b)));
+    let mut fronts: Vec<Vec<usize>> = Vec::new();
+    for &p in &order {
+        let pp = points[p];
+        let slot = fronts
+            .iter()
+            .position(|front| !front.iter().rev().any(|&q| dominates(points[q], pp)));
+        match slot {
+            Some(k) => fronts[k].push(p),
+            None => fronts.push(vec![p]),
         }
     }
-    let mut fronts = Vec::new();
-    let mut current: Vec<usize> = (0..n).filter(|&p| dominator_count[p] == 0).collect();
-    while !current.is_empty() {
-        let mut next = Vec::new();
-        for &p in &current {
-            for &q in &dominated[p] {
-                dominator_count[q] -= 1;
-                if dominator_count[q] == 0 {
-                    next.push(q);
-                }
-            }
+    if !incomparable.is_empty() {
+        if fronts.is_empty() {
+            fronts.push(Vec::new());
         }
-        next.sort_unstable();
-        fronts.push(current);
-        current = next;
+        fronts[0].extend(incomparable);
+    }
+    for front in &mut fronts {
+        front.sort_unstable();
     }
     fronts
 }
@@ -1031,9 +990,6 @@ mod tests {
         assert!(!dominates(&[0.0, 3.0], &[1.0, 2.0]));
         assert!(!dominates(&[f64::NAN, 0.0], &[1.0, 1.0]));
         assert!(!dominates(&[0.0, 0.0], &[1.0, f64::NAN]));
-        assert_eq!(compare(&[0.0, 0.0], &[1.0, 1.0]), Dom::First);
-        assert_eq!(compare(&[1.0, 1.0], &[0.0, 1.0]), Dom::Second);
-        assert_eq!(compare(&[1.0, 0.0], &[0.0, 1.0]), Dom::Neither);
     }
 
     #[test]
@@ -1048,6 +1004,61 @@ mod tests {
         ];
         assert_eq!(non_dominated_sort(&pts), vec![vec![0, 1, 4], vec![2], vec![3]]);
         assert_eq!(non_dominated_indices(&pts), vec![0, 1, 4]);
+    }
+
+    /// Deb's fast non-dominated sort (Deb et al. 2002, §III-A), written
+    /// straightforwardly as an independent reference: domination counts and
+    /// lists from all pairs, then peeling.
+    fn deb_fast_sort(points: &[Vec<f64>]) -> Vec<Vec<usize>> {
+        let n = points.len();
+        let mut count = vec![0usize; n];
+        let mut dominated: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for p in 0..n {
+            for q in 0..n {
+                if dominates(&points[p], &points[q]) {
+                    dominated[p].push(q);
+                    count[q] += 1;
+                }
+            }
+        }
+        let mut fronts = Vec::new();
+        let mut current: Vec<usize> = (0..n).filter(|&p| count[p] == 0).collect();
+        while !current.is_empty() {
+            let mut next = Vec::new();
+            for &p in &current {
+                for &q in &dominated[p] {
+                    count[q] -= 1;
+                    if count[q] == 0 {
+                        next.push(q);
+                    }
+                }
+            }
+            next.sort_unstable();
+            fronts.push(current);
+            current = next;
+        }
+        fronts
+    }
+
+    #[test]
+    fn non_dominated_sort_matches_deb_fast_sort() {
+        // Exact agreement with the reference on continuous, tied and NaN sets.
+        for &d in &[1usize, 2, 3, 4] {
+            for &n in &[0usize, 1, 2, 30, 300] {
+                let mut sets = vec![
+                    random_points(n, d, 70 + n as u64 + d as u64),
+                    grid_points(n, d, 4, 80 + n as u64 + d as u64),
+                ];
+                let mut with_nan = random_points(n, d, 90 + n as u64);
+                if let Some(p) = with_nan.get_mut(n / 2) {
+                    p[0] = f64::NAN;
+                }
+                sets.push(with_nan);
+                for pts in &sets {
+                    assert_eq!(non_dominated_sort(pts), deb_fast_sort(pts), "d = {d}, n = {n}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -297,37 +297,64 @@ pub fn synthesize(course: &Course, dt: f64, band: Band, seed: u64) -> Result<Pro
     let all_phases = draw_phases(seed, k_hi.max(1));
     let phases: Vec<f64> = if k_hi >= k_lo { all_phases[k_lo - 1..k_hi].to_vec() } else { vec![] };
 
+    let mut amplitudes = Vec::with_capacity(course.segments.len());
+    for seg in &course.segments {
+        let (s0, v) = (seg.road.s0(), seg.road.speed());
+        amplitudes.push(
+            (k_lo..=k_hi)
+                .map(|k| (2.0 * df * temporal_psd(s0, v, k as f64 * df)).sqrt())
+                .collect(),
+        );
+    }
+    let harmonics = Harmonics {
+        df,
+        n,
+        k_lo,
+        phases,
+        amplitudes,
+        offsets: vec![0.0; course.segments.len()],
+    };
+    Ok(render(harmonics, dt, starts))
+}
+
+/// Turns harmonics into a profile on the grid `t_n = n dt`: one inverse FFT
+/// of length `N` per distinct amplitude shape (segments whose amplitudes are
+/// a scalar multiple of an earlier segment's reuse its transform), then the
+/// continuity offsets at each join (module doc). `segment_starts` holds the
+/// first sample of each segment and `N` last. The offsets in `h` are
+/// recomputed.
+pub fn render(mut h: Harmonics, dt: f64, segment_starts: Vec<usize>) -> Profile {
+    let n = h.n;
     let mut planner = FftPlanner::<f64>::new();
     let fft = planner.plan_fft_inverse(n);
     let mut elevation = vec![0.0; n + 1];
-    let mut amplitudes = Vec::with_capacity(course.segments.len());
-    let mut offsets = Vec::with_capacity(course.segments.len());
-    // Unit-roughness profile per distinct speed, reused by every segment at
-    // that speed (only the sqrt(S0) scale differs).
-    let mut cache: Vec<(f64, Vec<f64>, Vec<f64>)> = Vec::new();
+    // (segment whose transform is cached, its transform)
+    let mut cache: Vec<(usize, Vec<f64>)> = Vec::new();
     let mut buf = vec![Complex64::new(0.0, 0.0); n];
     let mut offset = 0.0;
-    for (i, seg) in course.segments.iter().enumerate() {
-        let v = seg.road.speed();
-        let idx = match cache.iter().position(|(s, _, _)| *s == v) {
-            Some(j) => j,
+    let segments = h.amplitudes.len();
+    for i in 0..segments {
+        // Reuse a transform when this segment's amplitudes are a constant
+        // multiple of a cached one (same speed, other roughness).
+        let found = cache.iter().enumerate().find_map(|(ci, (j, _))| {
+            let (a, b) = (&h.amplitudes[*j], &h.amplitudes[i]);
+            let s = b.first().zip(a.first()).map(|(x, y)| x / y)?;
+            a.iter().zip(b).all(|(x, y)| (x * s - y).abs() <= 1e-15 * y.abs()).then_some((s, ci))
+        });
+        let (scale, ci) = match found {
+            Some(hit) => hit,
             None => {
-                let unit_amp: Vec<f64> = (k_lo..=k_hi)
-                    .map(|k| (2.0 * df * temporal_psd(1.0, v, k as f64 * df)).sqrt())
-                    .collect();
                 buf.iter_mut().for_each(|c| *c = Complex64::new(0.0, 0.0));
-                for (j, (&a, &th)) in unit_amp.iter().zip(&phases).enumerate() {
-                    buf[k_lo + j] = Complex64::from_polar(a, th);
+                for (j, (&a, &th)) in h.amplitudes[i].iter().zip(&h.phases).enumerate() {
+                    buf[h.k_lo + j] = Complex64::from_polar(a, th);
                 }
                 fft.process(&mut buf);
-                let unit: Vec<f64> = buf.iter().map(|c| c.im).collect();
-                cache.push((v, unit_amp, unit));
-                cache.len() - 1
+                cache.push((i, buf.iter().map(|c| c.im).collect()));
+                (1.0, cache.len() - 1)
             }
         };
-        let scale = seg.road.s0().sqrt();
-        let unit = &cache[idx].2;
-        let (a, b) = (starts[i], starts[i + 1]);
+        let unit = &cache[ci].1;
+        let (a, b) = (segment_starts[i], segment_starts[i + 1]);
         if i > 0 {
             // Continuity: this segment's first sample equals what the
             // previous segment's formula gives there.
@@ -336,25 +363,18 @@ pub fn synthesize(course: &Course, dt: f64, band: Band, seed: u64) -> Result<Pro
         for (e, u) in elevation[a..b].iter_mut().zip(&unit[a..b]) {
             *e = scale * u + offset;
         }
-        // Provisional closing sample (overwritten by the next segment's
-        // first sample, which continuity makes equal to it).
+        // Provisional closing sample, overwritten by the next segment's
+        // first sample (which continuity makes equal to it); for the last
+        // segment the periodic continuation.
         elevation[b] = scale * unit[b % n] + offset;
-        amplitudes.push(cache[idx].1.iter().map(|u| u * scale).collect());
-        offsets.push(offset);
+        h.offsets[i] = offset;
     }
-    Ok(Profile {
+    Profile {
         dt,
         elevation,
-        segment_starts: starts,
-        harmonics: Harmonics {
-            df,
-            n,
-            k_lo,
-            phases,
-            amplitudes,
-            offsets,
-        },
-    })
+        segment_starts,
+        harmonics: h,
+    }
 }
 
 /// The same profile by the direct sum of sinusoids (eq. 3.5), sample by
