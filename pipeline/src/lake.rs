@@ -257,7 +257,9 @@ pub fn validate_key(key: &str) -> Result<(), LakeError> {
 }
 
 fn is_key(s: &str) -> bool {
-    s.len() == 64 && s.bytes().all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+    s.len() == 64
+        && s.bytes()
+            .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
 }
 
 /// Per-process counter making temp names unique among this process's writers.
@@ -295,70 +297,17 @@ impl Lake {
     /// deterministic; [`Lake::write`] stores exactly these bytes.
     pub fn encode(table: &Table, prov: &Provenance) -> Result<Vec<u8>, LakeError> {
         let label = PathBuf::from(format!("{}/{}.parquet", prov.stage, prov.key));
-        validate_stage(&prov.stage)?;
-        validate_key(&prov.key)?;
-        let invalid = |reason: String| LakeError::InvalidProvenance {
-            stage: prov.stage.clone(),
-            key: prov.key.clone(),
-            reason,
-        };
-        if let Err(e) = serde_json::from_str::<serde_json::Value>(&prov.params_json) {
-            return Err(invalid(format!("params_json is not valid JSON: {e}")));
-        }
-        if table.num_columns() == 0 {
-            return Err(invalid(
-                "a table without columns cannot be stored as Parquet".to_string(),
-            ));
-        }
-
-        let batch = table.to_record_batch().map_err(|source| LakeError::Table {
-            path: label.clone(),
-            source,
-        })?;
-        let inputs = serde_json::to_string(&prov.input_keys)
-            .map_err(|e| invalid(format!("cannot serialise input keys: {e}")))?;
-        let mut kv = vec![
-            KeyValue::new(META_FORMAT.to_string(), FORMAT_VERSION.to_string()),
-            KeyValue::new(META_EXPERIMENT.to_string(), prov.experiment.clone()),
-            KeyValue::new(META_STAGE.to_string(), prov.stage.clone()),
-            KeyValue::new(META_KEY.to_string(), prov.key.clone()),
-            KeyValue::new(META_PARAMS.to_string(), prov.params_json.clone()),
-            KeyValue::new(META_INPUTS.to_string(), inputs),
-            KeyValue::new(META_VERSION.to_string(), prov.susplab_version.clone()),
-        ];
-        if let Some(commit) = &prov.git_commit {
-            kv.push(KeyValue::new(META_GIT_COMMIT.to_string(), commit.clone()));
-        }
-        kv.push(KeyValue::new(
-            META_CONTENT_HASH.to_string(),
-            table.fingerprint(),
-        ));
-
-        let props = WriterProperties::builder()
-            .set_writer_version(WriterVersion::PARQUET_1_0)
-            .set_compression(Compression::SNAPPY)
-            .set_max_row_group_row_count(Some(ROW_GROUP_ROWS))
-            .set_max_row_group_bytes(None)
-            .set_statistics_enabled(EnabledStatistics::Page)
-            .set_dictionary_enabled(true)
-            .set_created_by(format!("susplab {}", prov.susplab_version))
-            .set_key_value_metadata(Some(kv))
-            .build();
-        let pq = |source| LakeError::Parquet {
-            path: label.clone(),
-            source,
-        };
-        let mut writer = ArrowWriter::try_new(Vec::new(), batch.schema(), Some(props)).map_err(pq)?;
-        writer.write(&batch).map_err(pq)?;
-        writer.into_inner().map_err(pq)
+        encode_as(table, prov, &label)
     }
 
     /// Stores `table` as `<root>/lake/<prov.stage>/<prov.key>.parquet`,
     /// atomically (see the module docs), and returns the final path. An
     /// existing file of the same key is replaced.
     pub fn write(&self, table: &Table, prov: &Provenance) -> Result<PathBuf, LakeError> {
-        let bytes = Lake::encode(table, prov)?;
+        validate_stage(&prov.stage)?;
+        validate_key(&prov.key)?;
         let final_path = self.path_of(&prov.stage, &prov.key);
+        let bytes = encode_as(table, prov, &final_path)?;
         let dir = self.lake_dir().join(&prov.stage);
         self.ensure_dir(&dir)?;
 
@@ -480,9 +429,7 @@ impl Lake {
                 let entry = entry.map_err(io_err(&dir))?;
                 let name = entry.file_name();
                 let Some(name) = name.to_str() else { continue };
-                let Some(inner) = name
-                    .strip_prefix('.')
-                    .and_then(|n| n.strip_suffix(".tmp"))
+                let Some(inner) = name.strip_prefix('.').and_then(|n| n.strip_suffix(".tmp"))
                 else {
                     continue;
                 };
@@ -535,6 +482,66 @@ impl Lake {
     }
 }
 
+/// [`Lake::encode`], naming `label` in error messages.
+fn encode_as(table: &Table, prov: &Provenance, label: &Path) -> Result<Vec<u8>, LakeError> {
+    validate_stage(&prov.stage)?;
+    validate_key(&prov.key)?;
+    let invalid = |reason: String| LakeError::InvalidProvenance {
+        stage: prov.stage.clone(),
+        key: prov.key.clone(),
+        reason,
+    };
+    if let Err(e) = serde_json::from_str::<serde_json::Value>(&prov.params_json) {
+        return Err(invalid(format!("params_json is not valid JSON: {e}")));
+    }
+    if table.num_columns() == 0 {
+        return Err(invalid(
+            "a table without columns cannot be stored as Parquet".to_string(),
+        ));
+    }
+
+    let batch = table.to_record_batch().map_err(|source| LakeError::Table {
+        path: label.to_path_buf(),
+        source,
+    })?;
+    let inputs = serde_json::to_string(&prov.input_keys)
+        .map_err(|e| invalid(format!("cannot serialise input keys: {e}")))?;
+    let mut kv = vec![
+        KeyValue::new(META_FORMAT.to_string(), FORMAT_VERSION.to_string()),
+        KeyValue::new(META_EXPERIMENT.to_string(), prov.experiment.clone()),
+        KeyValue::new(META_STAGE.to_string(), prov.stage.clone()),
+        KeyValue::new(META_KEY.to_string(), prov.key.clone()),
+        KeyValue::new(META_PARAMS.to_string(), prov.params_json.clone()),
+        KeyValue::new(META_INPUTS.to_string(), inputs),
+        KeyValue::new(META_VERSION.to_string(), prov.susplab_version.clone()),
+    ];
+    if let Some(commit) = &prov.git_commit {
+        kv.push(KeyValue::new(META_GIT_COMMIT.to_string(), commit.clone()));
+    }
+    kv.push(KeyValue::new(
+        META_CONTENT_HASH.to_string(),
+        table.fingerprint(),
+    ));
+
+    let props = WriterProperties::builder()
+        .set_writer_version(WriterVersion::PARQUET_1_0)
+        .set_compression(Compression::SNAPPY)
+        .set_max_row_group_row_count(Some(ROW_GROUP_ROWS))
+        .set_max_row_group_bytes(None)
+        .set_statistics_enabled(EnabledStatistics::Page)
+        .set_dictionary_enabled(true)
+        .set_created_by(format!("susplab {}", prov.susplab_version))
+        .set_key_value_metadata(Some(kv))
+        .build();
+    let pq = |source| LakeError::Parquet {
+        path: label.to_path_buf(),
+        source,
+    };
+    let mut writer = ArrowWriter::try_new(Vec::new(), batch.schema(), Some(props)).map_err(pq)?;
+    writer.write(&batch).map_err(pq)?;
+    writer.into_inner().map_err(pq)
+}
+
 fn read_dir(dir: &Path) -> Result<fs::ReadDir, LakeError> {
     fs::read_dir(dir).map_err(io_err(dir))
 }
@@ -583,10 +590,7 @@ fn sync_dir(dir: &Path) -> Result<(), LakeError> {
 
 /// Runs `f`, turning a panic (e.g. inside the Parquet reader on hostile
 /// bytes) into [`LakeError::Corrupt`].
-fn guarded<T>(
-    path: &Path,
-    f: impl FnOnce() -> Result<T, LakeError>,
-) -> Result<T, LakeError> {
+fn guarded<T>(path: &Path, f: impl FnOnce() -> Result<T, LakeError>) -> Result<T, LakeError> {
     match panic::catch_unwind(AssertUnwindSafe(f)) {
         Ok(r) => r,
         Err(payload) => {
@@ -595,7 +599,10 @@ fn guarded<T>(
                 .map(|s| s.to_string())
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".to_string());
-            Err(corrupt(path, format!("the Parquet reader failed on it ({msg})")))
+            Err(corrupt(
+                path,
+                format!("the Parquet reader failed on it ({msg})"),
+            ))
         }
     }
 }
@@ -657,7 +664,10 @@ fn decode(
 
     let params_json = need(META_PARAMS)?;
     if let Err(e) = serde_json::from_str::<serde_json::Value>(&params_json) {
-        return Err(corrupt(path, format!("`{META_PARAMS}` is not valid JSON ({e})")));
+        return Err(corrupt(
+            path,
+            format!("`{META_PARAMS}` is not valid JSON ({e})"),
+        ));
     }
     let inputs = need(META_INPUTS)?;
     let input_keys: Vec<String> = serde_json::from_str(&inputs).map_err(|e| {
@@ -698,7 +708,8 @@ fn decode(
         .map_err(|e| corrupt(path, format!("cannot start decoding ({e})")))?;
     let mut batches = Vec::new();
     for batch in reader {
-        batches.push(batch.map_err(|e| corrupt(path, format!("a row group does not decode ({e})")))?);
+        batches
+            .push(batch.map_err(|e| corrupt(path, format!("a row group does not decode ({e})")))?);
     }
     let table = Table::from_record_batches(&schema, &batches)
         .map_err(|e| corrupt(path, format!("its data is not a susplab table ({e})")))?;
@@ -738,15 +749,28 @@ mod tests {
     fn table() -> Table {
         let n = 300;
         Table::builder()
-            .with_str("controller", (0..n).map(|i| ["passive", "skyhook", "lqr"][i % 3]))
+            .with_str(
+                "controller",
+                (0..n).map(|i| ["passive", "skyhook", "lqr"][i % 3]),
+            )
             .with_i64("seed", (0..n as i64).collect())
             .with_f64(
                 "rms",
-                (0..n).map(|i| if i == 7 { f64::NAN } else { (i as f64).sin() }).collect(),
+                (0..n)
+                    .map(|i| if i == 7 { f64::NAN } else { (i as f64).sin() })
+                    .collect(),
             )
             .with_opt_f64(
                 "published",
-                (0..n).map(|i| if i % 4 == 0 { Some(i as f64 * 0.5) } else { None }).collect(),
+                (0..n)
+                    .map(|i| {
+                        if i % 4 == 0 {
+                            Some(i as f64 * 0.5)
+                        } else {
+                            None
+                        }
+                    })
+                    .collect(),
             )
             .with_bool("stable", (0..n).map(|i| i % 5 != 0).collect())
             .build()
@@ -779,7 +803,12 @@ mod tests {
         let t = table();
         let p = prov("simulate", KEY_A);
         let path = lake.write(&t, &p).unwrap();
-        assert_eq!(path, dir.path().join("lake/simulate").join(format!("{KEY_A}.parquet")));
+        assert_eq!(
+            path,
+            dir.path()
+                .join("lake/simulate")
+                .join(format!("{KEY_A}.parquet"))
+        );
         assert_eq!(path, lake.path_of("simulate", KEY_A));
 
         let (back, back_prov) = lake.read("simulate", KEY_A).unwrap();
@@ -1032,7 +1061,8 @@ mod tests {
         let path = lake.path_of("simulate", KEY_A);
         fs::create_dir_all(path.parent().unwrap()).unwrap();
         let batch = table().to_record_batch().unwrap();
-        let mut w = ArrowWriter::try_new(File::create(&path).unwrap(), batch.schema(), None).unwrap();
+        let mut w =
+            ArrowWriter::try_new(File::create(&path).unwrap(), batch.schema(), None).unwrap();
         w.write(&batch).unwrap();
         w.close().unwrap();
         assert_corrupt(&lake, "simulate", KEY_A, "no metadata");
@@ -1063,7 +1093,11 @@ mod tests {
             .collect();
         assert_eq!(
             names,
-            vec![("aggregate", KEY_A), ("simulate", KEY_A), ("simulate", KEY_B)]
+            vec![
+                ("aggregate", KEY_A),
+                ("simulate", KEY_A),
+                ("simulate", KEY_B)
+            ]
         );
         for e in &entries {
             assert_eq!(e.path, lake.path_of(&e.stage, &e.key));
@@ -1109,16 +1143,16 @@ mod tests {
         let lake = Lake::new(dir.path());
         let t = Table::from_columns(vec![
             Column::new("full", ColumnData::OptF64(vec![Some(1.0), Some(-0.0)])),
-            Column::new("z", ColumnData::F64(vec![-0.0, f64::from_bits(0x7ff0_0000_0000_0001)])),
+            Column::new(
+                "z",
+                ColumnData::F64(vec![-0.0, f64::from_bits(0x7ff0_0000_0000_0001)]),
+            ),
         ])
         .unwrap();
         lake.write(&t, &prov("simulate", KEY_A)).unwrap();
         let (back, _) = lake.read("simulate", KEY_A).unwrap();
         assert_eq!(back, t);
-        assert_eq!(
-            back.f64s("z").unwrap()[1].to_bits(),
-            0x7ff0_0000_0000_0001
-        );
+        assert_eq!(back.f64s("z").unwrap()[1].to_bits(), 0x7ff0_0000_0000_0001);
     }
 
     /// Writes a small data dir (lake + `experiments/` copies and symlinks)
@@ -1153,6 +1187,9 @@ mod tests {
             "{stdout}\n{}",
             String::from_utf8_lossy(&out.stderr)
         );
-        assert!(stdout.lines().any(|l| l.trim() == "2 passed, 0 failed"), "{stdout}");
+        assert!(
+            stdout.lines().any(|l| l.trim() == "2 passed, 0 failed"),
+            "{stdout}"
+        );
     }
 }

@@ -1,1 +1,21 @@
+//! # susplab: the engine
+//!
+//! Experiment files, the stage DAG, the content-addressed Parquet lake,
+//! rerun recordings, progress and the command line. The engine knows the
+//! list of stages it wires up and nothing of their maths, which lives in the
+//! `stages` crate.
 
+pub mod cli;
+pub mod dag;
+pub mod exec;
+pub mod experiment;
+pub mod fingerprint;
+pub mod fsutil;
+pub mod lake;
+pub mod montecarlo;
+pub mod nodes;
+pub mod progress;
+pub mod published;
+pub mod recording;
+pub mod report;
+pub mod table;

@@ -10,7 +10,8 @@
 //!   which is synced and then renamed over the destination, so a reader (or a crash) never sees a
 //!   half-written `.rrd` where a good one is expected;
 //! * reading a file back with Rerun's own decoder to count the rows logged per entity path
-//!   ([`rrd_row_counts`]), which the tests and `susplab show` use.
+//!   ([`rrd_row_counts`]), which the tests and `susplab show` use; a cut-off file is an error
+//!   there, not a shorter recording.
 //!
 //! Each series is logged with a single columnar `send_columns` call on a duration timeline named
 //! [`TIMELINE`] (`time`), in seconds, so even 200,000 samples × a dozen series take a fraction of a
@@ -168,6 +169,15 @@ pub enum RecordingError {
         source: Box<dyn std::error::Error + Send + Sync + 'static>,
     },
 
+    /// An `.rrd` file is cut off or was written without a footer.
+    #[error("`{}` is not a complete .rrd file: {detail}", path.display())]
+    Incomplete {
+        /// The file that was read.
+        path: PathBuf,
+        /// What is missing.
+        detail: String,
+    },
+
     /// A file-system operation failed.
     #[error("I/O error {action} `{}`", path.display())]
     Io {
@@ -241,17 +251,24 @@ pub fn write_rrd_with(
 /// [`WriteOptions::stepped`]) and blueprints are not. Entities that were logged with zero rows
 /// do not appear.
 ///
+/// The file must be complete: it must end with Rerun's stream footer, and the chunk manifest in
+/// that footer must list exactly the chunks that were decoded. Rerun's decoder alone stops
+/// quietly at the end of a cut-off file, which would make a half-written file look like a
+/// shorter recording.
+///
 /// # Errors
 ///
-/// [`RecordingError::Io`] if the file cannot be opened and [`RecordingError::Rerun`] if it is
-/// not a readable `.rrd` stream (including a truncated one).
+/// [`RecordingError::Io`] if the file cannot be read, [`RecordingError::Rerun`] if it is not a
+/// decodable `.rrd` stream, and [`RecordingError::Incomplete`] if it is cut off or lacks a footer.
 pub fn rrd_row_counts(path: &Path) -> Result<BTreeMap<String, usize>, RecordingError> {
-    let file = File::open(path).map_err(|e| RecordingError::io(path, "opening", e))?;
-    let messages = DecoderApp::decode_eager(BufReader::new(file))
+    let mut file = File::open(path).map_err(|e| RecordingError::io(path, "opening", e))?;
+    check_stream_footer(path, &mut file)?;
+    let mut messages = DecoderApp::decode_eager(BufReader::new(file))
         .map_err(|e| RecordingError::rerun(path, "opening the rrd stream of", e))?;
 
     let mut counts = BTreeMap::new();
-    for message in messages {
+    let mut chunks_read = 0_usize;
+    for message in messages.by_ref() {
         let message = message.map_err(|e| RecordingError::rerun(path, "decoding", e))?;
         let LogMsg::ArrowMsg(store_id, arrow_msg) = message else {
             continue;
@@ -259,6 +276,7 @@ pub fn rrd_row_counts(path: &Path) -> Result<BTreeMap<String, usize>, RecordingE
         if !store_id.is_recording() {
             continue;
         }
+        chunks_read += 1;
         let chunk = Chunk::from_arrow_msg(&arrow_msg)
             .map_err(|e| RecordingError::rerun(path, "decoding a chunk of", e))?;
         if chunk.is_static() || chunk.num_rows() == 0 {
@@ -266,7 +284,54 @@ pub fn rrd_row_counts(path: &Path) -> Result<BTreeMap<String, usize>, RecordingE
         }
         *counts.entry(entity_key(chunk.entity_path())).or_insert(0) += chunk.num_rows();
     }
+
+    // Each row of a manifest describes one chunk of its store.
+    let manifests = messages
+        .rrd_manifests()
+        .map_err(|e| RecordingError::rerun(path, "reading the footer of", e))?;
+    let chunks_listed: usize = manifests
+        .iter()
+        .filter(|manifest| manifest.store_id.is_recording())
+        .map(|manifest| manifest.data.num_rows())
+        .sum();
+    if chunks_listed != chunks_read {
+        return Err(RecordingError::Incomplete {
+            path: path.to_path_buf(),
+            detail: format!(
+                "its footer lists {chunks_listed} recording chunks but {chunks_read} were read"
+            ),
+        });
+    }
     Ok(counts)
+}
+
+/// Checks that `file` ends with an RRD stream footer (written last, after every chunk), then
+/// rewinds it.
+fn check_stream_footer(path: &Path, file: &mut File) -> Result<(), RecordingError> {
+    use rerun::external::re_log_encoding::StreamFooter;
+    use rerun::external::re_log_encoding::rrd::Decodable as _;
+    use std::io::{Read as _, Seek as _, SeekFrom};
+
+    let read_error = |e| RecordingError::io(path, "reading", e);
+    let len = file.metadata().map_err(read_error)?.len();
+    let footer_len = StreamFooter::ENCODED_SIZE_BYTES;
+    let mut tail = vec![0_u8; footer_len];
+    let found = if len >= footer_len as u64 {
+        file.seek(SeekFrom::End(-(footer_len as i64)))
+            .map_err(read_error)?;
+        file.read_exact(&mut tail).map_err(read_error)?;
+        StreamFooter::from_rrd_bytes(&tail).map_err(|e| e.to_string())
+    } else {
+        Err(format!("it is only {len} bytes long"))
+    };
+    if let Err(reason) = found {
+        return Err(RecordingError::Incomplete {
+            path: path.to_path_buf(),
+            detail: format!("no RRD stream footer at its end ({reason})"),
+        });
+    }
+    file.seek(SeekFrom::Start(0)).map_err(read_error)?;
+    Ok(())
 }
 
 /// The form of an entity path used as a key: Rerun's display form without the leading `/`.
@@ -713,6 +778,16 @@ mod tests {
     }
 
     #[test]
+    fn empty_recordings_are_complete_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("empty.rrd");
+        write_rrd(&path, &sample_recording(0, &["a/x"])).unwrap();
+        assert!(rrd_row_counts(&path).unwrap().is_empty());
+        write_rrd(&path, &sample_recording(10, &[])).unwrap();
+        assert!(rrd_row_counts(&path).unwrap().is_empty());
+    }
+
+    #[test]
     fn large_recording_round_trips() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("big.rrd");
@@ -726,7 +801,7 @@ mod tests {
     }
 
     #[test]
-    fn missing_or_corrupt_files_are_reported_with_their_path() {
+    fn missing_truncated_or_corrupt_files_are_reported_with_their_path() {
         let dir = tempfile::tempdir().unwrap();
         let missing = dir.path().join("missing.rrd");
         let err = rrd_row_counts(&missing).unwrap_err();
@@ -735,8 +810,24 @@ mod tests {
             "{err:?}"
         );
 
+        // The decoder alone would return the chunks before the cut without complaint.
+        let good = dir.path().join("good.rrd");
+        write_rrd(&good, &sample_recording(1_000, &["a/x", "a/y", "a/z"])).unwrap();
+        let bytes = std::fs::read(&good).unwrap();
+        for cut in [bytes.len() - 1, bytes.len() - 40, bytes.len() / 2, 10] {
+            let truncated = dir.path().join(format!("cut-{cut}.rrd"));
+            std::fs::write(&truncated, &bytes[..cut]).unwrap();
+            let err = rrd_row_counts(&truncated).unwrap_err();
+            assert!(
+                matches!(&err, RecordingError::Incomplete { path, .. } if *path == truncated),
+                "cut at {cut}: {err:?}"
+            );
+        }
+
         let corrupt = dir.path().join("corrupt.rrd");
-        std::fs::write(&corrupt, b"this is not an rrd file").unwrap();
+        let mut damaged = bytes.clone();
+        damaged[..4].copy_from_slice(b"XXXX"); // the stream header's magic bytes
+        std::fs::write(&corrupt, &damaged).unwrap();
         let err = rrd_row_counts(&corrupt).unwrap_err();
         assert!(
             matches!(&err, RecordingError::Rerun { path, .. } if *path == corrupt),

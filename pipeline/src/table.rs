@@ -69,9 +69,7 @@
 use std::fmt;
 use std::sync::Arc;
 
-use arrow::array::{
-    Array, ArrayRef, AsArray, BooleanArray, Float64Array, Int64Array, StringArray,
-};
+use arrow::array::{Array, ArrayRef, AsArray, BooleanArray, Float64Array, Int64Array, StringArray};
 use arrow::datatypes::{
     DataType as ArrowType, Field, Float32Type, Float64Type, Int8Type, Int16Type, Int32Type,
     Int64Type, Schema, SchemaRef, UInt8Type, UInt16Type, UInt32Type, UInt64Type,
@@ -823,8 +821,9 @@ fn column_type_of_field(field: &Field) -> Result<ColumnType, TableError> {
                 ColumnType::F64
             }
         }
-        T::Int8 | T::Int16 | T::Int32 | T::Int64 | T::UInt8 | T::UInt16 | T::UInt32
-        | T::UInt64 => ColumnType::I64,
+        T::Int8 | T::Int16 | T::Int32 | T::Int64 | T::UInt8 | T::UInt16 | T::UInt32 | T::UInt64 => {
+            ColumnType::I64
+        }
         T::Boolean => ColumnType::Bool,
         T::Utf8 | T::LargeUtf8 | T::Utf8View => ColumnType::Str,
         other => {
@@ -871,7 +870,9 @@ fn arrow_to_data(field: &Field, array: &dyn Array) -> Result<ColumnData, TableEr
     };
     Ok(match array.data_type() {
         T::Float64 => {
-            let a = array.as_primitive_opt::<Float64Type>().ok_or_else(unsupported)?;
+            let a = array
+                .as_primitive_opt::<Float64Type>()
+                .ok_or_else(unsupported)?;
             if field.is_nullable() || a.null_count() > 0 {
                 ColumnData::OptF64(a.iter().collect())
             } else {
@@ -879,7 +880,9 @@ fn arrow_to_data(field: &Field, array: &dyn Array) -> Result<ColumnData, TableEr
             }
         }
         T::Float32 => {
-            let a = array.as_primitive_opt::<Float32Type>().ok_or_else(unsupported)?;
+            let a = array
+                .as_primitive_opt::<Float32Type>()
+                .ok_or_else(unsupported)?;
             floats(a.iter().map(|x| x.map(f64::from)).collect())
         }
         T::Int8 => ints!(Int8Type),
@@ -890,7 +893,9 @@ fn arrow_to_data(field: &Field, array: &dyn Array) -> Result<ColumnData, TableEr
         T::UInt16 => ints!(UInt16Type),
         T::UInt32 => ints!(UInt32Type),
         T::UInt64 => {
-            let a = array.as_primitive_opt::<UInt64Type>().ok_or_else(unsupported)?;
+            let a = array
+                .as_primitive_opt::<UInt64Type>()
+                .ok_or_else(unsupported)?;
             no_nulls(name, "i64", array)?;
             let mut out = Vec::with_capacity(a.len());
             for &x in a.values().iter() {
@@ -959,10 +964,12 @@ fn polars_to_data(name: &str, s: &pl::Series) -> Result<ColumnData, TableError> 
         }
         D::Int8 | D::Int16 | D::Int32 | D::UInt8 | D::UInt16 | D::UInt32 | D::UInt64 => {
             nulls("i64")?;
-            let wide = s.strict_cast(&D::Int64).map_err(|_| TableError::UnsupportedType {
-                column: name.to_string(),
-                dtype: format!("polars {} with values outside the i64 range", s.dtype()),
-            })?;
+            let wide = s
+                .strict_cast(&D::Int64)
+                .map_err(|_| TableError::UnsupportedType {
+                    column: name.to_string(),
+                    dtype: format!("polars {} with values outside the i64 range", s.dtype()),
+                })?;
             ColumnData::I64(wide.i64()?.into_no_null_iter().collect())
         }
         D::Boolean => {
@@ -971,12 +978,7 @@ fn polars_to_data(name: &str, s: &pl::Series) -> Result<ColumnData, TableError> 
         }
         D::String => {
             nulls("str")?;
-            ColumnData::Str(
-                s.str()?
-                    .into_no_null_iter()
-                    .map(str::to_string)
-                    .collect(),
-            )
+            ColumnData::Str(s.str()?.into_no_null_iter().map(str::to_string).collect())
         }
         other => {
             return Err(TableError::UnsupportedType {
@@ -1008,10 +1010,22 @@ mod tests {
             )
             .with_opt_f64(
                 "published",
-                vec![Some(1.0), None, Some(-0.0), None, Some(f64::NAN), None, Some(2.5), None],
+                vec![
+                    Some(1.0),
+                    None,
+                    Some(-0.0),
+                    None,
+                    Some(f64::NAN),
+                    None,
+                    Some(2.5),
+                    None,
+                ],
             )
             .with_i64("seed", vec![0, 1, -1, i64::MAX, i64::MIN, 42, 7, 8])
-            .with_bool("ok", vec![true, false, true, true, false, false, true, false])
+            .with_bool(
+                "ok",
+                vec![true, false, true, true, false, false, true, false],
+            )
             .with_str("name", ["a", "", "ünïcødé", "x y", "b", "c", "d", "e"])
             .build()
             .unwrap()
@@ -1039,7 +1053,8 @@ mod tests {
             .unwrap_err();
         assert!(matches!(e, TableError::DuplicateColumn(ref n) if n == "a"));
         let mut t = Table::new();
-        t.push(Column::new("a", ColumnData::Bool(vec![true]))).unwrap();
+        t.push(Column::new("a", ColumnData::Bool(vec![true])))
+            .unwrap();
         assert!(t.push(Column::new("b", ColumnData::Bool(vec![]))).is_err());
         assert_eq!(t.num_rows(), 1);
         assert_eq!(t.num_columns(), 1);
@@ -1051,12 +1066,15 @@ mod tests {
         assert_eq!(t.num_rows(), 8);
         assert_eq!(t.i64s("seed").unwrap()[3], i64::MAX);
         assert_eq!(t.strs("name").unwrap()[2], "ünïcødé");
-        assert_eq!(t.bools("ok").unwrap()[0], true);
+        assert!(t.bools("ok").unwrap()[0]);
         assert_eq!(t.opt_f64s("published").unwrap()[1], None);
         let e = t.f64s("published").unwrap_err();
         assert!(matches!(e, TableError::TypeMismatch { .. }), "{e}");
         let e = t.f64s("nope").unwrap_err();
-        assert!(e.to_string().contains("x, published, seed, ok, name"), "{e}");
+        assert!(
+            e.to_string().contains("x, published, seed, ok, name"),
+            "{e}"
+        );
         assert_eq!(
             t.column_names(),
             vec!["x", "published", "seed", "ok", "name"]
@@ -1065,15 +1083,24 @@ mod tests {
 
     #[test]
     fn equality_is_bitwise() {
-        let a = Table::builder().with_f64("x", vec![f64::NAN]).build().unwrap();
-        let b = Table::builder().with_f64("x", vec![f64::NAN]).build().unwrap();
+        let a = Table::builder()
+            .with_f64("x", vec![f64::NAN])
+            .build()
+            .unwrap();
+        let b = Table::builder()
+            .with_f64("x", vec![f64::NAN])
+            .build()
+            .unwrap();
         assert_eq!(a, b);
         assert_eq!(a.fingerprint(), b.fingerprint());
         let z = Table::builder().with_f64("x", vec![0.0]).build().unwrap();
         let nz = Table::builder().with_f64("x", vec![-0.0]).build().unwrap();
         assert_ne!(z, nz);
         assert_ne!(z.fingerprint(), nz.fingerprint());
-        let o = Table::builder().with_opt_f64("x", vec![Some(0.0)]).build().unwrap();
+        let o = Table::builder()
+            .with_opt_f64("x", vec![Some(0.0)])
+            .build()
+            .unwrap();
         assert_ne!(z, o);
         assert_ne!(z.fingerprint(), o.fingerprint());
         assert_eq!(sample().fingerprint().len(), 64);
@@ -1224,17 +1251,19 @@ mod tests {
 
     #[test]
     fn polars_integer_widening() {
-        let df = pl::DataFrame::new(
-            2,
-            vec![pl::Column::new("u".into(), &[3u32, 4u32][..])],
-        )
-        .unwrap();
+        let df =
+            pl::DataFrame::new(2, vec![pl::Column::new("u".into(), &[3u32, 4u32][..])]).unwrap();
         let t = Table::from_polars(&df).unwrap();
         assert_eq!(t.i64s("u").unwrap(), &[3, 4]);
     }
 
     /// Direct, obviously correct group statistics used to check polars.
-    fn direct_stats(t: &Table, key_a: &str, key_b: &str, value: &str) -> Vec<(String, i64, f64, f64, i64)> {
+    fn direct_stats(
+        t: &Table,
+        key_a: &str,
+        key_b: &str,
+        value: &str,
+    ) -> Vec<(String, i64, f64, f64, i64)> {
         use std::collections::BTreeMap;
         let a = t.strs(key_a).unwrap();
         let b = t.i64s(key_b).unwrap();
@@ -1269,7 +1298,9 @@ mod tests {
         let t = Table::builder()
             .with_str(
                 "controller",
-                ["skyhook", "passive", "skyhook", "passive", "passive", "skyhook", "lqr"],
+                [
+                    "skyhook", "passive", "skyhook", "passive", "passive", "skyhook", "lqr",
+                ],
             )
             .with_i64("speed", vec![20, 20, 20, 20, 10, 20, 20])
             .with_f64("rms", vec![1.0, 2.0, 3.0, 4.0, 5.0, 5.0, 7.0])
@@ -1277,8 +1308,14 @@ mod tests {
             .build()
             .unwrap();
         let s = t.group_stats(&["controller", "speed"], "rms").unwrap();
-        assert_eq!(s.column_names(), vec!["controller", "speed", "mean", "std", "n"]);
-        assert_eq!(s.strs("controller").unwrap(), &["lqr", "passive", "passive", "skyhook"]);
+        assert_eq!(
+            s.column_names(),
+            vec!["controller", "speed", "mean", "std", "n"]
+        );
+        assert_eq!(
+            s.strs("controller").unwrap(),
+            &["lqr", "passive", "passive", "skyhook"]
+        );
         assert_eq!(s.i64s("speed").unwrap(), &[20, 10, 20, 20]);
         assert_eq!(s.i64s("n").unwrap(), &[1, 1, 2, 3]);
         let mean = s.f64s("mean").unwrap();
@@ -1312,7 +1349,9 @@ mod tests {
         // A deterministic pseudo-random table (LCG), many groups.
         let mut state: u64 = 0x5eed;
         let mut next = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
         let rows = 500;
@@ -1349,7 +1388,10 @@ mod tests {
             assert!(close(sd[i], *esd), "std {} vs {}", sd[i], esd);
         }
         // Deterministic: the same call gives the same table, bit for bit.
-        assert_eq!(t.group_stats(&["controller", "speed"], "metric").unwrap(), s);
+        assert_eq!(
+            t.group_stats(&["controller", "speed"], "metric").unwrap(),
+            s
+        );
     }
 
     #[test]

@@ -8,12 +8,13 @@
 //!
 //! 1. *Initialisation.* `N` designs drawn uniformly in the bounds, evaluated,
 //!    and ranked as below (generation 1).
-//! 2. *Ranking.* Fast non-dominated sort ([`crate::pareto::non_dominated_sort`])
-//!    gives each design its front index (rank, 0 = best). Within a front the
-//!    crowding distance ([`crowding_distance`]) measures how isolated a design
-//!    is: per objective, the front is sorted, the two extremes get `+∞`, every
-//!    other design adds the gap between its neighbours divided by the front's
-//!    range in that objective.
+//! 2. *Ranking.* Fast non-dominated sorting
+//!    ([`crate::pareto::non_dominated_sort`]: Deb's fronts, computed by
+//!    ENS-SS) gives each design its front index (rank, 0 = best). Within a
+//!    front the crowding distance ([`crowding_distance`]) measures how
+//!    isolated a design is: per objective, the front is sorted, the two
+//!    extremes get `+∞`, every other design adds the gap between its
+//!    neighbours divided by the front's range in that objective.
 //! 3. *Selection.* Binary tournaments under the crowded-comparison order:
 //!    lower rank wins; equal ranks go to the larger crowding distance;
 //!    remaining ties are broken by a fair coin. Competitors are drawn by
@@ -103,18 +104,20 @@
 //!   30–45.
 //! * J. Blank, K. Deb (2020), "pymoo: multi-objective optimization in
 //!   Python", *IEEE Access* 8, 89497–89509 (defaults and bounded operators).
+//! * A. Guttman (1984), "R-trees: a dynamic index structure for spatial
+//!   searching", *SIGMOD '84*, 47–57 (the blocked archive).
 //! * E. Zitzler, K. Deb, L. Thiele (2000), "Comparison of multiobjective
 //!   evolutionary algorithms: empirical results", *Evol. Comput.* 8(2),
 //!   173–195 (the ZDT test problems used in the tests).
 
 use std::collections::HashSet;
-use std::ops::Range;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::pareto::{Dom, compare, fast_non_dominated_sort};
+use crate::pareto::fast_non_dominated_sort;
 
 /// A box-bounded multi-objective minimisation problem.
 ///
@@ -207,7 +210,10 @@ impl Nsga2Config {
         if self.generations == 0 {
             return Err(GaError::NoGenerations);
         }
-        for (name, value) in [("sbx_eta", self.sbx_eta), ("mutation_eta", self.mutation_eta)] {
+        for (name, value) in [
+            ("sbx_eta", self.sbx_eta),
+            ("mutation_eta", self.mutation_eta),
+        ] {
             if !value.is_finite() || value <= 0.0 {
                 return Err(GaError::InvalidEta { name, value });
             }
@@ -308,7 +314,8 @@ pub enum GaError {
         /// Length of the upper-bound vector.
         upper: usize,
     },
-    /// A variable's bounds are not finite with `lower < upper`.
+    /// A variable's bounds are not finite with `lower < upper` (and a
+    /// finite width `upper − lower`).
     #[error("variable {index}: bounds [{lower}, {upper}] must be finite with lower < upper")]
     InvalidBounds {
         /// Variable index.
@@ -340,7 +347,7 @@ fn crowding(front: &[&[f64]]) -> Vec<f64> {
     }
     let mut dist = vec![0.0; n];
     let mut idx: Vec<usize> = (0..n).collect();
-    for j in 0..front[0].len() {
+    for (j, _) in front[0].iter().enumerate() {
         idx.sort_by(|&a, &b| front[a][j].total_cmp(&front[b][j]).then(a.cmp(&b)));
         dist[idx[0]] = f64::INFINITY;
         dist[idx[n - 1]] = f64::INFINITY;
@@ -366,10 +373,14 @@ fn crowding(front: &[&[f64]]) -> Vec<f64> {
 ///
 /// # Cost
 ///
-/// `population × generations` evaluations; per generation `O(m N²)` for the
-/// ranking and `O(N · A)` vectorisable comparisons to update an archive of
-/// `A` designs. 100 × 100 on a 4-objective problem whose archive reaches
-/// 10 000 designs runs in about 10–20 ms at opt-level 2.
+/// `population × generations` evaluations. Per generation: at most
+/// `O(m N²)` dominance tests for the ranking (usually far fewer),
+/// `O(N n_vars)` random draws and powers for the operators, and for an
+/// archive of `A` designs about `N · A / 24` box tests plus a scan of the
+/// members of the blocks near each new design. With a trivial objective
+/// function, 100 × 100 takes about 20 ms on ZDT1 and about 40 ms on a
+/// 4-objective problem whose archive keeps all 10 000 designs (opt-level 2,
+/// one core of a loaded 2-core machine).
 pub fn nsga2<P: Problem + ?Sized>(
     problem: &P,
     config: &Nsga2Config,
@@ -393,7 +404,7 @@ pub fn nsga2<P: Problem + ?Sized>(
         });
     }
     for (index, (&lo, &hi)) in lower.iter().zip(&upper).enumerate() {
-        if !lo.is_finite() || !hi.is_finite() || lo >= hi {
+        if !lo.is_finite() || !hi.is_finite() || lo >= hi || !(hi - lo).is_finite() {
             return Err(GaError::InvalidBounds {
                 index,
                 lower: lo,
@@ -412,21 +423,6 @@ pub fn nsga2<P: Problem + ?Sized>(
     let n = config.population;
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let mut evaluations = 0usize;
-    let mut evaluate = |xs: Vec<Vec<f64>>| -> Vec<Individual> {
-        xs.into_iter()
-            .map(|x| {
-                let mut f = vec![0.0; n_objs];
-                problem.evaluate(&x, &mut f);
-                for v in &mut f {
-                    if v.is_nan() {
-                        *v = f64::INFINITY;
-                    }
-                }
-                evaluations += 1;
-                Individual { x, f }
-            })
-            .collect()
-    };
 
     let initial: Vec<Vec<f64>> = (0..n)
         .map(|_| {
@@ -437,20 +433,20 @@ pub fn nsga2<P: Problem + ?Sized>(
                 .collect()
         })
         .collect();
-    let batch = evaluate(initial);
+    let batch = evaluate_all(problem, initial, &mut evaluations);
     let mut archive = Archive::new(n_objs);
     archive.merge(&batch);
     let mut population = survive(batch, n);
     observer(&GenerationReport {
         generation: 1,
         generations: config.generations,
-        evaluations: n,
+        evaluations,
         archive_len: archive.len(),
     });
 
     for generation in 2..=config.generations {
         let children = ops.offspring(&population, n, &mut rng);
-        let batch = evaluate(children);
+        let batch = evaluate_all(problem, children, &mut evaluations);
         archive.merge(&batch);
         let mut pool: Vec<Individual> = population.into_iter().map(|r| r.ind).collect();
         pool.extend(batch);
@@ -458,7 +454,7 @@ pub fn nsga2<P: Problem + ?Sized>(
         observer(&GenerationReport {
             generation,
             generations: config.generations,
-            evaluations: archive.evaluated,
+            evaluations,
             archive_len: archive.len(),
         });
     }
@@ -468,6 +464,28 @@ pub fn nsga2<P: Problem + ?Sized>(
         population: population.into_iter().map(|r| r.ind).collect(),
         evaluations,
     })
+}
+
+/// Evaluates `xs` in order, replacing `NaN` objectives by `+∞`.
+fn evaluate_all<P: Problem + ?Sized>(
+    problem: &P,
+    xs: Vec<Vec<f64>>,
+    evaluations: &mut usize,
+) -> Vec<Individual> {
+    let n_objs = problem.n_objs();
+    *evaluations += xs.len();
+    xs.into_iter()
+        .map(|x| {
+            let mut f = vec![0.0; n_objs];
+            problem.evaluate(&x, &mut f);
+            for v in &mut f {
+                if v.is_nan() {
+                    *v = f64::INFINITY;
+                }
+            }
+            Individual { x, f }
+        })
+        .collect()
 }
 
 // ---------------------------------------------------------------------------
@@ -552,6 +570,32 @@ fn bit_pattern(x: &[f64]) -> Vec<u64> {
     x.iter().map(|v| v.to_bits()).collect()
 }
 
+/// Multiply–rotate hash for the bit patterns of designs (only set
+/// membership is used, so the hash affects speed, never results).
+#[derive(Default)]
+struct PatternHasher(u64);
+
+impl Hasher for PatternHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(26) ^ v).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+}
+
+type PatternSet = HashSet<Vec<u64>, BuildHasherDefault<PatternHasher>>;
+
 // ---------------------------------------------------------------------------
 // Variation operators
 // ---------------------------------------------------------------------------
@@ -569,7 +613,7 @@ impl Operators {
     /// Up to `count` new designs by tournament selection, SBX and polynomial
     /// mutation, none bit-identical to a population member or to each other.
     fn offspring(&self, pop: &[Ranked], count: usize, rng: &mut ChaCha8Rng) -> Vec<Vec<f64>> {
-        let mut seen: HashSet<Vec<u64>> = pop.iter().map(|r| bit_pattern(&r.ind.x)).collect();
+        let mut seen: PatternSet = pop.iter().map(|r| bit_pattern(&r.ind.x)).collect();
         let mut out: Vec<Vec<f64>> = Vec::with_capacity(count);
         'rounds: for _ in 0..MAX_MATING_ATTEMPTS {
             let need = count - out.len();
@@ -635,7 +679,13 @@ impl Operators {
                 continue;
             }
             let rho = rng.random::<f64>();
-            *xi = polynomial_mutation_value(*xi, self.lower[i], self.upper[i], self.mutation_eta, rho);
+            *xi = polynomial_mutation_value(
+                *xi,
+                self.lower[i],
+                self.upper[i],
+                self.mutation_eta,
+                rho,
+            );
         }
     }
 }
@@ -680,172 +730,310 @@ fn polynomial_mutation_value(x: f64, lo: f64, hi: f64, eta: f64, rho: f64) -> f6
 // Archive of all non-dominated evaluated designs
 // ---------------------------------------------------------------------------
 
-/// Mutually non-dominated designs, kept sorted by the first objective with
-/// the objectives also stored column-wise, so that merging a batch costs
-/// `O(|batch| · A)` branch-free comparisons: a member can only dominate a
-/// candidate if its first objective is not larger, and only be dominated by
-/// it if not smaller, so each pair is tested in one direction on the
-/// remaining objectives (both directions only on exact first-objective
-/// ties).
-struct Archive {
+/// A block splits in two when it grows past this many members.
+const BLOCK_SPLIT: usize = 48;
+
+/// A group of archive members that are close in objective space, with
+/// their objectives stored column-wise (`cols[j][k] == members[k].f[j]`).
+struct Block {
     members: Vec<Individual>,
-    /// `cols[j][k] == members[k].f[j]`.
     cols: Vec<Vec<f64>>,
-    /// Designs offered to the archive so far.
-    evaluated: usize,
 }
 
-/// Block length of the vectorisable comparison loops.
-const BLOCK: usize = 64;
+/// Mutually non-dominated designs, grouped into spatial blocks with
+/// bounding boxes (the leaf level of an R-tree, Guttman 1984).
+///
+/// Offering a design `c` costs one vectorisable pass over the block boxes
+/// per question plus a pass over the members of the blocks whose box can
+/// matter:
+///
+/// * a member `a ≤ c` can only sit in a block whose minimum corner is `≤ c`;
+/// * a member `a ≥ c` can only sit in a block whose maximum corner is `≥ c`.
+///
+/// On a front, both conditions hold only for blocks near `c`, so the work
+/// grows with the number of blocks and the block size rather than with the
+/// archive size. A new member joins the block whose box grows least
+/// (enlargement summed over objectives, each scaled by the archive's range
+/// in it); a block past [`BLOCK_SPLIT`] members is cut at the median of its
+/// widest (scaled) objective; boxes are recomputed when members leave.
+struct Archive {
+    blocks: Vec<Block>,
+    /// Block boxes, column-wise: `lo[j][b]`, `hi[j][b]`.
+    lo: Vec<Vec<f64>>,
+    hi: Vec<Vec<f64>>,
+    /// Range of all objective values ever archived (for scaling only).
+    span_lo: Vec<f64>,
+    span_hi: Vec<f64>,
+    len: usize,
+    /// Scratch masks over blocks and over one block's members.
+    mask: Vec<bool>,
+    inner: Vec<bool>,
+    cost: Vec<f64>,
+}
+
+/// `mask[k] = ∀j: cols[j][k] ≤ f[j]` (or `≥` when `below` is false), over
+/// the first `n` entries of every column.
+fn box_mask(cols: &[Vec<f64>], f: &[f64], n: usize, below: bool, mask: &mut Vec<bool>) {
+    mask.clear();
+    mask.resize(n, true);
+    for (col, &v) in cols.iter().zip(f) {
+        if below {
+            for (m, &a) in mask.iter_mut().zip(&col[..n]) {
+                *m &= a <= v;
+            }
+        } else {
+            for (m, &a) in mask.iter_mut().zip(&col[..n]) {
+                *m &= a >= v;
+            }
+        }
+    }
+}
+
+impl Block {
+    fn bounds(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.cols.iter().map(|c| {
+            c.iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+                    (l.min(v), h.max(v))
+                })
+        })
+    }
+
+    fn push(&mut self, ind: Individual) {
+        for (col, &v) in self.cols.iter_mut().zip(&ind.f) {
+            col.push(v);
+        }
+        self.members.push(ind);
+    }
+
+    fn swap_remove(&mut self, k: usize) {
+        for col in &mut self.cols {
+            col.swap_remove(k);
+        }
+        self.members.swap_remove(k);
+    }
+}
 
 impl Archive {
     fn new(n_objs: usize) -> Self {
         Self {
-            members: Vec::new(),
-            cols: vec![Vec::new(); n_objs],
-            evaluated: 0,
+            blocks: Vec::new(),
+            lo: vec![Vec::new(); n_objs],
+            hi: vec![Vec::new(); n_objs],
+            span_lo: vec![f64::INFINITY; n_objs],
+            span_hi: vec![f64::NEG_INFINITY; n_objs],
+            len: 0,
+            mask: Vec::new(),
+            inner: Vec::new(),
+            cost: Vec::new(),
         }
     }
 
     fn len(&self) -> usize {
-        self.members.len()
+        self.len
     }
 
-    /// Is some member in `range` ≤ `f` in objectives `1..`? Scans from the
-    /// end of the range (closest first objective first) and stops at the
-    /// first block with a hit.
-    fn any_weakly_below(&self, range: Range<usize>, f: &[f64]) -> bool {
-        let mut end = range.end;
-        while end > range.start {
-            let start = end.saturating_sub(BLOCK).max(range.start);
-            let mut flags = [true; BLOCK];
-            let flags = &mut flags[..end - start];
-            for (col, &v) in self.cols.iter().zip(f).skip(1) {
-                for (fl, &a) in flags.iter_mut().zip(&col[start..end]) {
-                    *fl &= a <= v;
-                }
-            }
-            if flags.iter().any(|&b| b) {
-                return true;
-            }
-            end = start;
-        }
-        false
-    }
-
-    /// Marks members in `range` that are ≥ `f` in objectives `1..`.
-    fn mark_weakly_above(&self, range: Range<usize>, f: &[f64], dead: &mut [bool]) {
-        let mut start = range.start;
-        while start < range.end {
-            let end = (start + BLOCK).min(range.end);
-            let mut flags = [true; BLOCK];
-            let flags = &mut flags[..end - start];
-            for (col, &v) in self.cols.iter().zip(f).skip(1) {
-                for (fl, &a) in flags.iter_mut().zip(&col[start..end]) {
-                    *fl &= v <= a;
-                }
-            }
-            for (d, &fl) in dead[start..end].iter_mut().zip(flags.iter()) {
-                *d |= fl;
-            }
-            start = end;
-        }
-    }
-
-    /// Offers a batch of evaluated designs: keeps those not dominated by (or
-    /// identical to) a member or another batch design, and drops the members
-    /// they dominate.
+    /// Offers every design of a batch, in order.
     fn merge(&mut self, batch: &[Individual]) {
-        self.evaluated += batch.len();
-        // 1. Non-dominated, de-duplicated part of the batch.
-        let mut keep = vec![true; batch.len()];
-        for i in 0..batch.len() {
-            for j in (i + 1)..batch.len() {
-                match compare(&batch[i].f, &batch[j].f) {
-                    Dom::First => keep[j] = false,
-                    Dom::Second => keep[i] = false,
-                    Dom::Neither => {
-                        if same_design(&batch[i], &batch[j]) {
-                            keep[j] = false;
-                        }
+        for ind in batch {
+            self.offer(ind);
+        }
+    }
+
+    /// Adds `ind` unless a member dominates it or is the same design, and
+    /// drops the members it dominates. Returns whether it was added.
+    fn offer(&mut self, ind: &Individual) -> bool {
+        let f = &ind.f;
+        let nb = self.blocks.len();
+        let mut mask = std::mem::take(&mut self.mask);
+        let mut inner = std::mem::take(&mut self.inner);
+
+        // 1. Rejected if some member a ≤ c is a dominator or the same design.
+        box_mask(&self.lo, f, nb, true, &mut mask);
+        let mut rejected = false;
+        'blocks: for b in (0..nb).filter(|&b| mask[b]) {
+            let block = &self.blocks[b];
+            box_mask(&block.cols, f, block.members.len(), true, &mut inner);
+            for k in (0..inner.len()).filter(|&k| inner[k]) {
+                let a = &block.members[k];
+                if a.f.iter().zip(f).any(|(x, y)| x < y) || same_design(a, ind) {
+                    rejected = true;
+                    break 'blocks;
+                }
+            }
+        }
+
+        // 2. Drop members a ≥ c with a ≠ c (dominated by c).
+        let mut emptied = false;
+        if !rejected {
+            box_mask(&self.hi, f, nb, false, &mut mask);
+            for b in (0..nb).filter(|&b| mask[b]) {
+                let block = &mut self.blocks[b];
+                let before = block.members.len();
+                box_mask(&block.cols, f, before, false, &mut inner);
+                for k in (0..before).rev() {
+                    if inner[k] && block.members[k].f.iter().zip(f).any(|(x, y)| x > y) {
+                        block.swap_remove(k);
                     }
                 }
-            }
-        }
-        // 2. Against the archive. A candidate dominated by a member cannot
-        //    dominate any member (members are mutually non-dominated), and
-        //    no candidate is dominated through a member another candidate
-        //    removes (it would then be dominated by that candidate), so all
-        //    candidates can be tested against the archive as it was.
-        let a = self.members.len();
-        let mut dead = vec![false; a];
-        let mut entering: Vec<&Individual> = Vec::new();
-        let first = &self.cols[0];
-        for cand in batch.iter().zip(&keep).filter(|(_, k)| **k).map(|(c, _)| c) {
-            let f = &cand.f;
-            let lo = first.partition_point(|&v| v < f[0]);
-            let hi = lo + first[lo..].partition_point(|&v| v <= f[0]);
-            if self.any_weakly_below(0..lo, f) {
-                continue;
-            }
-            let mut rejected = false;
-            for member in &self.members[lo..hi] {
-                match compare(&member.f, f) {
-                    Dom::First => rejected = true,
-                    Dom::Neither if same_design(member, cand) => rejected = true,
-                    _ => {}
-                }
-                if rejected {
-                    break;
+                let removed = before - block.members.len();
+                if removed > 0 {
+                    self.len -= removed;
+                    emptied |= block.members.is_empty();
+                    self.refresh_box(b);
                 }
             }
-            if rejected {
-                continue;
-            }
-            for (k, member) in self.members[lo..hi].iter().enumerate() {
-                if compare(f, &member.f) == Dom::First {
-                    dead[lo + k] = true;
+        }
+        self.mask = mask;
+        self.inner = inner;
+        if rejected {
+            return false;
+        }
+        if emptied {
+            self.drop_empty_blocks();
+        }
+
+        // 3. Insert into the block whose box grows least.
+        for (j, &v) in f.iter().enumerate() {
+            self.span_lo[j] = self.span_lo[j].min(v);
+            self.span_hi[j] = self.span_hi[j].max(v);
+        }
+        let target = self.least_enlargement(f);
+        let b = match target {
+            Some(b) => b,
+            None => {
+                self.blocks.push(Block {
+                    members: Vec::new(),
+                    cols: vec![Vec::new(); f.len()],
+                });
+                for j in 0..f.len() {
+                    self.lo[j].push(f64::INFINITY);
+                    self.hi[j].push(f64::NEG_INFINITY);
                 }
+                0
             }
-            self.mark_weakly_above(hi..a, f, &mut dead);
-            entering.push(cand);
+        };
+        self.blocks[b].push(ind.clone());
+        self.len += 1;
+        for (j, &v) in f.iter().enumerate() {
+            self.lo[j][b] = self.lo[j][b].min(v);
+            self.hi[j][b] = self.hi[j][b].max(v);
         }
-        if entering.is_empty() && !dead.contains(&true) {
-            return;
+        if self.blocks[b].members.len() > BLOCK_SPLIT {
+            self.split(b);
         }
-        // 3. Merge survivors and newcomers, both in first-objective order.
-        entering.sort_by(|x, y| x.f[0].total_cmp(&y.f[0]));
-        let old = std::mem::take(&mut self.members);
-        let kept = a - dead.iter().filter(|&&d| d).count();
-        let mut merged = Vec::with_capacity(kept + entering.len());
-        let mut incoming = entering.into_iter().peekable();
-        for (member, is_dead) in old.into_iter().zip(dead) {
-            if is_dead {
+        true
+    }
+
+    /// Scale of objective `j` for comparing box sizes across objectives.
+    fn scale(&self, j: usize) -> f64 {
+        let s = self.span_hi[j] - self.span_lo[j];
+        if s.is_finite() && s > 0.0 {
+            1.0 / s
+        } else {
+            0.0
+        }
+    }
+
+    /// The block whose box grows least, in objectives scaled by
+    /// [`Self::scale`], if `f` joined it (first such block on ties).
+    fn least_enlargement(&mut self, f: &[f64]) -> Option<usize> {
+        let nb = self.blocks.len();
+        let mut cost = std::mem::take(&mut self.cost);
+        cost.clear();
+        cost.resize(nb, 0.0);
+        for (j, &v) in f.iter().enumerate() {
+            let w = self.scale(j);
+            if w == 0.0 {
                 continue;
             }
-            while let Some(c) = incoming.next_if(|c| c.f[0] < member.f[0]) {
-                merged.push(c.clone());
+            for ((c, &l), &h) in cost.iter_mut().zip(&self.lo[j]).zip(&self.hi[j]) {
+                *c += w * ((l - v).max(0.0) + (v - h).max(0.0));
             }
-            merged.push(member);
         }
-        merged.extend(incoming.cloned());
-        for (j, col) in self.cols.iter_mut().enumerate() {
-            col.clear();
-            col.extend(merged.iter().map(|m| m.f[j]));
+        let mut best: Option<(usize, f64)> = None;
+        for (b, &c) in cost.iter().enumerate() {
+            if best.is_none_or(|(_, bc)| c < bc) {
+                best = Some((b, c));
+            }
         }
-        self.members = merged;
+        self.cost = cost;
+        best.map(|(b, _)| b)
+    }
+
+    fn refresh_box(&mut self, b: usize) {
+        let bounds: Vec<(f64, f64)> = self.blocks[b].bounds().collect();
+        for (j, (l, h)) in bounds.into_iter().enumerate() {
+            self.lo[j][b] = l;
+            self.hi[j][b] = h;
+        }
+    }
+
+    fn drop_empty_blocks(&mut self) {
+        let keep: Vec<bool> = self.blocks.iter().map(|b| !b.members.is_empty()).collect();
+        let mut it = keep.iter();
+        self.blocks.retain(|_| *it.next().unwrap());
+        for col in self.lo.iter_mut().chain(self.hi.iter_mut()) {
+            let mut it = keep.iter();
+            col.retain(|_| *it.next().unwrap());
+        }
+    }
+
+    /// Cuts block `b` at the median of its widest scaled objective.
+    fn split(&mut self, b: usize) {
+        let m = self.lo.len();
+        let axis = (0..m)
+            .map(|j| (j, (self.hi[j][b] - self.lo[j][b]) * self.scale(j)))
+            .max_by(|x, y| x.1.total_cmp(&y.1).then(y.0.cmp(&x.0)))
+            .map_or(0, |(j, _)| j);
+        let old = std::mem::replace(
+            &mut self.blocks[b],
+            Block {
+                members: Vec::new(),
+                cols: vec![Vec::new(); m],
+            },
+        );
+        let mut members = old.members;
+        members.sort_by(|x, y| {
+            x.f[axis]
+                .total_cmp(&y.f[axis])
+                .then_with(|| lex_total(&x.x, &y.x))
+        });
+        let upper = members.split_off(members.len() / 2);
+        let mut second = Block {
+            members: Vec::new(),
+            cols: vec![Vec::new(); m],
+        };
+        for ind in members {
+            self.blocks[b].push(ind);
+        }
+        for ind in upper {
+            second.push(ind);
+        }
+        self.blocks.push(second);
+        for j in 0..m {
+            self.lo[j].push(0.0);
+            self.hi[j].push(0.0);
+        }
+        self.refresh_box(b);
+        self.refresh_box(self.blocks.len() - 1);
     }
 
     /// Members sorted lexicographically by `x` (IEEE total order).
     fn into_sorted(self) -> Vec<Individual> {
-        let mut members = self.members;
+        let mut members: Vec<Individual> =
+            self.blocks.into_iter().flat_map(|b| b.members).collect();
         members.sort_by(|a, b| lex_total(&a.x, &b.x).then_with(|| lex_total(&a.f, &b.f)));
         members
     }
 }
 
 fn same_design(a: &Individual, b: &Individual) -> bool {
-    a.x.len() == b.x.len() && a.x.iter().zip(&b.x).all(|(p, q)| p.to_bits() == q.to_bits())
+    a.x.len() == b.x.len()
+        && a.x
+            .iter()
+            .zip(&b.x)
+            .all(|(p, q)| p.to_bits() == q.to_bits())
 }
 
 fn lex_total(a: &[f64], b: &[f64]) -> std::cmp::Ordering {
@@ -1013,9 +1201,15 @@ mod tests {
         let hv_true = 1.1 * 1.1 - 1.0 / 3.0;
         let hv = hypervolume_exact(&archive_f, &[1.1, 1.1]);
         assert!(hv <= hv_true + 1e-12);
-        assert!((hv_true - hv) / hv_true < 0.01, "archive HV {hv} vs {hv_true}");
+        assert!(
+            (hv_true - hv) / hv_true < 0.01,
+            "archive HV {hv} vs {hv_true}"
+        );
         let hv_pop = hypervolume_exact(&pop_front, &[1.1, 1.1]);
-        assert!((hv_true - hv_pop) / hv_true < 0.01, "population HV {hv_pop}");
+        assert!(
+            (hv_true - hv_pop) / hv_true < 0.01,
+            "population HV {hv_pop}"
+        );
 
         assert_eq!(reports.len(), 250);
         assert_eq!(reports[0].evaluations, 100);
@@ -1138,7 +1332,10 @@ mod tests {
                     sbx_eta: eta,
                     ..d.clone()
                 }),
-                GaError::InvalidEta { name: "sbx_eta", .. }
+                GaError::InvalidEta {
+                    name: "sbx_eta",
+                    ..
+                }
             ));
             assert!(matches!(
                 bad(Nsga2Config {
@@ -1282,14 +1479,17 @@ mod tests {
         for (b, cnt) in cuts.iter().zip(below) {
             let expected = 0.5 * b.powf(eta + 1.0);
             let got = cnt as f64 / n as f64;
-            assert!((got - expected).abs() < 2e-3, "β ≤ {b}: {got} vs {expected}");
+            assert!(
+                (got - expected).abs() < 2e-3,
+                "β ≤ {b}: {got} vs {expected}"
+            );
         }
         // At a bound (y₁ = lo) child 1 can only contract towards y₁.
         for k in 0..1000 {
             let rho = (k as f64 + 0.5) / 1000.0;
             let (c1, c2) = sbx_values(0.0, 0.2, 0.0, 1.0, eta, rho);
             assert!((0.0..=0.1 + 1e-12).contains(&c1), "c1 = {c1}");
-            assert!(c2 >= 0.1 - 1e-12 && c2 <= 1.0, "c2 = {c2}");
+            assert!((0.1 - 1e-12..=1.0).contains(&c2), "c2 = {c2}");
         }
     }
 
@@ -1318,7 +1518,10 @@ mod tests {
             let expected = ((1.0 - t).powf(eta + 1.0) - c) / (2.0 * (1.0 - c));
             for got in [left, right] {
                 let got = got as f64 / n as f64;
-                assert!((got - expected).abs() < 2e-3, "t = {t}: {got} vs {expected}");
+                assert!(
+                    (got - expected).abs() < 2e-3,
+                    "t = {t}: {got} vs {expected}"
+                );
             }
         }
         for k in 0..1000 {
@@ -1338,7 +1541,11 @@ mod tests {
         let cd = crowding_distance(&front);
         assert!(cd[0].is_infinite() && cd[2].is_infinite());
         assert!((cd[1] - 2.0).abs() < 1e-15);
-        assert!(crowding_distance(&front[..2]).iter().all(|v| v.is_infinite()));
+        assert!(
+            crowding_distance(&front[..2])
+                .iter()
+                .all(|v| v.is_infinite())
+        );
     }
 
     #[test]
@@ -1356,7 +1563,11 @@ mod tests {
             }
             fn evaluate(&self, x: &[f64], out: &mut [f64]) {
                 out[0] = x[0];
-                out[1] = if x[1] > 0.5 { f64::NAN } else { 1.0 - x[0] + x[1] };
+                out[1] = if x[1] > 0.5 {
+                    f64::NAN
+                } else {
+                    1.0 - x[0] + x[1]
+                };
             }
         }
         let res = run(
@@ -1367,13 +1578,17 @@ mod tests {
                 ..Nsga2Config::default()
             },
         );
-        assert!(res.archive.iter().all(|i| i.f.iter().all(|v| v.is_finite())));
+        assert!(
+            res.archive
+                .iter()
+                .all(|i| i.f.iter().all(|v| v.is_finite()))
+        );
     }
 
     #[test]
     fn hyperplane4_100x100_archive_is_fast() {
         // Worst case for the archive: all 10 000 designs non-dominated.
-        // Bound generous for loaded machines; measured ≈ 10–20 ms at
+        // Bound generous for loaded machines; measured ≈ 40 ms at
         // opt-level 2.
         let cfg = Nsga2Config::default();
         let t = std::time::Instant::now();

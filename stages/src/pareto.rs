@@ -76,15 +76,15 @@ use rand_chacha::ChaCha8Rng;
 #[inline]
 pub fn dominates(a: &[f64], b: &[f64]) -> bool {
     debug_assert_eq!(a.len(), b.len(), "dominates: length mismatch");
-    let mut strict = false;
+    // Branch-free: cheaper than early exits for the short vectors of
+    // multi-objective work, whose comparison outcomes are unpredictable.
+    let mut all_le = true;
+    let mut any_lt = false;
     for (x, y) in a.iter().zip(b) {
-        match x.partial_cmp(y) {
-            Some(Ordering::Less) => strict = true,
-            Some(Ordering::Equal) => {}
-            _ => return false,
-        }
+        all_le &= x <= y;
+        any_lt |= x < y;
     }
-    strict
+    all_le && any_lt
 }
 
 // ---------------------------------------------------------------------------
@@ -143,7 +143,8 @@ pub(crate) fn fast_non_dominated_sort(points: &[&[f64]]) -> Vec<Vec<usize>> {
 
 /// Indices (ascending) of the non-dominated points of `points`, i.e. the
 /// first front of [`non_dominated_sort`], computed fast enough for large sets
-/// (40 000 points in 4-D take a few tens of milliseconds at opt-level 2).
+/// (at opt-level 2: about 15 ms for 40 000 random 3-D points and about 0.1 s
+/// for 40 000 mutually non-dominated 4-D points, the worst case).
 ///
 /// Duplicated points are all reported (they do not dominate each other);
 /// points containing `NaN` are always reported (see the module conventions).
@@ -277,10 +278,7 @@ impl Maxima<'_, '_> {
             let mut cross: Vec<Item> = left
                 .iter()
                 .filter(|it| it.src && !self.dominated[it.id])
-                .map(|it| Item {
-                    tgt: false,
-                    ..*it
-                })
+                .map(|it| Item { tgt: false, ..*it })
                 .collect();
             let n_src = cross.len();
             cross.extend(
@@ -339,13 +337,9 @@ impl Maxima<'_, '_> {
                 continue;
             }
             let tp = &self.pts[t.id][dim..];
-            let hit = seq[..k].iter().any(|s| {
-                s.src
-                    && self.pts[s.id][dim..]
-                        .iter()
-                        .zip(tp)
-                        .all(|(a, b)| a <= b)
-            });
+            let hit = seq[..k]
+                .iter()
+                .any(|s| s.src && self.pts[s.id][dim..].iter().zip(tp).all(|(a, b)| a <= b));
             if hit {
                 self.dominated[t.id] = true;
             }
@@ -415,10 +409,7 @@ pub fn igd(approx: &[Vec<f64>], reference: &[Vec<f64>]) -> f64 {
                 .iter()
                 .map(|a| {
                     debug_assert_eq!(a.len(), r.len());
-                    a.iter()
-                        .zip(r)
-                        .map(|(x, y)| (x - y) * (x - y))
-                        .sum::<f64>()
+                    a.iter().zip(r).map(|(x, y)| (x - y) * (x - y)).sum::<f64>()
                 })
                 .fold(f64::INFINITY, f64::min)
                 .sqrt()
@@ -762,10 +753,12 @@ impl DominanceTree {
 /// k-d tree with per-node bounding boxes is built, `O(n log n)`. Each sample
 /// is then a tree descent that discards boxes whose minimum corner is not
 /// `≤ u`, accepts at once a box whose maximum corner is `≤ u`, and stops at
-/// the first dominating point. Samples far from the front cost `O(log n)`;
-/// samples near it touch roughly the boxes straddling the front,
-/// `O(n^(1−1/(d−1)))` in the worst case. Total `O(N · Σ_S query_S)`; memory
-/// `N/8` bytes per set for the per-sample hit bits.
+/// the first dominating point. Samples far from the front cost about
+/// `O(log n)`; samples near it visit the boxes straddling the front, at
+/// worst the `O(n^(1−1/d))` nodes of a k-d tree range query. Total
+/// `O(N · Σ_S query_S)`; memory `N/8` bytes per set for the per-sample hit
+/// bits. Example at opt-level 2: one set of 10 000 non-dominated 4-D points
+/// and 200 000 samples take about 60 ms.
 #[derive(Clone, Debug)]
 pub struct HvMonteCarlo {
     box_volume: f64,
@@ -788,7 +781,11 @@ impl HvMonteCarlo {
     pub fn new(sets: &[&[Vec<f64>]], r: &[f64], lower: &[f64], samples: usize, seed: u64) -> Self {
         let d = r.len();
         assert!(samples > 0, "hypervolume_mc: samples must be positive");
-        assert_eq!(lower.len(), d, "hypervolume_mc: lower and r differ in length");
+        assert_eq!(
+            lower.len(),
+            d,
+            "hypervolume_mc: lower and r differ in length"
+        );
         assert!(
             sets.iter().all(|s| s.iter().all(|p| p.len() == d)),
             "hypervolume_mc: point length differs from the reference point's"
@@ -813,7 +810,10 @@ impl HvMonteCarlo {
                     .map(Vec::as_slice)
                     .filter(|p| p.iter().zip(r).all(|(x, ri)| x < ri))
                     .collect();
-                let nd: Vec<&[f64]> = first_front(&inside).into_iter().map(|i| inside[i]).collect();
+                let nd: Vec<&[f64]> = first_front(&inside)
+                    .into_iter()
+                    .map(|i| inside[i])
+                    .collect();
                 DominanceTree::build(&nd, d)
             })
             .collect();
@@ -959,7 +959,11 @@ mod tests {
     fn grid_points(n: usize, d: usize, levels: u32, seed: u64) -> Vec<Vec<f64>> {
         let mut g = rng(seed);
         (0..n)
-            .map(|_| (0..d).map(|_| f64::from(g.random_range(0..levels))).collect())
+            .map(|_| {
+                (0..d)
+                    .map(|_| f64::from(g.random_range(0..levels)))
+                    .collect()
+            })
             .collect()
     }
 
@@ -1002,7 +1006,10 @@ mod tests {
             vec![3.0, 3.0],
             vec![0.0, 2.0],
         ];
-        assert_eq!(non_dominated_sort(&pts), vec![vec![0, 1, 4], vec![2], vec![3]]);
+        assert_eq!(
+            non_dominated_sort(&pts),
+            vec![vec![0, 1, 4], vec![2], vec![3]]
+        );
         assert_eq!(non_dominated_indices(&pts), vec![0, 1, 4]);
     }
 
@@ -1055,7 +1062,11 @@ mod tests {
                 }
                 sets.push(with_nan);
                 for pts in &sets {
-                    assert_eq!(non_dominated_sort(pts), deb_fast_sort(pts), "d = {d}, n = {n}");
+                    assert_eq!(
+                        non_dominated_sort(pts),
+                        deb_fast_sort(pts),
+                        "d = {d}, n = {n}"
+                    );
                 }
             }
         }
@@ -1156,9 +1167,9 @@ mod tests {
 
     #[test]
     fn non_dominated_indices_40k_is_fast() {
-        // 40 000 mutually non-dominated 4-D points (the worst case for a
+        // 40 000 nearly all non-dominated 4-D points (the worst case for a
         // front-scanning sweep). Generous bound for loaded CI machines; the
-        // measured time at opt-level 2 is a few tens of milliseconds.
+        // measured time at opt-level 2 is about 0.1 s.
         let pts = front_points(40_000, 4, 99);
         let t = std::time::Instant::now();
         let nd = non_dominated_indices(&pts);
@@ -1301,7 +1312,10 @@ mod tests {
         assert_eq!(d2, diff);
         assert_eq!(mc.diff(0, 0).value, 0.0);
         // Estimates are independent of which other sets are passed.
-        assert_eq!(hypervolume_mc(&[&a], &r, &lower, 200_000, 3)[0], mc.estimate(0));
+        assert_eq!(
+            hypervolume_mc(&[&a], &r, &lower, 200_000, 3)[0],
+            mc.estimate(0)
+        );
     }
 
     #[test]
@@ -1309,13 +1323,31 @@ mod tests {
         let a = vec![vec![0.5, 0.5]];
         // Empty box.
         let e = hypervolume_mc(&[&a], &[1.0, 1.0], &[1.0, 0.0], 100, 0);
-        assert_eq!(e[0], HvEstimate { value: 0.0, std_error: 0.0 });
+        assert_eq!(
+            e[0],
+            HvEstimate {
+                value: 0.0,
+                std_error: 0.0
+            }
+        );
         // Empty set and a set covering the whole box.
         let empty: Vec<Vec<f64>> = Vec::new();
         let all = vec![vec![0.0, 0.0]];
         let e = hypervolume_mc(&[&empty, &all], &[1.0, 1.0], &[0.0, 0.0], 1000, 0);
-        assert_eq!(e[0], HvEstimate { value: 0.0, std_error: 0.0 });
-        assert_eq!(e[1], HvEstimate { value: 1.0, std_error: 0.0 });
+        assert_eq!(
+            e[0],
+            HvEstimate {
+                value: 0.0,
+                std_error: 0.0
+            }
+        );
+        assert_eq!(
+            e[1],
+            HvEstimate {
+                value: 1.0,
+                std_error: 0.0
+            }
+        );
         // Deterministic.
         let s = front_points(500, 3, 1);
         let r = [1.2, 1.2, 1.2];

@@ -1,0 +1,329 @@
+//! The `susplab` command line.
+//!
+//! Exit codes: `0` success; `1` a run failed (a node's error, I/O); `2` bad
+//! input (unknown flag, bad experiment file, value out of range).
+
+use crate::dag::{Dag, Stage};
+use crate::exec::{self, RunOptions, Status, Workspace};
+use crate::experiment::{EMBEDDED_DEFAULT, Experiment, ExperimentError};
+use crate::lake::Lake;
+use clap::{Parser, Subcommand};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Batch experiments for semi-active quarter-car suspensions.
+#[derive(Parser, Debug)]
+#[command(name = "susplab", version, about, long_about = None)]
+pub struct Cli {
+    /// Data folder (lake and experiment outputs).
+    #[arg(long, global = true, default_value = "data")]
+    pub data: PathBuf,
+    /// Print no progress.
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run an experiment (the embedded quick experiment when none is given).
+    Run {
+        /// Experiment file.
+        experiment: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long, short)]
+        jobs: Option<usize>,
+        /// Recompute every node of this stage (repeatable).
+        #[arg(long, value_name = "STAGE")]
+        force: Vec<String>,
+        /// Run only the node with this key (or unique prefix) or label; its
+        /// inputs must already be in the lake.
+        #[arg(long, value_name = "KEY")]
+        node: Option<String>,
+    },
+    /// Show the DAG: every node, its key, inputs, and why it is not cached.
+    Plan {
+        /// Experiment file.
+        experiment: Option<PathBuf>,
+        /// Machine-readable output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Experiments with results, and lake totals.
+    Status,
+    /// Schema, row count and provenance of a lake file (path or key prefix).
+    Show {
+        /// A Parquet path, or a node key (prefix).
+        target: String,
+    },
+    /// Delete lake files that no experiment's manifest references.
+    Gc {
+        /// List what would be deleted without deleting.
+        #[arg(long)]
+        dry_run: bool,
+    },
+    /// Frequency-domain metrics of one design on one road (0.05–30 Hz).
+    Metrics(MetricsArgs),
+}
+
+/// Arguments of `susplab metrics`.
+#[derive(clap::Args, Debug)]
+pub struct MetricsArgs {
+    /// Sprung mass [kg].
+    #[arg(long, allow_hyphen_values = true)]
+    pub mass_kg: f64,
+    /// Suspension stiffness [N/m].
+    #[arg(long, allow_hyphen_values = true)]
+    pub ks: f64,
+    /// Suspension damping [N·s/m].
+    #[arg(long, allow_hyphen_values = true)]
+    pub cs: f64,
+    /// Road roughness S0 [m³].
+    #[arg(long, allow_hyphen_values = true)]
+    pub roughness: f64,
+    /// Speed [km/h].
+    #[arg(long, allow_hyphen_values = true)]
+    pub speed_kmh: f64,
+    /// Unsprung mass [kg].
+    #[arg(long, default_value_t = 45.45, allow_hyphen_values = true)]
+    pub mus_kg: f64,
+    /// Tire stiffness [N/m].
+    #[arg(long, default_value_t = 170e3, allow_hyphen_values = true)]
+    pub kt: f64,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// A failure with its exit code.
+pub struct Failure {
+    code: u8,
+    message: String,
+}
+
+impl Failure {
+    fn input(message: impl std::fmt::Display) -> Self {
+        Self { code: 2, message: message.to_string() }
+    }
+    fn run(message: impl std::fmt::Display) -> Self {
+        Self { code: 1, message: message.to_string() }
+    }
+}
+
+impl From<ExperimentError> for Failure {
+    fn from(e: ExperimentError) -> Self {
+        Failure::input(e)
+    }
+}
+
+/// Entry point used by `main`.
+pub fn main_with(args: impl IntoIterator<Item = String>) -> ExitCode {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match dispatch(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("error: {}", f.message);
+            ExitCode::from(f.code)
+        }
+    }
+}
+
+fn load(path: &Option<PathBuf>) -> Result<Experiment, Failure> {
+    match path {
+        Some(p) => Ok(Experiment::load(p)?),
+        None => Ok(Experiment::parse(EMBEDDED_DEFAULT, Path::new("<embedded experiments/quick.yaml>"))?),
+    }
+}
+
+fn stages_of(names: &[String]) -> Result<Vec<Stage>, Failure> {
+    names
+        .iter()
+        .map(|n| {
+            Stage::parse(n).ok_or_else(|| {
+                let all: Vec<&str> = Stage::ALL.iter().map(|s| s.name()).collect();
+                Failure::input(format!("--force {n}: unknown stage; the stages are {}", all.join(", ")))
+            })
+        })
+        .collect()
+}
+
+fn dispatch(cli: Cli) -> Result<(), Failure> {
+    let ws = Workspace::new(&cli.data);
+    match cli.command {
+        Command::Run { experiment, jobs, force, node } => {
+            let exp = load(&experiment)?;
+            let force = stages_of(&force)?;
+            let dag = Dag::build(&exp);
+            let obs = crate::progress::for_stderr(cli.quiet);
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.unwrap_or(0)).build().map_err(Failure::run)?;
+            let summary = pool
+                .install(|| exec::run(&ws, &exp, &dag, &RunOptions { force, only: node }, obs.as_ref()))
+                .map_err(Failure::run)?;
+            if !cli.quiet {
+                let split: Vec<String> = summary.stage_seconds.iter().map(|(s, t)| format!("{s} {t:.2}s")).collect();
+                eprintln!(
+                    "susplab: {} computed, {} cached; results in {}{}",
+                    summary.computed,
+                    summary.cached,
+                    ws.experiment_dir(&exp.name).display(),
+                    if split.is_empty() { String::new() } else { format!(" (cpu time per stage: {})", split.join(", ")) }
+                );
+            }
+            Ok(())
+        }
+        Command::Plan { experiment, json } => {
+            let exp = load(&experiment)?;
+            let dag = Dag::build(&exp);
+            let plan = exec::plan(&ws, &exp, &dag, &[]);
+            if json {
+                let nodes: Vec<_> = dag
+                    .nodes
+                    .iter()
+                    .zip(&plan.status)
+                    .map(|(n, s)| {
+                        json!({
+                            "label": n.label, "stage": n.stage.name(), "key": n.key,
+                            "inputs": n.inputs.iter().map(|(r, i)| json!({"role": r, "key": dag.nodes[*i].key})).collect::<Vec<_>>(),
+                            "cached": matches!(s, Status::Cached),
+                            "reasons": match s { Status::Cached => vec![], Status::Stale(w) => w.clone() },
+                        })
+                    })
+                    .collect();
+                println!("{}", serde_json::to_string_pretty(&json!({"experiment": exp.name, "nodes": nodes})).unwrap_or_default());
+            } else {
+                let stale = plan.status.iter().filter(|s| matches!(s, Status::Stale(_))).count();
+                println!("experiment {}: {} nodes, {} cached, {} to run", exp.name, dag.nodes.len(), dag.nodes.len() - stale, stale);
+                for (n, s) in dag.nodes.iter().zip(&plan.status) {
+                    let inputs: Vec<String> = n.inputs.iter().map(|(r, i)| format!("{r}={}", &dag.nodes[*i].key[..8])).collect();
+                    match s {
+                        Status::Cached => println!("  cached  {} {}  {}", &n.key[..12], n.label, inputs.join(" ")),
+                        Status::Stale(why) => {
+                            println!("  run     {} {}  {}", &n.key[..12], n.label, inputs.join(" "));
+                            for w in why {
+                                println!("            because {w}");
+                            }
+                        }
+                    }
+                }
+            }
+            Ok(())
+        }
+        Command::Status => {
+            let entries = ws.lake.list().map_err(Failure::run)?;
+            let bytes: u64 = entries.iter().map(|e| e.size_bytes).sum();
+            println!("lake {}: {} files, {:.1} MB", ws.lake.lake_dir().display(), entries.len(), bytes as f64 / 1e6);
+            for m in ws.manifests() {
+                let present = m.nodes.values().filter(|n| ws.lake.path_of(&n.stage, &n.key).exists()).count();
+                println!("  {}: {} nodes, {} in the lake ({})", m.experiment, m.nodes.len(), present, ws.experiment_dir(&m.experiment).display());
+            }
+            Ok(())
+        }
+        Command::Show { target } => {
+            let path = if Path::new(&target).exists() {
+                PathBuf::from(&target)
+            } else {
+                let hits: Vec<_> = ws.lake.list().map_err(Failure::run)?.into_iter().filter(|e| e.key.starts_with(&target)).collect();
+                match hits.as_slice() {
+                    [one] => one.path.clone(),
+                    [] => return Err(Failure::input(format!("{target}: no such file, and no lake key starts with it"))),
+                    _ => return Err(Failure::input(format!("{target}: {} lake keys start with it; give more digits", hits.len()))),
+                }
+            };
+            let (_, prov, info) = Lake::read_path(&path).map_err(Failure::run)?;
+            println!("file: {}\nrows: {}  row groups: {}  size: {} bytes", path.display(), info.rows, info.row_groups, info.size_bytes);
+            println!("schema:\n{}", info.schema_description());
+            println!(
+                "provenance:\n  experiment: {}\n  stage: {}\n  key: {}\n  inputs: {}\n  susplab: {}\n  git commit: {}\n  params: {}",
+                prov.experiment, prov.stage, prov.key, prov.input_keys.join(", "), prov.susplab_version,
+                prov.git_commit.as_deref().unwrap_or("unknown"), prov.params_json
+            );
+            Ok(())
+        }
+        Command::Gc { dry_run } => {
+            let keep: std::collections::HashSet<String> = ws.manifests().into_iter().flat_map(|m| m.nodes.into_values().map(|n| n.key)).collect();
+            let mut removed = 0usize;
+            let mut freed = 0u64;
+            let dir = ws.lake.lake_dir();
+            let Ok(stages) = std::fs::read_dir(&dir) else {
+                println!("nothing to collect: no lake at {}", dir.display());
+                return Ok(());
+            };
+            for st in stages.flatten() {
+                let Ok(files) = std::fs::read_dir(st.path()) else { continue };
+                for f in files.flatten() {
+                    let name = f.file_name().to_string_lossy().into_owned();
+                    let key = name.trim_start_matches('.').split('.').next().unwrap_or("").to_string();
+                    let temp = name.starts_with('.') && name.ends_with(".tmp");
+                    if keep.contains(&key) && !temp {
+                        continue;
+                    }
+                    let size = f.metadata().map(|m| m.len()).unwrap_or(0);
+                    println!("{} {}", if dry_run { "would remove" } else { "removed" }, f.path().display());
+                    if !dry_run {
+                        std::fs::remove_file(f.path()).map_err(Failure::run)?;
+                    }
+                    removed += 1;
+                    freed += size;
+                }
+            }
+            println!("{} {removed} files, {:.1} MB", if dry_run { "would free" } else { "freed" }, freed as f64 / 1e6);
+            Ok(())
+        }
+        Command::Metrics(a) => metrics(&a),
+    }
+}
+
+fn metrics(a: &MetricsArgs) -> Result<(), Failure> {
+    use stages::{freq, road, vehicle};
+    let v = vehicle::Vehicle::new(a.mass_kg, a.mus_kg, a.kt).map_err(|e| Failure::input(flag_error(e)))?;
+    let s = vehicle::Suspension::new(a.ks, a.cs).map_err(|e| Failure::input(flag_error(e)))?;
+    stages::error::positive("speed", "speed_kmh", a.speed_kmh, "km/h").map_err(|e| Failure::input(flag_error(e)))?;
+    let r = road::RoadInput::new(a.roughness, a.speed_kmh / 3.6).map_err(|e| Failure::input(flag_error(e)))?;
+    let m = freq::metrics(&vehicle::QuarterCar::new(v, s), r);
+    if a.json {
+        println!(
+            "{}",
+            json!({
+                "sprung_accel_rms": m.sprung_accel_rms,
+                "sprung_accel_weighted_rms": m.sprung_accel_weighted_rms,
+                "suspension_deflection_rms": m.suspension_deflection_rms,
+                "tire_deflection_rms": m.tire_deflection_rms,
+                "unsprung_accel_rms": m.unsprung_accel_rms,
+                "natural_frequency_hz": m.natural_frequency_hz,
+            })
+        );
+    } else {
+        println!("sprung_accel_rms           {:.6} m/s^2", m.sprung_accel_rms);
+        println!("sprung_accel_weighted_rms  {:.6} m/s^2 (ISO 2631-1 Wk, one-third octaves)", m.sprung_accel_weighted_rms);
+        println!("suspension_deflection_rms  {:.6} m", m.suspension_deflection_rms);
+        println!("tire_deflection_rms        {:.6} m", m.tire_deflection_rms);
+        println!("unsprung_accel_rms         {:.6} m/s^2", m.unsprung_accel_rms);
+        println!("natural_frequency_hz       {:.6} Hz", m.natural_frequency_hz);
+    }
+    Ok(())
+}
+
+/// Maps a domain error's symbol to the flag that carries it.
+fn flag_error(e: stages::ModelError) -> String {
+    let flag = match e.symbol {
+        "ms" => "--mass-kg",
+        "mus" => "--mus-kg",
+        "kt" => "--kt",
+        "ks" => "--ks",
+        "cs" => "--cs",
+        "S0" => "--roughness",
+        _ => "--speed-kmh",
+    };
+    format!("{flag}: {e}")
+}

@@ -1,0 +1,622 @@
+//! Experiment files: the YAML schema, loading with located errors, and
+//! validation into domain values.
+//!
+//! An experiment is one YAML document (`experiments/*.yaml`). Every section
+//! has defaults (the thesis' settings), unknown fields are rejected with the
+//! nearest valid name suggested, and every number is validated by the domain
+//! constructors in `stages`, so an error names the file, the field, the
+//! value and the allowed range. The `sweep:` section lists the values to
+//! expand as a cartesian product (sprung mass × course × road seed); see
+//! [`crate::dag`] for the expansion.
+
+use serde::{Deserialize, Serialize};
+use stages::controller::LookupSettings;
+use stages::ga::Nsga2Config;
+use stages::road::{Band, Course, Segment};
+use stages::select::Rule;
+use stages::thresholds::Placement;
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A located problem with an experiment file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperimentError {
+    /// The file.
+    pub file: PathBuf,
+    /// 1-based line and column, where known.
+    pub location: Option<(usize, usize)>,
+    /// The dotted field path, where known (e.g. `sweep.mass_kg[1]`).
+    pub field: Option<String>,
+    /// What is wrong and how to fix it.
+    pub message: String,
+}
+
+impl fmt::Display for ExperimentError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some((l, c)) = self.location {
+            write!(f, ":{l}:{c}")?;
+        }
+        write!(f, ": ")?;
+        if let Some(field) = &self.field {
+            write!(f, "field `{field}`: ")?;
+        }
+        write!(f, "{}", self.message)
+    }
+}
+
+impl std::error::Error for ExperimentError {}
+
+/// The whole experiment file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Experiment {
+    /// Name: the folder under `data/experiments/`. Letters, digits, `-`, `_`.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Fixed vehicle parameters and the passive baseline.
+    #[serde(default)]
+    pub vehicle: VehicleSpec,
+    /// The `(ks, cs)` design box.
+    #[serde(default)]
+    pub design_space: DesignSpaceSpec,
+    /// How the objectives are evaluated.
+    #[serde(default)]
+    pub objectives: ObjectivesSpec,
+    /// Time-domain settings.
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+    /// Named road courses.
+    #[serde(default = "default_courses")]
+    pub courses: BTreeMap<String, Vec<SegmentSpec>>,
+    /// The genetic algorithm.
+    #[serde(default)]
+    pub ga: GaSpec,
+    /// The dense reference grid.
+    #[serde(default)]
+    pub grid: GridSpec,
+    /// Trade-off selection rules (Table 3-2 by default).
+    #[serde(default)]
+    pub selection: SelectionSpec,
+    /// Controller thresholds.
+    #[serde(default)]
+    pub thresholds: ThresholdSpec,
+    /// The lookup-table controller.
+    #[serde(default)]
+    pub controller: ControllerSpec,
+    /// What to write besides the Parquet tables.
+    #[serde(default)]
+    pub outputs: OutputSpec,
+    /// Values to expand as a cartesian product.
+    #[serde(default)]
+    pub sweep: SweepSpec,
+}
+
+/// Vehicle parameters \[SI\].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VehicleSpec {
+    /// Unsprung mass \[kg\].
+    pub unsprung_mass_kg: f64,
+    /// Tire stiffness \[N/m\].
+    pub tire_stiffness_n_per_m: f64,
+    /// Passive baseline stiffness \[N/m\].
+    pub passive_ks_n_per_m: f64,
+    /// Passive baseline damping \[N·s/m\].
+    pub passive_cs_ns_per_m: f64,
+}
+
+impl Default for VehicleSpec {
+    fn default() -> Self {
+        Self {
+            unsprung_mass_kg: 45.45,
+            tire_stiffness_n_per_m: 170e3,
+            passive_ks_n_per_m: 26400.0,
+            passive_cs_ns_per_m: 3000.0,
+        }
+    }
+}
+
+/// The design box.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DesignSpaceSpec {
+    /// `[min, max]` stiffness \[N/m\].
+    pub ks_n_per_m: [f64; 2],
+    /// `[min, max]` damping \[N·s/m\].
+    pub cs_ns_per_m: [f64; 2],
+}
+
+impl Default for DesignSpaceSpec {
+    fn default() -> Self {
+        Self {
+            ks_n_per_m: [17600.0, 35200.0],
+            cs_ns_per_m: [1500.0, 4500.0],
+        }
+    }
+}
+
+/// Objective evaluation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ObjectivesSpec {
+    /// `[lo, hi]` band \[Hz\].
+    pub band_hz: [f64; 2],
+    /// Roughness of the road the GA optimises on \[m³\] (normalised
+    /// objectives make the class immaterial; the D rule's suspension cap is
+    /// evaluated on road D regardless).
+    pub road_s0: f64,
+    /// Speed \[km/h\].
+    pub speed_kmh: f64,
+    /// Quadrature nodes per evaluation.
+    pub nodes: usize,
+}
+
+impl Default for ObjectivesSpec {
+    fn default() -> Self {
+        Self {
+            band_hz: [0.05, 30.0],
+            road_s0: 256e-6,
+            speed_kmh: 100.0,
+            nodes: 4000,
+        }
+    }
+}
+
+/// Time-domain settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimulationSpec {
+    /// Step \[s\].
+    pub dt_s: f64,
+}
+
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        Self { dt_s: 1e-3 }
+    }
+}
+
+/// One course segment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentSpec {
+    /// Roughness \[m³\].
+    pub s0: f64,
+    /// Speed \[km/h\].
+    pub speed_kmh: f64,
+    /// Duration \[s\] (100 by default, reading notes §2).
+    #[serde(default = "default_duration")]
+    pub duration_s: f64,
+}
+
+fn default_duration() -> f64 {
+    100.0
+}
+
+/// The thesis' three courses (Tables 4-1..4-3).
+pub fn default_courses() -> BTreeMap<String, Vec<SegmentSpec>> {
+    let seg = |s0: f64, v: f64| SegmentSpec {
+        s0,
+        speed_kmh: v,
+        duration_s: 100.0,
+    };
+    BTreeMap::from([
+        ("course1".to_string(), vec![seg(4e-6, 100.0), seg(256e-6, 100.0)]),
+        ("course2".to_string(), vec![seg(45e-6, 100.0), seg(45e-6, 60.0)]),
+        ("course3".to_string(), vec![seg(140e-6, 100.0), seg(120e-6, 100.0)]),
+    ])
+}
+
+/// GA settings (pymoo's defaults).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GaSpec {
+    /// Population size.
+    pub population: usize,
+    /// Generations.
+    pub generations: usize,
+    /// SBX distribution index.
+    pub sbx_eta: f64,
+    /// Crossover probability per pair.
+    pub crossover_prob: f64,
+    /// Polynomial-mutation distribution index.
+    pub mutation_eta: f64,
+    /// Seed.
+    pub seed: u64,
+    /// Monte Carlo samples for the hypervolume estimate.
+    pub hv_samples: usize,
+}
+
+impl Default for GaSpec {
+    fn default() -> Self {
+        let d = Nsga2Config::default();
+        Self {
+            population: d.population,
+            generations: d.generations,
+            sbx_eta: d.sbx_eta,
+            crossover_prob: d.crossover_prob,
+            mutation_eta: d.mutation_eta,
+            seed: 1,
+            hv_samples: 200_000,
+        }
+    }
+}
+
+/// Dense grid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GridSpec {
+    /// Points per axis.
+    pub n: usize,
+}
+
+impl Default for GridSpec {
+    fn default() -> Self {
+        Self { n: 200 }
+    }
+}
+
+/// Selection rules.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SelectionSpec {
+    /// One rule per class, D, C, B, A in that order.
+    pub rules: Vec<Rule>,
+    /// Road class whose mean roughness the D rule's suspension cap uses.
+    pub cap_road_s0: f64,
+}
+
+impl Default for SelectionSpec {
+    fn default() -> Self {
+        Self {
+            rules: Rule::thesis(),
+            cap_road_s0: 256e-6,
+        }
+    }
+}
+
+/// Where thresholds come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ThresholdSource {
+    /// Derived from the model (default).
+    Model,
+    /// Appendix C's published values, for a faithful replay.
+    Published,
+}
+
+/// Threshold settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ThresholdSpec {
+    /// `model` or `published`.
+    pub source: ThresholdSource,
+    /// Boundary placement for `model`: `class_bound` or `class_mean`.
+    pub placement: Placement,
+    /// Sprung mass the thresholds are derived at \[kg\].
+    pub mass_kg: f64,
+    /// Reference speed \[km/h\].
+    pub speed_kmh: f64,
+}
+
+impl Default for ThresholdSpec {
+    fn default() -> Self {
+        Self {
+            source: ThresholdSource::Model,
+            placement: Placement::ClassBound,
+            mass_kg: 504.5,
+            speed_kmh: 100.0,
+        }
+    }
+}
+
+/// Controller settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControllerSpec {
+    /// Appendix C's timing and count rules.
+    #[serde(flatten)]
+    pub lookup: LookupSettings,
+    /// Optional first-order lag of the stiffness change \[s\].
+    pub stiffness_lag_s: Option<f64>,
+}
+
+impl Default for ControllerSpec {
+    fn default() -> Self {
+        Self {
+            lookup: LookupSettings::default(),
+            stiffness_lag_s: None,
+        }
+    }
+}
+
+/// Outputs besides Parquet.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSpec {
+    /// Road seeds whose runs are recorded as `.rrd` time histories.
+    pub rrd_seeds: Vec<u64>,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self { rrd_seeds: vec![0] }
+    }
+}
+
+/// Seeds as a list or as a range.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Seeds {
+    /// Explicit seeds.
+    List(Vec<u64>),
+    /// `count` seeds from `start`.
+    Range {
+        /// Number of seeds.
+        count: u64,
+        /// First seed.
+        #[serde(default)]
+        start: u64,
+    },
+}
+
+impl Seeds {
+    /// The seeds in order.
+    pub fn values(&self) -> Vec<u64> {
+        match self {
+            Seeds::List(v) => v.clone(),
+            Seeds::Range { count, start } => (*start..start + count).collect(),
+        }
+    }
+}
+
+/// The cartesian sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SweepSpec {
+    /// Sprung masses \[kg\].
+    pub mass_kg: Vec<f64>,
+    /// Course names (keys of `courses`).
+    pub course: Vec<String>,
+    /// Road seeds.
+    pub seed: Seeds,
+}
+
+impl Default for SweepSpec {
+    fn default() -> Self {
+        Self {
+            mass_kg: vec![454.5, 504.5, 554.5],
+            course: vec!["course1".into(), "course2".into(), "course3".into()],
+            seed: Seeds::Range { count: 20, start: 0 },
+        }
+    }
+}
+
+/// Every field name the schema knows, for "did you mean" suggestions.
+const KNOWN_FIELDS: &[&str] = &[
+    "name", "description", "vehicle", "design_space", "objectives", "simulation", "courses", "ga", "grid",
+    "selection", "thresholds", "controller", "outputs", "sweep", "unsprung_mass_kg", "tire_stiffness_n_per_m",
+    "passive_ks_n_per_m", "passive_cs_ns_per_m", "ks_n_per_m", "cs_ns_per_m", "band_hz", "road_s0", "speed_kmh",
+    "nodes", "dt_s", "s0", "duration_s", "population", "generations", "sbx_eta", "crossover_prob", "mutation_eta",
+    "seed", "hv_samples", "n", "rules", "cap_road_s0", "class", "targets", "weights", "max_suspension_rms_m",
+    "source", "placement", "mass_kg", "sample_rate_hz", "window", "count_rule", "deadband", "initial_state",
+    "stiffness_lag_s", "rrd_seeds", "course", "count", "start",
+];
+
+/// The experiment compiled into the repository, run when none is named.
+pub const EMBEDDED_DEFAULT: &str = include_str!("../../experiments/quick.yaml");
+
+impl Experiment {
+    /// Reads and validates an experiment file.
+    pub fn load(path: &Path) -> Result<Experiment, ExperimentError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ExperimentError {
+            file: path.to_path_buf(),
+            location: None,
+            field: None,
+            message: format!("cannot read the experiment file: {e}; check the path (shipped experiments are in experiments/)"),
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses and validates experiment text; `path` names it in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<Experiment, ExperimentError> {
+        let exp: Experiment = serde_yaml_ng::from_str(text).map_err(|e| {
+            let location = e.location().map(|l| (l.line(), l.column()));
+            ExperimentError {
+                file: path.to_path_buf(),
+                location,
+                field: None,
+                message: explain_yaml_error(&e.to_string()),
+            }
+        })?;
+        exp.validate().map_err(|(field, message)| ExperimentError {
+            file: path.to_path_buf(),
+            location: locate_field(text, &field),
+            field: Some(field),
+            message,
+        })?;
+        Ok(exp)
+    }
+
+    /// Checks every value the schema cannot: ranges, references, emptiness.
+    fn validate(&self) -> Result<(), (String, String)> {
+        let err = |f: &str, e: stages::ModelError| (f.to_string(), e.to_string());
+        if self.name.is_empty() || !self.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+            return Err(("name".into(), format!("{:?} is not a valid experiment name: use letters, digits, '-' and '_' only", self.name)));
+        }
+        let v = &self.vehicle;
+        stages::vehicle::Vehicle::new(1.0, v.unsprung_mass_kg, v.tire_stiffness_n_per_m)
+            .map_err(|e| err(&format!("vehicle.{}", field_of(&e)), e))?;
+        stages::vehicle::Suspension::new(v.passive_ks_n_per_m, v.passive_cs_ns_per_m)
+            .map_err(|e| err("vehicle.passive", e))?;
+        let d = &self.design_space;
+        stages::objectives::DesignSpace::new((d.ks_n_per_m[0], d.ks_n_per_m[1]), (d.cs_ns_per_m[0], d.cs_ns_per_m[1]))
+            .map_err(|e| err("design_space", e))?;
+        let o = &self.objectives;
+        Band::new(o.band_hz[0], o.band_hz[1]).map_err(|e| err("objectives.band_hz", e))?;
+        stages::road::RoadInput::new(o.road_s0, o.speed_kmh / 3.6).map_err(|e| err("objectives", e))?;
+        if o.nodes < 100 {
+            return Err(("objectives.nodes".into(), format!("{} is too few quadrature nodes: use at least 100 (default 4000)", o.nodes)));
+        }
+        stages::error::within("time step", "dt_s", self.simulation.dt_s, "s", 1e-5, stages::sim::MAX_DT)
+            .map_err(|e| err("simulation.dt_s", e))?;
+        for (name, segs) in &self.courses {
+            if segs.is_empty() {
+                return Err((format!("courses.{name}"), "a course needs at least one segment".into()));
+            }
+            for (i, s) in segs.iter().enumerate() {
+                Segment::new(s.s0, s.speed_kmh, s.duration_s).map_err(|e| err(&format!("courses.{name}[{i}].{}", field_of(&e)), e))?;
+            }
+        }
+        let g = &self.ga;
+        self.nsga2_config().validate().map_err(|e| ("ga".to_string(), e.to_string()))?;
+        if g.hv_samples < 1000 {
+            return Err(("ga.hv_samples".into(), format!("{} samples are too few: use at least 1000", g.hv_samples)));
+        }
+        if self.grid.n < 3 {
+            return Err(("grid.n".into(), format!("{} points per axis are too few: use at least 3", self.grid.n)));
+        }
+        if self.selection.rules.len() != 4 {
+            return Err(("selection.rules".into(), format!("{} rules given: exactly four are needed, for classes D, C, B and A in that order", self.selection.rules.len())));
+        }
+        let t = &self.thresholds;
+        stages::vehicle::Vehicle::new(t.mass_kg, v.unsprung_mass_kg, v.tire_stiffness_n_per_m).map_err(|e| err("thresholds.mass_kg", e))?;
+        stages::error::positive("threshold speed", "speed_kmh", t.speed_kmh, "km/h").map_err(|e| err("thresholds.speed_kmh", e))?;
+        if let Some(tau) = self.controller.stiffness_lag_s {
+            stages::error::positive("stiffness lag", "stiffness_lag_s", tau, "s").map_err(|e| err("controller.stiffness_lag_s", e))?;
+        }
+        let s = &self.sweep;
+        if s.mass_kg.is_empty() {
+            return Err(("sweep.mass_kg".into(), "the sweep is empty: list at least one sprung mass, e.g. [504.5]".into()));
+        }
+        for (i, &m) in s.mass_kg.iter().enumerate() {
+            stages::vehicle::Vehicle::new(m, v.unsprung_mass_kg, v.tire_stiffness_n_per_m).map_err(|e| err(&format!("sweep.mass_kg[{i}]"), e))?;
+        }
+        if s.course.is_empty() {
+            return Err(("sweep.course".into(), "the sweep is empty: list at least one course name".into()));
+        }
+        for (i, c) in s.course.iter().enumerate() {
+            if !self.courses.contains_key(c) {
+                let names: Vec<&str> = self.courses.keys().map(String::as_str).collect();
+                return Err((format!("sweep.course[{i}]"), format!("unknown course {c:?}: the courses defined are {}", names.join(", "))));
+            }
+        }
+        if s.seed.values().is_empty() {
+            return Err(("sweep.seed".into(), "the sweep is empty: give at least one seed, e.g. {count: 20}".into()));
+        }
+        Ok(())
+    }
+
+    /// The GA configuration.
+    pub fn nsga2_config(&self) -> Nsga2Config {
+        let g = &self.ga;
+        Nsga2Config {
+            population: g.population,
+            generations: g.generations,
+            sbx_eta: g.sbx_eta,
+            crossover_prob: g.crossover_prob,
+            mutation_eta: g.mutation_eta,
+            mutation_prob: None,
+            seed: g.seed,
+        }
+    }
+
+    /// A course as domain segments.
+    pub fn course(&self, name: &str) -> Option<Course> {
+        let segs = self.courses.get(name)?;
+        Some(Course {
+            segments: segs
+                .iter()
+                .filter_map(|s| Segment::new(s.s0, s.speed_kmh, s.duration_s).ok())
+                .collect(),
+        })
+    }
+}
+
+fn field_of(e: &stages::ModelError) -> &'static str {
+    e.symbol
+}
+
+/// Rewrites serde's messages into ones that say how to fix the file; for an
+/// unknown field, suggests the nearest known name.
+fn explain_yaml_error(msg: &str) -> String {
+    if let Some(rest) = msg.strip_prefix("unknown field `")
+        && let Some(end) = rest.find('`')
+    {
+        let bad = &rest[..end];
+        let nearest = KNOWN_FIELDS
+            .iter()
+            .map(|k| (strsim::damerau_levenshtein(bad, k), *k))
+            .min()
+            .filter(|(d, _)| *d <= 3)
+            .map(|(_, k)| format!("; did you mean `{k}`?"))
+            .unwrap_or_default();
+        let tail = rest[end + 1..].split(" at line").next().unwrap_or("").trim_start_matches(", ");
+        return format!("unknown field `{bad}`{nearest} ({tail})");
+    }
+    msg.split(" at line ").next().unwrap_or(msg).to_string()
+}
+
+/// Best-effort location of a dotted field path's last key in the text.
+fn locate_field(text: &str, field: &str) -> Option<(usize, usize)> {
+    let last = field.rsplit('.').next()?;
+    let key = last.split('[').next()?;
+    for (i, line) in text.lines().enumerate() {
+        let trimmed = line.trim_start().trim_start_matches("- ");
+        if trimmed.starts_with(&format!("{key}:")) {
+            return Some((i + 1, line.len() - line.trim_start().len() + 1));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(s: &str) -> Result<Experiment, ExperimentError> {
+        Experiment::parse(s, Path::new("x.yaml"))
+    }
+
+    #[test]
+    fn defaults_are_the_thesis() {
+        let e = parse("name: t\n").unwrap();
+        assert_eq!(e.sweep.mass_kg, vec![454.5, 504.5, 554.5]);
+        assert_eq!(e.sweep.seed.values().len(), 20);
+        assert_eq!(e.courses.len(), 3);
+    }
+
+    #[test]
+    fn unknown_field_suggests_nearest() {
+        let e = parse("name: t\nvehicle:\n  unsprung_mas_kg: 40\n").unwrap_err();
+        assert!(e.message.contains("did you mean `unsprung_mass_kg`"), "{e}");
+        assert_eq!(e.location.map(|l| l.0), Some(3), "{e}");
+    }
+
+    #[test]
+    fn negative_mass_names_field() {
+        let e = parse("name: t\nsweep:\n  mass_kg: [454.5, -3]\n").unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("sweep.mass_kg[1]"));
+        assert!(e.message.contains("-3 kg"), "{e}");
+        assert!(e.location.is_some());
+    }
+
+    #[test]
+    fn empty_sweep_and_wrong_type() {
+        let e = parse("name: t\nsweep:\n  course: []\n").unwrap_err();
+        assert!(e.message.contains("empty"), "{e}");
+        let e = parse("name: t\ngrid:\n  n: many\n").unwrap_err();
+        assert!(e.location.is_some(), "{e}");
+        let e = parse("name: t\n  bad: [\n").unwrap_err();
+        assert!(e.location.is_some(), "{e}");
+    }
+
+    #[test]
+    fn embedded_default_is_valid() {
+        parse(EMBEDDED_DEFAULT).unwrap();
+    }
+}

@@ -1,0 +1,167 @@
+//! Monte Carlo aggregation of per-seed evaluations into Tables 4-4..4-30.
+//!
+//! For every (course, mass, part, suspension, metric) the seeds give a sample
+//! `x_1..x_n`; the table reports the mean, the 95 % confidence interval of
+//! the mean `x̄ ± t_{0.975, n-1} s / √n` (Student's t, `s` the sample
+//! standard deviation), and `n`. Semi-active rows also get the mean over
+//! seeds of the per-seed improvement `100 (passive - semi) / passive` and
+//! its interval. The group-by runs in polars ([`Table::group_stats`]).
+//! Published values join as labelled columns where the course is one of the
+//! thesis' own.
+
+use crate::nodes::NodeError;
+use crate::published;
+use crate::table::Table;
+use std::collections::BTreeMap;
+
+/// Two-sided 97.5 % quantile of Student's t with `dof` degrees of freedom.
+///
+/// Exact table values for 1–30 dof (to 4 decimals, the standard table),
+/// then the Cornish–Fisher expansion `z + (z³+z)/(4ν) + (5z⁵+16z³+3z)/(96ν²)`,
+/// accurate to 1e-4 beyond 30.
+pub fn t975(dof: usize) -> f64 {
+    const T: [f64; 30] = [
+        12.7062, 4.3027, 3.1824, 2.7764, 2.5706, 2.4469, 2.3646, 2.3060, 2.2622, 2.2281, 2.2010, 2.1788, 2.1604,
+        2.1448, 2.1314, 2.1199, 2.1098, 2.1009, 2.0930, 2.0860, 2.0796, 2.0739, 2.0687, 2.0639, 2.0595, 2.0555,
+        2.0518, 2.0484, 2.0452, 2.0423,
+    ];
+    if dof == 0 {
+        return f64::NAN;
+    }
+    if dof <= 30 {
+        return T[dof - 1];
+    }
+    let z: f64 = 1.959_963_984_540_054;
+    let v = dof as f64;
+    z + (z.powi(3) + z) / (4.0 * v) + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * v * v)
+}
+
+/// Aggregates the concatenated `evaluate` tables (module doc). `courses`
+/// maps course name → segments `(S0, km/h, s)` for the published join.
+pub fn aggregate(all: &Table, courses: &BTreeMap<String, Vec<(f64, f64, f64)>>) -> Result<Table, NodeError> {
+    // Per-seed improvements first: passive and semi rows of the same
+    // (course, mass, seed, part, metric).
+    let (mass, course, seed, part, susp, metric, value) = (
+        all.f64s("mass_kg")?,
+        all.strs("course")?,
+        all.i64s("seed")?,
+        all.strs("part")?,
+        all.strs("suspension")?,
+        all.strs("metric")?,
+        all.f64s("value")?,
+    );
+    let mut passive: BTreeMap<(String, u64, i64, String, String), f64> = BTreeMap::new();
+    for i in 0..all.num_rows() {
+        if susp[i] == "passive" {
+            passive.insert((course[i].clone(), mass[i].to_bits(), seed[i], part[i].clone(), metric[i].clone()), value[i]);
+        }
+    }
+    let mut imp = Table::builder();
+    let (mut ic, mut im, mut ip, mut imet, mut iv) = (vec![], vec![], vec![], vec![], vec![]);
+    for i in 0..all.num_rows() {
+        if susp[i] != "semi_active" {
+            continue;
+        }
+        if let Some(&pv) = passive.get(&(course[i].clone(), mass[i].to_bits(), seed[i], part[i].clone(), metric[i].clone())) {
+            ic.push(course[i].clone());
+            im.push(mass[i]);
+            ip.push(part[i].clone());
+            imet.push(metric[i].clone());
+            iv.push(100.0 * (pv - value[i]) / pv);
+        }
+    }
+    imp = imp.with_str("course", ic).with_f64("mass_kg", im).with_str("part", ip).with_str("metric", imet).with_f64("improvement", iv);
+    let imp = imp.build()?;
+    let stats = all.group_stats(&["course", "mass_kg", "part", "suspension", "metric"], "value")?;
+    let istats = imp.group_stats(&["course", "mass_kg", "part", "metric"], "improvement")?;
+    let mut ilookup: BTreeMap<(String, u64, String, String), (f64, f64, i64)> = BTreeMap::new();
+    {
+        let (c, m, p, me, mean, sd, n) = (
+            istats.strs("course")?,
+            istats.f64s("mass_kg")?,
+            istats.strs("part")?,
+            istats.strs("metric")?,
+            istats.f64s("mean")?,
+            istats.f64s("std")?,
+            istats.i64s("n")?,
+        );
+        for i in 0..istats.num_rows() {
+            ilookup.insert((c[i].clone(), m[i].to_bits(), p[i].clone(), me[i].clone()), (mean[i], sd[i], n[i]));
+        }
+    }
+    let (c, m, p, s, me, mean, sd, n) = (
+        stats.strs("course")?,
+        stats.f64s("mass_kg")?,
+        stats.strs("part")?,
+        stats.strs("suspension")?,
+        stats.strs("metric")?,
+        stats.f64s("mean")?,
+        stats.f64s("std")?,
+        stats.i64s("n")?,
+    );
+    let rows = stats.num_rows();
+    let mut out = (vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    for i in 0..rows {
+        let half = if n[i] > 1 { t975(n[i] as usize - 1) * sd[i] / (n[i] as f64).sqrt() } else { f64::NAN };
+        let (imp_mean, imp_lo, imp_hi) = match (s[i].as_str(), ilookup.get(&(c[i].clone(), m[i].to_bits(), p[i].clone(), me[i].clone()))) {
+            ("semi_active", Some(&(im, isd, inn))) => {
+                let h = if inn > 1 { t975(inn as usize - 1) * isd / (inn as f64).sqrt() } else { f64::NAN };
+                (Some(im), Some(im - h), Some(im + h))
+            }
+            _ => (None, None, None),
+        };
+        let thesis = courses.get(&c[i]).and_then(|segs| published::thesis_course(segs));
+        let col = published::TABLES_4_METRICS.iter().position(|x| *x == me[i]);
+        let row = thesis.and_then(|tc| published::table_4(tc, m[i], &p[i]));
+        let (pubv, pubimp) = match (row, col) {
+            (Some(r), Some(j)) if s[i] == "passive" => (Some(r.4[j]), None),
+            (Some(r), Some(j)) => (Some(r.5[j]), Some(r.6[j])),
+            _ => (None, None),
+        };
+        out.0.push(c[i].clone());
+        out.1.push(m[i]);
+        out.2.push(p[i].clone());
+        out.3.push(s[i].clone());
+        out.4.push(me[i].clone());
+        out.5.push(mean[i]);
+        out.6.push(mean[i] - half);
+        out.7.push(mean[i] + half);
+        out.8.push(n[i]);
+        out.9.push(imp_mean);
+        out.10.push((imp_lo, imp_hi));
+        out.11.push(pubv);
+        out.12.push(pubimp);
+    }
+    Ok(Table::builder()
+        .with_str("course", out.0)
+        .with_f64("mass_kg", out.1)
+        .with_str("part", out.2)
+        .with_str("suspension", out.3)
+        .with_str("metric", out.4)
+        .with_f64("mean", out.5)
+        .with_f64("ci95_low", out.6)
+        .with_f64("ci95_high", out.7)
+        .with_i64("n_seeds", out.8)
+        .with_opt_f64("improvement_pct", out.9)
+        .with_opt_f64("improvement_ci95_low", out.10.iter().map(|x| x.0).collect())
+        .with_opt_f64("improvement_ci95_high", out.10.iter().map(|x| x.1).collect())
+        .with_opt_f64("published", out.11)
+        .with_opt_f64("published_improvement_pct", out.12)
+        .build()?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Student's t quantiles against the standard table (1, 19, 30 dof) and
+    /// the expansion against the exact 60- and 120-dof values 2.0003, 1.9799
+    /// (1e-4).
+    #[test]
+    fn t_quantiles() {
+        assert_eq!(t975(1), 12.7062);
+        assert_eq!(t975(19), 2.0930);
+        assert!((t975(60) - 2.0003).abs() < 1e-4);
+        assert!((t975(120) - 1.9799).abs() < 1e-4);
+    }
+}
