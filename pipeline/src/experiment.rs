@@ -402,7 +402,7 @@ const KNOWN_FIELDS: &[&str] = &[
     "selection", "thresholds", "controller", "outputs", "sweep", "unsprung_mass_kg", "tire_stiffness_n_per_m",
     "passive_ks_n_per_m", "passive_cs_ns_per_m", "ks_n_per_m", "cs_ns_per_m", "band_hz", "road_s0", "speed_kmh",
     "nodes", "dt_s", "s0", "duration_s", "population", "generations", "sbx_eta", "crossover_prob", "mutation_eta",
-    "seed", "hv_samples", "n", "rules", "cap_road_s0", "class", "targets", "weights", "max_suspension_rms_m",
+    "seed", "hv_samples", "n", "rules", "cap_road_s0", "class", "targets", "weights", "max_suspension_rms_m", "combine",
     "source", "placement", "mass_kg", "sample_rate_hz", "window", "count_rule", "deadband", "initial_state",
     "stiffness_lag_s", "rrd_seeds", "course", "count", "start",
 ];
