@@ -544,7 +544,8 @@ fn field_of(e: &stages::ModelError) -> &'static str {
 /// Rewrites serde's messages into ones that say how to fix the file; for an
 /// unknown field, suggests the nearest known name.
 fn explain_yaml_error(msg: &str) -> String {
-    if let Some(rest) = msg.strip_prefix("unknown field `")
+    if let Some(at) = msg.find("unknown field `")
+        && let rest = &msg[at + "unknown field `".len()..]
         && let Some(end) = rest.find('`')
     {
         let bad = &rest[..end];
@@ -556,7 +557,9 @@ fn explain_yaml_error(msg: &str) -> String {
             .map(|(_, k)| format!("; did you mean `{k}`?"))
             .unwrap_or_default();
         let tail = rest[end + 1..].split(" at line").next().unwrap_or("").trim_start_matches(", ");
-        return format!("unknown field `{bad}`{nearest} ({tail})");
+        let context = msg[..at].trim_end_matches(": ").trim();
+        let context = if context.is_empty() { String::new() } else { format!("in `{context}`: ") };
+        return format!("{context}unknown field `{bad}`{nearest} ({tail})");
     }
     msg.split(" at line ").next().unwrap_or(msg).to_string()
 }

@@ -269,3 +269,107 @@ pub fn rms(x: &[f64]) -> f64 {
     }
     (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::freq::SpectralGrid;
+    use crate::iso2631::WkFilter;
+    use crate::road::{Band, Course, RoadInput, Segment, synthesize};
+
+    fn vehicle() -> Vehicle {
+        Vehicle::new(454.5, 45.45, 170e3).unwrap()
+    }
+
+    /// Switches between two settings every 0.25 s.
+    struct Toggle(Suspension, Suspension, usize);
+    impl Policy for Toggle {
+        fn decide(&mut self, n: usize, _out: &Outputs) -> (Suspension, u8) {
+            if (n / self.2) % 2 == 0 { (self.0, 1) } else { (self.1, 2) }
+        }
+        fn decide_initial(&mut self) -> (Suspension, u8) {
+            (self.0, 1)
+        }
+    }
+
+    /// Exactness of the discretisation, with switching: against classical
+    /// RK4 at a 40× finer step on the same piecewise-linear road (second
+    /// method). Max deviation of the suspension deflection below 1e-6 of its
+    /// RMS over 5 s.
+    #[test]
+    fn exact_stepping_matches_fine_rk4_with_switching() {
+        let v = vehicle();
+        let a = Suspension::new(17600.0, 1500.0).unwrap();
+        let b = Suspension::new(35200.0, 4500.0).unwrap();
+        let course = Course { segments: vec![Segment::new(256e-6, 100.0, 5.0).unwrap()] };
+        let p = synthesize(&course, 1e-3, Band::THESIS, 9).unwrap();
+        let h = simulate_history(&v, &p, &mut Toggle(a, b, 250)).unwrap();
+        let mut x = stationary_state(&QuarterCar::new(v, a), &p).unwrap();
+        let sub = 40;
+        let hstep = p.dt / sub as f64;
+        let deriv = |x: &[f64; 4], r: f64, s: &Suspension| {
+            let f = s.ks() * (x[2] - x[0]) + s.cs() * (x[3] - x[1]);
+            [x[1], f / v.ms(), x[3], (v.kt() * (r - x[2]) - f) / v.mus()]
+        };
+        let mut worst = 0.0f64;
+        for n in 0..p.steps() {
+            worst = worst.max((x[0] - x[2] - h.suspension_deflection[n]).abs());
+            let s = if (n / 250) % 2 == 0 { a } else { b };
+            let (r0, r1) = (p.elevation[n], p.elevation[n + 1]);
+            for k in 0..sub {
+                let r = |t: f64| r0 + (r1 - r0) * t;
+                let t0 = k as f64 / sub as f64;
+                let th = 0.5 / sub as f64;
+                let k1 = deriv(&x, r(t0), &s);
+                let x2: [f64; 4] = std::array::from_fn(|i| x[i] + 0.5 * hstep * k1[i]);
+                let k2 = deriv(&x2, r(t0 + th), &s);
+                let x3: [f64; 4] = std::array::from_fn(|i| x[i] + 0.5 * hstep * k2[i]);
+                let k3 = deriv(&x3, r(t0 + th), &s);
+                let x4: [f64; 4] = std::array::from_fn(|i| x[i] + hstep * k3[i]);
+                let k4 = deriv(&x4, r(t0 + 2.0 * th), &s);
+                for i in 0..4 {
+                    x[i] += hstep / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+                }
+            }
+        }
+        let scale = rms(&h.suspension_deflection);
+        assert!(worst < 1e-6 * scale, "worst {worst:e}, rms {scale:e}");
+    }
+
+    /// Frequency domain against time domain (issue #2): the passive car on a
+    /// 200 s random road, Monte Carlo over 5 seeds; every RMS metric's seed
+    /// mean within 3 % of the frequency-domain value (they agree to a few
+    /// tenths of a percent: stationary start, first-order hold). Weighted
+    /// acceleration: the time-domain Wk filter against both the continuous-
+    /// Wk and the one-third-octave frequency-domain values.
+    #[test]
+    fn time_domain_matches_frequency_domain() {
+        let v = vehicle();
+        let s = Suspension::new(26400.0, 3000.0).unwrap();
+        let car = QuarterCar::new(v, s);
+        let fd = SpectralGrid::new(RoadInput::new(64e-6, 100.0 / 3.6).unwrap(), Band::THESIS, 4000).evaluate(&car);
+        let course = Course { segments: vec![Segment::new(64e-6, 100.0, 200.0).unwrap()] };
+        let mut sums = [0.0; 5];
+        let seeds = 5;
+        for seed in 0..seeds {
+            let p = synthesize(&course, 1e-3, Band::THESIS, seed).unwrap();
+            let h = simulate_history(&v, &p, &mut Passive(s)).unwrap();
+            let wk = WkFilter::apply(p.dt, &h.sprung_accel);
+            let td = [
+                rms(&h.sprung_accel),
+                rms(&wk[10_000..]),
+                rms(&h.suspension_deflection),
+                rms(&h.tire_deflection),
+                rms(&h.unsprung_accel),
+            ];
+            for i in 0..5 {
+                sums[i] += td[i] / seeds as f64;
+            }
+        }
+        let fdv = [fd.sprung_accel_rms, fd.sprung_accel_wk_rms, fd.suspension_deflection_rms, fd.tire_deflection_rms, fd.unsprung_accel_rms];
+        for i in 0..5 {
+            assert!((sums[i] / fdv[i] - 1.0).abs() < 0.03, "metric {i}: td {} fd {}", sums[i], fdv[i]);
+        }
+        assert!((sums[1] / fd.sprung_accel_weighted_rms - 1.0).abs() < 0.03);
+    }
+}
