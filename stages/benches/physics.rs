@@ -1,1 +1,82 @@
-fn main(){}
+//! Physics kernels: frequency-domain evaluation, exact time stepping, road
+//! synthesis and the GA, with throughputs so results read as rates.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use stages::freq::SpectralGrid;
+use stages::objectives;
+use stages::road::{Band, Course, RoadInput, Segment, synthesize};
+use stages::sim::{Passive, rms, simulate};
+use stages::vehicle::{QuarterCar, Suspension, Vehicle};
+use std::hint::black_box;
+
+fn car() -> QuarterCar {
+    QuarterCar::new(Vehicle::new(504.5, 45.45, 170e3).unwrap(), Suspension::new(26400.0, 3000.0).unwrap())
+}
+
+fn frequency_domain(c: &mut Criterion) {
+    let grid = SpectralGrid::new(RoadInput::new(64e-6, 100.0 / 3.6).unwrap(), Band::THESIS, 4000);
+    let mut g = c.benchmark_group("frequency_domain");
+    g.throughput(Throughput::Elements(grid.len() as u64));
+    g.bench_function("design_4000_points", |b| b.iter(|| black_box(grid.evaluate(black_box(&car())))));
+    g.finish();
+}
+
+fn time_domain(c: &mut Criterion) {
+    let course = Course { segments: vec![Segment::new(64e-6, 100.0, 100.0).unwrap(), Segment::new(256e-6, 100.0, 100.0).unwrap()] };
+    let p = synthesize(&course, 1e-3, Band::THESIS, 1).unwrap();
+    let v = car().vehicle;
+    let s = car().suspension;
+    let mut g = c.benchmark_group("time_domain");
+    g.throughput(Throughput::Elements(p.steps() as u64));
+    g.bench_function("course_200s_1khz", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            simulate(&v, &p, &mut Passive(s), |_, o, _, _| acc += o.sprung_accel * o.sprung_accel).unwrap();
+            black_box(acc)
+        })
+    });
+    g.finish();
+    let _ = rms(&[]);
+}
+
+fn road_synthesis(c: &mut Criterion) {
+    let n = 1usize << 20;
+    let course = Course { segments: vec![Segment::new(64e-6, 100.0, n as f64 * 1e-3).unwrap()] };
+    let mut g = c.benchmark_group("road");
+    g.throughput(Throughput::Elements(n as u64));
+    g.sample_size(20);
+    g.bench_function("synthesize_2pow20", |b| b.iter(|| black_box(synthesize(&course, 1e-3, Band::THESIS, 3).unwrap())));
+    g.finish();
+}
+
+struct Design<'a>(Vehicle, objectives::DesignSpace, &'a SpectralGrid);
+impl stages::ga::Problem for Design<'_> {
+    fn n_vars(&self) -> usize {
+        2
+    }
+    fn n_objs(&self) -> usize {
+        4
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![self.1.ks.0, self.1.cs.0], vec![self.1.ks.1, self.1.cs.1])
+    }
+    fn evaluate(&self, x: &[f64], out: &mut [f64]) {
+        let (ks, cs) = self.1.clamp(x[0], x[1]);
+        out.copy_from_slice(&objectives::as_minimised(&objectives::evaluate(&self.0, Suspension::new(ks, cs).unwrap(), self.2)));
+    }
+}
+
+fn ga(c: &mut Criterion) {
+    let grid = SpectralGrid::new(RoadInput::new(256e-6, 100.0 / 3.6).unwrap(), Band::THESIS, 4000);
+    let space = objectives::DesignSpace::new((17600.0, 35200.0), (1500.0, 4500.0)).unwrap();
+    let p = Design(car().vehicle, space, &grid);
+    let cfg = stages::ga::Nsga2Config { seed: 1, ..Default::default() };
+    let mut g = c.benchmark_group("ga");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(10_000));
+    g.bench_function("nsga2_100x100_4000_points", |b| b.iter(|| black_box(stages::ga::nsga2(&p, &cfg, &mut |_| {}).unwrap())));
+    g.finish();
+}
+
+criterion_group!(benches, frequency_domain, time_domain, road_synthesis, ga);
+criterion_main!(benches);
