@@ -296,9 +296,9 @@ fn run_node(ws: &Workspace, exp: &Experiment, dag: &Dag, i: usize, commit: Optio
             let path = ws.aux_path(n.stage, &n.key, &format!("{name}.parquet"));
             write_atomic(&path, &Lake::encode(t, &prov)?).map_err(io(&path))?;
         }
-        for (name, text) in &out.texts {
+        for (name, bytes) in out.texts.iter().map(|(n, t)| (n, t.as_bytes())).chain(out.binaries.iter().map(|(n, b)| (n, b.as_slice()))) {
             let path = ws.aux_path(n.stage, &n.key, name);
-            write_atomic(&path, text.as_bytes()).map_err(io(&path))?;
+            write_atomic(&path, bytes).map_err(io(&path))?;
         }
         if let Some(rec) = &out.recording {
             let path = ws.aux_path(n.stage, &n.key, "rrd");
@@ -321,17 +321,29 @@ fn run_node(ws: &Workspace, exp: &Experiment, dag: &Dag, i: usize, commit: Optio
 pub fn publish(ws: &Workspace, exp: &Experiment, dag: &Dag) -> Result<(), ExecError> {
     let dir = ws.experiment_dir(&exp.name);
     let mut manifest = Manifest { experiment: exp.name.clone(), nodes: BTreeMap::new() };
+    // Side outputs per key: every `<key>.<suffix>` beside the primary file.
+    let mut side: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for st in Stage::ALL {
+        let Ok(rd) = std::fs::read_dir(ws.lake.lake_dir().join(st.name())) else { continue };
+        for f in rd.flatten() {
+            let name = f.file_name().to_string_lossy().into_owned();
+            if let Some((key, suffix)) = name.split_once('.')
+                && suffix != "parquet"
+                && key.len() == 64
+            {
+                side.entry(key.to_string()).or_default().push(suffix.to_string());
+            }
+        }
+    }
     for n in &dag.nodes {
         let path = ws.lake.path_of(n.stage.name(), &n.key);
         if !path.exists() {
             continue;
         }
         link_atomic(&path, &dir.join(n.stable_name())).map_err(io(&dir))?;
-        for (suffix, name) in aux_names(n) {
+        for suffix in side.get(&n.key).into_iter().flatten() {
             let aux = ws.aux_path(n.stage, &n.key, suffix);
-            if aux.exists() {
-                link_atomic(&aux, &dir.join(name)).map_err(io(&dir))?;
-            }
+            link_atomic(&aux, &dir.join(aux_name(n, suffix))).map_err(io(&dir))?;
         }
         manifest.nodes.insert(
             n.label.clone(),
@@ -350,14 +362,15 @@ pub fn publish(ws: &Workspace, exp: &Experiment, dag: &Dag) -> Result<(), ExecEr
     write_atomic(&path, &bytes).map_err(io(&path))
 }
 
-/// Side outputs a node may have: (suffix in the lake, stable name).
-fn aux_names(n: &Node) -> Vec<(&'static str, String)> {
-    match n.stage {
-        Stage::Evaluate => {
-            let variant = n.label.split_once('/').map(|x| x.1).unwrap_or(&n.label).to_string();
-            vec![("states.parquet", format!("states/{variant}.parquet")), ("rrd", format!("rrd/{variant}.rrd"))]
-        }
-        Stage::Report => vec![("tables.md", "tables.md".into())],
-        _ => vec![],
+/// Stable name of a node's side output `<key>.<suffix>`.
+fn aux_name(n: &Node, suffix: &str) -> String {
+    let variant = n.label.split_once('/').map(|x| x.1).unwrap_or(&n.label);
+    match (n.stage, suffix) {
+        (Stage::Evaluate, "states.parquet") => format!("states/{variant}.parquet"),
+        (Stage::Evaluate, "rrd") => format!("rrd/{variant}.rrd"),
+        (Stage::Report, "tables.md") => "tables.md".into(),
+        (Stage::Evaluate, s) => format!("figures/{variant}_{s}"),
+        (st, s) if variant == n.label => format!("figures/{}_{s}", st.name()),
+        (st, s) => format!("figures/{}_{variant}_{s}", st.name()),
     }
 }

@@ -4,6 +4,7 @@
 //! node can run anywhere its inputs are.
 
 use crate::dag::Stage;
+use crate::figures;
 use crate::published;
 use crate::recording::{Recording, Series};
 use crate::table::{Table, TableError};
@@ -47,6 +48,8 @@ pub struct Output {
     pub recording: Option<Recording>,
     /// Text files stored as `<key>.<name>` (e.g. `tables.md`).
     pub texts: Vec<(String, String)>,
+    /// Binary files stored as `<key>.<name>` (PNG figures).
+    pub binaries: Vec<(String, Vec<u8>)>,
 }
 
 /// Progress callback: fraction done in [0, 1] and a short message.
@@ -342,7 +345,8 @@ fn run_pareto(params: &Value, progress: Progress) -> Result<Output, NodeError> {
         )
         .with_i64("evaluations", vec![res.evaluations as i64; res.archive.len()])
         .build()?;
-    Ok(Output { table, ..Default::default() })
+    let png = figures::pareto(&format!("Pareto set, {} kg (GA archive, {} designs)", v.ms(), res.archive.len()), &table)?;
+    Ok(Output { table, binaries: vec![("pareto.png".into(), png)], ..Default::default() })
 }
 
 fn objectives_of(t: &Table) -> Result<Vec<[f64; 4]>, NodeError> {
@@ -405,6 +409,7 @@ fn run_invariance(params: &Value, inputs: &[(String, Table)]) -> Result<Output, 
         masses.push(label.to_string());
     }
     let n = norms.first().map(|v| v.len()).unwrap_or(0);
+    let png = figures::overlay(&masses, &norms, below);
     let mut spread = [0.0f64; 4];
     let mut count = 0usize;
     let mut spread_all = [0.0f64; 4];
@@ -429,7 +434,7 @@ fn run_invariance(params: &Value, inputs: &[(String, Table)]) -> Result<Output, 
         .with_i64("designs", vec![n as i64; 4])
         .with_i64("masses", vec![masses.len() as i64; 4])
         .build()?;
-    Ok(Output { table, ..Default::default() })
+    Ok(Output { table, binaries: vec![("overlay.png".into(), png)], ..Default::default() })
 }
 
 // ---------------------------------------------------------------- selection
@@ -738,11 +743,20 @@ fn run_evaluate(params: &Value, inputs: &[(String, Table)], progress: Progress) 
         .with_i64("state", s)
         .build()?;
     let recording = record.then(|| recording_of(&format!("{course_name}_{mass}kg_s{seed}"), dt, &prof, &hp, &hs));
+    let binaries = if record {
+        vec![
+            ("timehistory.png".to_string(), figures::time_history(&format!("{course_name}, {mass} kg, seed {seed}"), dt, &prof, &hp, &hs)),
+            ("road.png".to_string(), figures::road_profile(&format!("{course_name} road, seed {seed}"), dt, &prof, &segs.iter().map(|s| s.speed_kmh / 3.6).collect::<Vec<_>>())),
+        ]
+    } else {
+        vec![]
+    };
     Ok(Output {
         table,
         aux_tables: vec![("states".into(), states)],
         recording,
         texts: vec![],
+        binaries,
     })
 }
 

@@ -1,0 +1,126 @@
+//! The thesis' figures, drawn from a stage's own data: Pareto sets
+//! (Figs. 3-5..3-7), their overlay (Fig. 3-8), time histories with the
+//! controller state (Figs. 4-3..4-11) and road profiles (Appendix D).
+
+use crate::nodes::NodeError;
+use crate::plot::{Figure, PALETTE, Panel, Series, Style};
+use crate::table::Table;
+use stages::road::Profile;
+use stages::sim::History;
+
+/// Every `step`-th sample, for plotting.
+fn thin(v: &[f64], step: usize) -> Vec<f64> {
+    v.iter().step_by(step).copied().collect()
+}
+
+/// Figs. 4-3..4-11: sprung and unsprung acceleration, suspension and tire
+/// deflection, passive and semi-active, and the controller state.
+pub fn time_history(title: &str, dt: f64, prof: &Profile, hp: &History, hs: &History) -> Vec<u8> {
+    let step = ((0.05 / dt).round() as usize).max(1);
+    let t: Vec<f64> = (0..hp.sprung_accel.len()).step_by(step).map(|i| i as f64 * dt).collect();
+    let pair = |title: &str, unit: &str, a: &[f64], b: &[f64]| Panel {
+        title: title.into(),
+        ylabel: unit.into(),
+        series: vec![
+            Series { label: "passive".into(), x: t.clone(), y: thin(a, step), color: PALETTE[0], style: Style::Line },
+            Series { label: "semi-active".into(), x: t.clone(), y: thin(b, step), color: PALETTE[1], style: Style::Line },
+        ],
+    };
+    let _ = prof;
+    Figure {
+        title: format!("Time history: {title}"),
+        xlabel: "time (s)".into(),
+        panels: vec![
+            pair("sprung mass acceleration", "m/s^2", &hp.sprung_accel, &hs.sprung_accel),
+            pair("unsprung mass acceleration", "m/s^2", &hp.unsprung_accel, &hs.unsprung_accel),
+            pair("suspension deflection", "m", &hp.suspension_deflection, &hs.suspension_deflection),
+            pair("tire deflection", "m", &hp.tire_deflection, &hs.tire_deflection),
+            Panel {
+                title: "controller state (1 = D ... 4 = A)".into(),
+                ylabel: "state".into(),
+                series: vec![Series {
+                    label: "semi-active".into(),
+                    x: t.clone(),
+                    y: hs.state.iter().step_by(step).map(|&s| s as f64).collect(),
+                    color: PALETTE[1],
+                    style: Style::Step,
+                }],
+            },
+        ],
+        width: 1100,
+        panel_height: 150,
+    }
+    .png()
+}
+
+/// Appendix D: road elevation against distance.
+pub fn road_profile(title: &str, dt: f64, prof: &Profile, speeds: &[f64]) -> Vec<u8> {
+    let mut x = Vec::with_capacity(prof.steps());
+    let mut pos = 0.0;
+    for (i, w) in prof.segment_starts.windows(2).enumerate() {
+        let v = speeds.get(i).copied().unwrap_or(1.0);
+        for _ in w[0]..w[1] {
+            x.push(pos);
+            pos += v * dt;
+        }
+    }
+    let step = 20;
+    Figure {
+        title: format!("Road profile: {title}"),
+        xlabel: "distance (m)".into(),
+        panels: vec![Panel {
+            title: "elevation".into(),
+            ylabel: "m".into(),
+            series: vec![Series { label: "road".into(), x: thin(&x, step), y: thin(&prof.elevation[..x.len()], step), color: PALETTE[2], style: Style::Line }],
+        }],
+        width: 1100,
+        panel_height: 260,
+    }
+    .png()
+}
+
+/// Figs. 3-5..3-7 as projections of the GA archive: suspension and tire
+/// deflection against ride comfort.
+pub fn pareto(title: &str, t: &Table) -> Result<Vec<u8>, NodeError> {
+    let (c, r, h) = (t.f64s("comfort_m_s2")?, t.f64s("rattle_m")?, t.f64s("handling_m")?);
+    let pts = |y: &[f64], label: &str, color| Series { label: label.into(), x: c.to_vec(), y: y.to_vec(), color, style: Style::Points };
+    Ok(Figure {
+        title: title.into(),
+        xlabel: "RMS weighted sprung acceleration, comfort (m/s^2)".into(),
+        panels: vec![
+            Panel { title: "rattle against comfort".into(), ylabel: "susp. (m)".into(), series: vec![pts(r, "archive", PALETTE[0])] },
+            Panel { title: "handling against comfort".into(), ylabel: "tire (m)".into(), series: vec![pts(h, "archive", PALETTE[1])] },
+        ],
+        width: 900,
+        panel_height: 260,
+    }
+    .png())
+}
+
+/// Fig. 3-8: normalised rattle against normalised comfort for every grid
+/// design whose normalised handling is below `below`, one colour per mass.
+pub fn overlay(masses: &[String], norms: &[Vec<[f64; 4]>], below: f64) -> Vec<u8> {
+    let series = masses
+        .iter()
+        .zip(norms)
+        .enumerate()
+        .map(|(i, (m, n))| {
+            let inside: Vec<&[f64; 4]> = n.iter().filter(|v| v[2] < below).collect();
+            Series {
+                label: m.clone(),
+                x: inside.iter().map(|v| v[0]).collect(),
+                y: inside.iter().map(|v| v[1]).collect(),
+                color: PALETTE[i % PALETTE.len()],
+                style: Style::Points,
+            }
+        })
+        .collect();
+    Figure {
+        title: format!("Overlay of the masses' normalised sets where handling < {below}"),
+        xlabel: "normalised comfort".into(),
+        panels: vec![Panel { title: "normalised rattle against normalised comfort".into(), ylabel: "rattle".into(), series }],
+        width: 900,
+        panel_height: 420,
+    }
+    .png()
+}
