@@ -241,7 +241,7 @@ impl Default for GaSpec {
             crossover_prob: d.crossover_prob,
             mutation_eta: d.mutation_eta,
             seed: 1,
-            hv_samples: 200_000,
+            hv_samples: 50_000,
         }
     }
 }

@@ -8,8 +8,10 @@
 //!
 //! **This crate knows nothing about files, Parquet, YAML, rerun or progress
 //! bars.** Every function is deterministic: the same inputs (and the same
-//! seed, where randomness is involved) give the same bits out. Long-running
-//! algorithms report through observer callbacks and never print.
+//! seed, where randomness is involved) give the same bits out, whatever the
+//! number of threads (the dense grid evaluates rows in parallel with rayon).
+//! Long-running algorithms report through observer callbacks and never
+//! print.
 
 pub mod ga;
 pub mod pareto;

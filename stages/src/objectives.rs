@@ -108,22 +108,34 @@ pub struct DenseGrid {
     pub objectives: Vec<[f64; 4]>,
 }
 
-/// Evaluates the `n × n` grid over `space` (`n >= 2`).
+/// Evaluates the `n × n` grid over `space` (`n >= 2`), rows in parallel
+/// (rayon); the result does not depend on the number of threads.
 pub fn dense_grid(vehicle: &Vehicle, space: &DesignSpace, grid: &SpectralGrid, n: usize) -> DenseGrid {
+    use rayon::prelude::*;
     let n = n.max(2);
+    let at = |i: usize, lo: f64, hi: f64| lo + (hi - lo) * i as f64 / (n - 1) as f64;
+    let rows: Vec<Vec<(f64, f64, [f64; 4])>> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let ks = at(i, space.ks.0, space.ks.1);
+            (0..n)
+                .map(|j| {
+                    let cs = at(j, space.cs.0, space.cs.1);
+                    let s = Suspension::new(ks, cs).unwrap_or_else(|_| unreachable!("the box is validated positive"));
+                    (ks, cs, evaluate(vehicle, s, grid))
+                })
+                .collect()
+        })
+        .collect();
     let mut out = DenseGrid {
         ks: Vec::with_capacity(n * n),
         cs: Vec::with_capacity(n * n),
         objectives: Vec::with_capacity(n * n),
     };
-    for i in 0..n {
-        let ks = space.ks.0 + (space.ks.1 - space.ks.0) * i as f64 / (n - 1) as f64;
-        for j in 0..n {
-            let cs = space.cs.0 + (space.cs.1 - space.cs.0) * j as f64 / (n - 1) as f64;
-            out.ks.push(ks);
-            out.cs.push(cs);
-            out.objectives.push(evaluate(vehicle, Suspension::new(ks, cs).unwrap_or_else(|_| unreachable!()), grid));
-        }
+    for (ks, cs, o) in rows.into_iter().flatten() {
+        out.ks.push(ks);
+        out.cs.push(cs);
+        out.objectives.push(o);
     }
     out
 }
