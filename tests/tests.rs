@@ -437,3 +437,37 @@ fn thesis_check_full_run() {
     }
     assert!(fails.is_empty(), "{}", fails.join("\n"));
 }
+
+/// A truncated lake file is reported by `plan` and recomputed by `run`;
+/// `run --node KEY` recomputes exactly one node whose inputs are present.
+#[test]
+fn corrupt_files_are_recomputed_and_single_nodes_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    assert!(run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]).status.success());
+    let plan: Value = serde_json::from_slice(&run_in(dir.path(), &["plan", exp.to_str().unwrap(), "--json"]).stdout).unwrap();
+    let node = |stage: &str| plan["nodes"].as_array().unwrap().iter().find(|n| n["stage"] == stage).unwrap().clone();
+    let road = node("road");
+    let path = dir.path().join("data/lake/road").join(format!("{}.parquet", road["key"].as_str().unwrap()));
+    let bytes = std::fs::read(&path).unwrap();
+    std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
+    let o = run_in(dir.path(), &["plan", exp.to_str().unwrap()]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.contains("corrupt"), "{s}");
+    let o = run_in(dir.path(), &["run", exp.to_str().unwrap()]);
+    assert_eq!(counts(&o).0, 1, "{}", stderr(&o));
+    Lake::read_path(&path).unwrap();
+    assert_eq!(std::fs::read(&path).unwrap(), bytes, "recomputed bytes equal the original");
+
+    let eval = node("evaluate");
+    let key = eval["key"].as_str().unwrap();
+    let epath = dir.path().join("data/lake/evaluate").join(format!("{key}.parquet"));
+    std::fs::remove_file(&epath).unwrap();
+    let o = run_in(dir.path(), &["run", exp.to_str().unwrap(), "--node", &key[..16]]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(counts(&o).0, 1);
+    assert!(epath.exists());
+    let o = run_in(dir.path(), &["run", exp.to_str().unwrap(), "--node", "ffffffffffff"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("0 nodes match"));
+}

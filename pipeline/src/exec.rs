@@ -276,7 +276,16 @@ fn run_node(ws: &Workspace, exp: &Experiment, dag: &Dag, i: usize, commit: Optio
         let mut inputs: Vec<(String, Table)> = Vec::with_capacity(n.inputs.len());
         for (role, j) in &n.inputs {
             let m = &dag.nodes[*j];
-            let (t, _) = ws.lake.read(m.stage.name(), &m.key)?;
+            let t = match ws.lake.read(m.stage.name(), &m.key) {
+                Ok((t, _)) => t,
+                // A file whose footer looked fine but whose data does not
+                // decode (or match its content hash): recompute it here.
+                Err(LakeError::Corrupt { .. }) => {
+                    run_node(ws, exp, dag, *j, commit, obs)?;
+                    ws.lake.read(m.stage.name(), &m.key)?.0
+                }
+                Err(e) => return Err(e.into()),
+            };
             inputs.push((role.clone(), t));
         }
         let progress = |f: f64, msg: &str| obs.node_progress(&n.label, f, msg);

@@ -338,6 +338,39 @@ mod tests {
         }
     }
 
+    /// The stiffness lag: after a switch, each 10 ms tick moves ks by the
+    /// fraction `1 - exp(-T/τ)` of the remaining gap (exact first-order
+    /// response sampled at the tick), and damping switches at once.
+    #[test]
+    fn stiffness_lag_is_first_order() {
+        let designs = [
+            Suspension::new(20000.0, 2000.0).unwrap(),
+            Suspension::new(22000.0, 2500.0).unwrap(),
+            Suspension::new(28000.0, 3300.0).unwrap(),
+            Suspension::new(35200.0, 4500.0).unwrap(),
+        ];
+        let lut = LookupTable::new(LookupSettings::default(), thresholds()).unwrap();
+        let mut pol = Switched::new(lut, designs, 1e-3, Some(1.0)).unwrap();
+        let quiet = Outputs::default();
+        let mut ks = vec![];
+        let mut cs = vec![];
+        for n in 0..(1502 * 10 + 1000) {
+            let (s, _) = pol.decide(n, &quiet);
+            if n % 10 == 0 {
+                ks.push(s.ks());
+                cs.push(s.cs());
+            }
+        }
+        // The switch 3 -> 4 happens at tick 1501; then ks relaxes with τ = 1 s.
+        let k0 = ks.iter().position(|&k| k != 28000.0).unwrap();
+        assert_eq!(cs[k0], 4500.0);
+        let alpha = 1.0 - (-0.01f64).exp();
+        for i in 0..50 {
+            let expect = 35200.0 - (35200.0 - 28000.0) * (1.0 - alpha).powi(i as i32 + 1);
+            assert!((ks[k0 + i] - expect).abs() < 1e-6, "tick {i}: {} vs {expect}", ks[k0 + i]);
+        }
+    }
+
     #[test]
     fn rejects_bad_settings() {
         let s = LookupSettings { initial_state: 5, ..Default::default() };
