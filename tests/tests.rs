@@ -471,3 +471,36 @@ fn corrupt_files_are_recomputed_and_single_nodes_run() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("0 nodes match"));
 }
+
+/// Nothing in a results column is typed in: change a vehicle parameter in
+/// the experiment and every results table moves.
+#[test]
+fn every_table_moves_with_the_vehicle() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = write_quick_variant(dir.path(), "a.yaml", |t| t);
+    let b = write_quick_variant(dir.path(), "b.yaml", |t| t.replace("name: quick", "name: quick_kt") + "vehicle:\n  tire_stiffness_n_per_m: 190000\n");
+    for e in [&a, &b] {
+        assert!(run_in(dir.path(), &["-q", "run", e.to_str().unwrap()]).status.success());
+    }
+    let read = |exp: &str, file: &str| Lake::read_path(&dir.path().join("data/experiments").join(exp).join(file)).unwrap().0;
+    let checks: [(&str, &str); 8] = [
+        ("tables_4.parquet", "mean"),
+        ("selection.parquet", "ks"),
+        ("thresholds.parquet", "model_class_mean"),
+        ("extremes/504.5kg.parquet", "value"),
+        ("grid/504.5kg.parquet", "handling_m"),
+        ("pareto/504.5kg.parquet", "handling_m"),
+        ("ga_quality/504.5kg.parquet", "hv_grid"),
+        ("evaluate/504.5kg_short_s0.parquet", "value"),
+    ];
+    for (file, col) in checks {
+        let (x, y) = (read("quick", file), read("quick_kt", file));
+        let (x, y) = (x.f64s(col).unwrap(), y.f64s(col).unwrap());
+        let n = x.len().min(y.len());
+        assert!(n > 0);
+        let moved = x[..n].iter().zip(&y[..n]).filter(|(p, q)| p != q).count();
+        assert!(moved * 2 > n, "{file}.{col}: only {moved} of {n} values moved");
+    }
+    let md = std::fs::read_to_string(dir.path().join("data/experiments/quick_kt/tables.md")).unwrap();
+    assert!(md.contains("Table 3-1") && md.contains("published"));
+}

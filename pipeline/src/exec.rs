@@ -378,6 +378,7 @@ fn aux_name(n: &Node, suffix: &str) -> String {
         (Stage::Evaluate, "states.parquet") => format!("states/{variant}.parquet"),
         (Stage::Evaluate, "rrd") => format!("rrd/{variant}.rrd"),
         (Stage::Report, "tables.md") => "tables.md".into(),
+        (Stage::Tables, "all_metrics.parquet") => "tables_4_all_metrics.parquet".into(),
         (Stage::Evaluate, s) => format!("figures/{variant}_{s}"),
         (st, s) if variant == n.label => format!("figures/{}_{s}", st.name()),
         (st, s) => format!("figures/{}_{variant}_{s}", st.name()),

@@ -150,6 +150,30 @@ pub fn aggregate(all: &Table, courses: &BTreeMap<String, Vec<(f64, f64, f64)>>) 
         .build()?)
 }
 
+/// The rows of `t` whose `metric` is one of `metrics`, in order.
+pub fn only_metrics(t: &Table, metrics: &[&str]) -> Result<Table, NodeError> {
+    use crate::table::{Column, ColumnData};
+    let keep: Vec<bool> = t.strs("metric")?.iter().map(|m| metrics.contains(&m.as_str())).collect();
+    fn pick<T: Clone>(v: &[T], keep: &[bool]) -> Vec<T> {
+        v.iter().zip(keep).filter(|(_, k)| **k).map(|(x, _)| x.clone()).collect()
+    }
+    let cols = t
+        .columns()
+        .iter()
+        .map(|c| {
+            let data = match &c.data {
+                ColumnData::F64(v) => ColumnData::F64(pick(v, &keep)),
+                ColumnData::OptF64(v) => ColumnData::OptF64(pick(v, &keep)),
+                ColumnData::I64(v) => ColumnData::I64(pick(v, &keep)),
+                ColumnData::Bool(v) => ColumnData::Bool(pick(v, &keep)),
+                ColumnData::Str(v) => ColumnData::Str(pick(v, &keep)),
+            };
+            Column::new(c.name.clone(), data)
+        })
+        .collect();
+    Ok(Table::from_columns(cols)?)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -816,6 +816,11 @@ fn run_tables(params: &Value, inputs: &[(String, Table)]) -> Result<Output, Node
     for (_, t) in inputs_with(inputs, "evaluate/") {
         all.append(t)?;
     }
-    crate::montecarlo::aggregate(&all, &courses.iter().map(|(k, v)| (k.clone(), v.iter().map(|s| (s.s0, s.speed_kmh, s.duration_s)).collect())).collect())
-        .map(|table| Output { table, ..Default::default() })
+    let courses = courses.iter().map(|(k, v)| (k.clone(), v.iter().map(|s| (s.s0, s.speed_kmh, s.duration_s)).collect())).collect();
+    let every = crate::montecarlo::aggregate(&all, &courses)?;
+    // The primary table holds the thesis' three metrics; every metric
+    // (weighted and unsprung acceleration, switches, time to class state)
+    // goes beside it as `all_metrics`.
+    let table = crate::montecarlo::only_metrics(&every, &published::TABLES_4_METRICS)?;
+    Ok(Output { table, aux_tables: vec![("all_metrics".into(), every)], ..Default::default() })
 }
