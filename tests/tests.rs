@@ -128,11 +128,11 @@ fn passive_rows_of_tables_4_4_to_4_30_match_frequency_domain() {
             "segment_2" => fd[1][j],
             _ => ((fd[0][j].powi(2) + fd[1][j].powi(2)) / 2.0).sqrt(),
         };
-        for j in 0..3 {
+        for (j, &published_value) in pass.iter().enumerate() {
             cells += 1;
-            let tol = 0.05 * pass[j] + 0.5e-4;
-            if (value(j) - pass[j]).abs() > tol {
-                failures.push(format!("Table 4-{table} {}: computed {:.5}, published {}", published::TABLES_4_METRICS[j], value(j), pass[j]));
+            let tol = 0.05 * published_value + 0.5e-4;
+            if (value(j) - published_value).abs() > tol {
+                failures.push(format!("Table 4-{table} {}: computed {:.5}, published {published_value}", published::TABLES_4_METRICS[j], value(j)));
             }
         }
     }
@@ -388,7 +388,9 @@ fn thesis_failures(exp_dir: &Path, passive_tol: f64, last_digit: f64) -> Vec<Str
         let mut has_switches = false;
         for i in 0..t.num_rows() {
             has_switches |= m[i] == "switches" && p[i] == "whole";
-            if c[i] == "course1" && m[i] == "time_to_class_state_s" && !(v[i] <= 30.0) {
+            // NaN (never entered) fails too.
+            let entered_in_time = v[i] <= 30.0;
+            if c[i] == "course1" && m[i] == "time_to_class_state_s" && !entered_in_time {
                 fails.push(format!("{}: {} entered its class state after {} s", f.path().display(), p[i], v[i]));
             }
         }

@@ -315,7 +315,7 @@ impl Default for ThresholdSpec {
 }
 
 /// Controller settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerSpec {
     /// Appendix C's timing and count rules.
@@ -323,15 +323,6 @@ pub struct ControllerSpec {
     pub lookup: LookupSettings,
     /// Optional first-order lag of the stiffness change \[s\].
     pub stiffness_lag_s: Option<f64>,
-}
-
-impl Default for ControllerSpec {
-    fn default() -> Self {
-        Self {
-            lookup: LookupSettings::default(),
-            stiffness_lag_s: None,
-        }
-    }
 }
 
 /// Outputs besides Parquet.

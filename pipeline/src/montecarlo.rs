@@ -74,7 +74,8 @@ pub fn aggregate(all: &Table, courses: &BTreeMap<String, Vec<(f64, f64, f64)>>) 
     let imp = imp.build()?;
     let stats = all.group_stats(&["course", "mass_kg", "part", "suspension", "metric"], "value")?;
     let istats = imp.group_stats(&["course", "mass_kg", "part", "metric"], "improvement")?;
-    let mut ilookup: BTreeMap<(String, u64, String, String), (f64, f64, i64)> = BTreeMap::new();
+    type GroupKey = (String, u64, String, String);
+    let mut ilookup: BTreeMap<GroupKey, (f64, f64, i64)> = BTreeMap::new();
     {
         let (c, m, p, me, mean, sd, n) = (
             istats.strs("course")?,

@@ -503,8 +503,8 @@ impl SelRows {
         self.class.push(class.into());
         self.ks.push(ks);
         self.cs.push(cs);
-        for j in 0..4 {
-            self.n[j].push(n[j]);
+        for (col, v) in self.n.iter_mut().zip(n) {
+            col.push(v);
         }
         self.susp.push(susp);
     }
@@ -584,11 +584,11 @@ fn run_thresholds(params: &Value, inputs: &[(String, Table)]) -> Result<Output, 
         }
     }
     // Table 3-7: unsprung RMS per state, mass and class-mean road.
-    for s in 0..4 {
+    for (s, design) in designs.iter().enumerate() {
         for &m in &masses {
             let vm = v.with_ms(m)?;
             for class in [RoadClass::D, RoadClass::C, RoadClass::B, RoadClass::A] {
-                let val = thresholds::unsprung_rms(&vm, designs[s], class.geometric_mean(), speed, band);
+                let val = thresholds::unsprung_rms(&vm, *design, class.geometric_mean(), speed, band);
                 t.0.push("3-7".to_string());
                 t.1.push((s + 1) as i64);
                 t.2.push(m);

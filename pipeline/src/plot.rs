@@ -163,7 +163,7 @@ impl Figure {
                 }
             }
         }
-        if !(xmax > xmin) {
+        if xmax.partial_cmp(&xmin) != Some(std::cmp::Ordering::Greater) {
             xmax = xmin + 1.0;
         }
         let pw = self.width as i64 - left - right;
@@ -179,7 +179,7 @@ impl Figure {
                     }
                 }
             }
-            if !(ymax > ymin) {
+            if ymax.partial_cmp(&ymin) != Some(std::cmp::Ordering::Greater) {
                 ymin -= 0.5;
                 ymax += 0.5;
             }

@@ -52,13 +52,19 @@ pub fn thesis_course(segments: &[(f64, f64, f64)]) -> Option<u32> {
     })
 }
 
+/// One published row of Tables 4-4..4-30: (table number, course, mass_kg,
+/// part, passive `[accel, susp, tire]`, semi-active `[..]`, improvement % `[..]`).
+pub type Table4Row = (u32, u32, f64, &'static str, [f64; 3], [f64; 3], [f64; 3]);
+
 /// The published row of Tables 4-x for (course, mass, part).
-pub fn table_4(course: u32, mass: f64, part: &str) -> Option<&'static (u32, u32, f64, &'static str, [f64; 3], [f64; 3], [f64; 3])> {
+pub fn table_4(course: u32, mass: f64, part: &str) -> Option<&'static Table4Row> {
     TABLES_4.iter().find(|r| r.1 == course && r.2 == mass && r.3 == part)
 }
 
 /// Published Tables 4-4..4-30: (table, course, mass_kg, part, passive [accel, susp, tire], semi-active [..], improvement % [..]).
-pub const TABLES_4: [(u32, u32, f64, &str, [f64; 3], [f64; 3], [f64; 3]); 27] = [
+// 1.4427 is a printed result, not an approximation of log2(e).
+#[allow(clippy::approx_constant)]
+pub const TABLES_4: [Table4Row; 27] = [
     (4, 1, 454.5, "segment_1", [0.3217, 0.0021, 0.0011], [0.3764, 0.0018, 0.0012], [-17.0, 14.29, -9.09]),
     (5, 1, 454.5, "segment_2", [2.6649, 0.0181, 0.0089], [2.3944, 0.0208, 0.0091], [10.15, -14.92, 2.25]),
     (6, 1, 454.5, "whole", [1.8839, 0.0129, 0.0063], [1.7138, 0.0148, 0.0065], [9.03, -14.73, -3.17]),

@@ -159,8 +159,8 @@ impl LookupTable {
         let t = self.thr();
         self.above = [0; 3];
         for &u in &self.window {
-            for b in 0..3 {
-                self.above[b] += (u.abs() > t[b]) as usize;
+            for (count, thr) in self.above.iter_mut().zip(t) {
+                *count += (u.abs() > thr) as usize;
             }
         }
     }
@@ -179,13 +179,13 @@ impl Controller for LookupTable {
         let u = out.unsprung_accel;
         let t = self.thr();
         self.window.push_back(u);
-        for b in 0..3 {
-            self.above[b] += (u.abs() > t[b]) as usize;
+        for (count, thr) in self.above.iter_mut().zip(t) {
+            *count += (u.abs() > thr) as usize;
         }
         if self.window.len() > self.settings.window {
             let old = self.window.pop_front().unwrap_or(0.0);
-            for b in 0..3 {
-                self.above[b] -= (old.abs() > t[b]) as usize;
+            for (count, thr) in self.above.iter_mut().zip(t) {
+                *count -= (old.abs() > thr) as usize;
             }
         }
         if self.window.len() < self.settings.window {
@@ -261,7 +261,7 @@ impl<C: Controller> Switched<C> {
 
 impl<C: Controller> Policy for Switched<C> {
     fn decide(&mut self, n: usize, out: &Outputs) -> (Suspension, u8) {
-        if n % self.decimation == 0 {
+        if n.is_multiple_of(self.decimation) {
             let state = self.controller.update(out);
             let target = self.designs[state - 1].ks();
             self.ks_now = match self.lag {

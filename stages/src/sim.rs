@@ -285,7 +285,7 @@ mod tests {
     struct Toggle(Suspension, Suspension, usize);
     impl Policy for Toggle {
         fn decide(&mut self, n: usize, _out: &Outputs) -> (Suspension, u8) {
-            if (n / self.2) % 2 == 0 { (self.0, 1) } else { (self.1, 2) }
+            if (n / self.2).is_multiple_of(2) { (self.0, 1) } else { (self.1, 2) }
         }
         fn decide_initial(&mut self) -> (Suspension, u8) {
             (self.0, 1)
