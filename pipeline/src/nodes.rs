@@ -113,7 +113,8 @@ fn course(stage: Stage, v: &Value) -> Result<Course, NodeError> {
     })
 }
 
-fn input<'a>(inputs: &'a [(String, Table)], role: &str) -> Result<&'a Table, NodeError> {
+/// The input table of `role`.
+pub(crate) fn input<'a>(inputs: &'a [(String, Table)], role: &str) -> Result<&'a Table, NodeError> {
     inputs
         .iter()
         .find(|(r, _)| r == role)

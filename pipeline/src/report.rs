@@ -1,15 +1,11 @@
 //! `tables.md`: every table in the thesis' numbering, rendered from the
 //! run's own lake tables, with published values in labelled columns.
 
-use crate::nodes::{NodeError, Output};
+use crate::nodes::{NodeError, Output, input};
 use crate::published;
 use crate::table::Table;
 use serde_json::Value;
 use std::fmt::Write;
-
-fn input<'a>(inputs: &'a [(String, Table)], role: &str) -> Result<&'a Table, NodeError> {
-    inputs.iter().find(|(r, _)| r == role).map(|(_, t)| t).ok_or_else(|| NodeError::Other(format!("missing input {role}")))
-}
 
 fn opt(v: Option<f64>, digits: usize) -> String {
     v.map(|x| format!("{x:.digits$}")).unwrap_or_else(|| "–".into())
