@@ -26,9 +26,11 @@
 //! r_i(t_n) = Σ_k A_ik sin(2π k n / N + θ_k)
 //! ```
 //!
-//! which on the uniform grid is exactly the imaginary part of an inverse DFT
-//! of `A_ik e^{jθ_k}`, computed with an FFT and tested against the direct
-//! sum. Where the segment changes, the next segment is shifted by a constant
+//! which on the uniform grid is exactly an inverse real DFT: with
+//! `Y_k = (A_ik / 2)(sin θ_k - j cos θ_k)` on bins `k_lo..=k_hi` and the
+//! Hermitian completion implied, `r_n = Σ_k Y_k e^{2πjkn/N} + c.c.`, one
+//! complex-to-real FFT (realfft, half the work of a complex transform),
+//! tested against the direct sum. Where the segment changes, the next segment is shifted by a constant
 //! so the profile is continuous at the join (a constant elevation offset
 //! does not change deflections or accelerations once its kink has passed).
 
@@ -325,12 +327,11 @@ pub fn synthesize(course: &Course, dt: f64, band: Band, seed: u64) -> Result<Pro
 /// recomputed.
 pub fn render(mut h: Harmonics, dt: f64, segment_starts: Vec<usize>) -> Profile {
     let n = h.n;
-    let mut planner = FftPlanner::<f64>::new();
-    let fft = planner.plan_fft_inverse(n);
+    let c2r = realfft::RealFftPlanner::<f64>::new().plan_fft_inverse(n);
     let mut elevation = vec![0.0; n + 1];
     // (segment whose transform is cached, its transform)
     let mut cache: Vec<(usize, Vec<f64>)> = Vec::new();
-    let mut buf = vec![Complex64::new(0.0, 0.0); n];
+    let mut spectrum = c2r.make_input_vec();
     let mut offset = 0.0;
     let segments = h.amplitudes.len();
     for i in 0..segments {
@@ -344,12 +345,16 @@ pub fn render(mut h: Harmonics, dt: f64, segment_starts: Vec<usize>) -> Profile 
         let (scale, ci) = match found {
             Some(hit) => hit,
             None => {
-                buf.iter_mut().for_each(|c| *c = Complex64::new(0.0, 0.0));
+                spectrum.iter_mut().for_each(|c| *c = Complex64::new(0.0, 0.0));
                 for (j, (&a, &th)) in h.amplitudes[i].iter().zip(&h.phases).enumerate() {
-                    buf[h.k_lo + j] = Complex64::from_polar(a, th);
+                    let (s, c) = th.sin_cos();
+                    spectrum[h.k_lo + j] = Complex64::new(0.5 * a * s, -0.5 * a * c);
                 }
-                fft.process(&mut buf);
-                cache.push((i, buf.iter().map(|c| c.im).collect()));
+                let mut out = vec![0.0; n];
+                // Bins 0 and N/2 are zero, so the transform's input checks
+                // cannot fail; an error would be a bug in the bin layout.
+                c2r.process(&mut spectrum, &mut out).unwrap_or_else(|e| unreachable!("c2r input: {e}"));
+                cache.push((i, out));
                 (1.0, cache.len() - 1)
             }
         };
