@@ -238,7 +238,6 @@ pub fn run(ws: &Workspace, exp: &Experiment, dag: &Dag, opts: &RunOptions, obs: 
     let mut first_error = None;
     for d in 0..=max_depth {
         let wave: Vec<usize> = (0..dag.nodes.len()).filter(|&i| depths[i] == d && todo[i]).collect();
-        // Heaviest first so the long GA or grid nodes start early.
         let results: Vec<(usize, Result<f64, ExecError>)> = wave
             .par_iter()
             .map(|&i| (i, run_node(ws, exp, dag, i, commit.as_deref(), obs)))

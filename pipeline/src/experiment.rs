@@ -12,7 +12,7 @@
 use serde::{Deserialize, Serialize};
 use stages::controller::LookupSettings;
 use stages::ga::Nsga2Config;
-use stages::road::{Band, Course, Segment};
+use stages::road::{Band, Segment};
 use stages::select::Rule;
 use stages::thresholds::Placement;
 use std::collections::BTreeMap;
@@ -514,17 +514,6 @@ impl Experiment {
             mutation_prob: None,
             seed: g.seed,
         }
-    }
-
-    /// A course as domain segments.
-    pub fn course(&self, name: &str) -> Option<Course> {
-        let segs = self.courses.get(name)?;
-        Some(Course {
-            segments: segs
-                .iter()
-                .filter_map(|s| Segment::new(s.s0, s.speed_kmh, s.duration_s).ok())
-                .collect(),
-        })
     }
 }
 

@@ -15,7 +15,7 @@ fn thin(v: &[f64], step: usize) -> Vec<f64> {
 
 /// Figs. 4-3..4-11: sprung and unsprung acceleration, suspension and tire
 /// deflection, passive and semi-active, and the controller state.
-pub fn time_history(title: &str, dt: f64, prof: &Profile, hp: &History, hs: &History) -> Vec<u8> {
+pub fn time_history(title: &str, dt: f64, hp: &History, hs: &History) -> Vec<u8> {
     let step = ((0.05 / dt).round() as usize).max(1);
     let t: Vec<f64> = (0..hp.sprung_accel.len()).step_by(step).map(|i| i as f64 * dt).collect();
     let pair = |title: &str, unit: &str, a: &[f64], b: &[f64]| Panel {
@@ -26,7 +26,6 @@ pub fn time_history(title: &str, dt: f64, prof: &Profile, hp: &History, hs: &His
             Series { label: "semi-active".into(), x: t.clone(), y: thin(b, step), color: PALETTE[1], style: Style::Line },
         ],
     };
-    let _ = prof;
     Figure {
         title: format!("Time history: {title}"),
         xlabel: "time (s)".into(),

@@ -746,7 +746,7 @@ fn run_evaluate(params: &Value, inputs: &[(String, Table)], progress: Progress) 
     let recording = record.then(|| recording_of(&format!("{course_name}_{mass}kg_s{seed}"), dt, &prof, &hp, &hs));
     let binaries = if record {
         vec![
-            ("timehistory.png".to_string(), figures::time_history(&format!("{course_name}, {mass} kg, seed {seed}"), dt, &prof, &hp, &hs)),
+            ("timehistory.png".to_string(), figures::time_history(&format!("{course_name}, {mass} kg, seed {seed}"), dt, &hp, &hs)),
             ("road.png".to_string(), figures::road_profile(&format!("{course_name} road, seed {seed}"), dt, &prof, &segs.iter().map(|s| s.speed_kmh / 3.6).collect::<Vec<_>>())),
         ]
     } else {

@@ -23,8 +23,7 @@ pub fn run(params: &Value, inputs: &[(String, Table)]) -> Result<Output, NodeErr
     // Table 3-1.
     let _ = writeln!(md, "## Table 3-1 – Design values at each objective's extremes\n");
     let _ = writeln!(md, "| mass (kg) | objective | extreme | value | ks (N/m) | cs (N·s/m) |\n|---|---|---|---|---|---|");
-    for (role, t) in inputs.iter().filter(|(r, _)| r.starts_with("extremes/")) {
-        let _ = role;
+    for (_, t) in inputs.iter().filter(|(r, _)| r.starts_with("extremes/")) {
         let (m, o, e, v, ks, cs) = (t.f64s("mass_kg")?, t.strs("objective")?, t.strs("extreme")?, t.f64s("value")?, t.f64s("ks")?, t.f64s("cs")?);
         for i in 0..t.num_rows() {
             let _ = writeln!(md, "| {} | {} | {} | {:.5} | {:.1} | {:.1} |", m[i], o[i], e[i], v[i], ks[i], cs[i]);

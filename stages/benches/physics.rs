@@ -5,7 +5,7 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use stages::freq::SpectralGrid;
 use stages::objectives;
 use stages::road::{Band, Course, RoadInput, Segment, synthesize};
-use stages::sim::{Passive, rms, simulate};
+use stages::sim::{Passive, simulate};
 use stages::vehicle::{QuarterCar, Suspension, Vehicle};
 use std::hint::black_box;
 
@@ -36,7 +36,6 @@ fn time_domain(c: &mut Criterion) {
         })
     });
     g.finish();
-    let _ = rms(&[]);
 }
 
 fn road_synthesis(c: &mut Criterion) {
