@@ -84,9 +84,18 @@ impl Stage {
         }
     }
 
-    /// The stage's version: bump it when its code changes its output.
+    /// The stage's version: bump it when its code changes its output, so
+    /// the cache recomputes it (and `plan` says "stage version a → b").
     pub fn version(self) -> u32 {
-        1
+        match self {
+            // 2: complex-to-real FFT synthesis (same profile, other rounding).
+            Stage::Road => 2,
+            // 2: the primary table holds the thesis' three metrics only.
+            Stage::Tables => 2,
+            // 2: Tables 4-x in the thesis' layout.
+            Stage::Report => 2,
+            _ => 1,
+        }
     }
 
     /// Parses a stage name.

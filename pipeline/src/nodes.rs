@@ -671,12 +671,15 @@ fn run_evaluate(params: &Value, inputs: &[(String, Table)], progress: Progress) 
     let prof = profile_from_table(road_t, dt)?;
     let designs = designs_from(input(inputs, "selection")?)?;
     let th = thresholds_from(input(inputs, "thresholds")?)?;
-    progress(0.0, "passive");
-    let hp = sim::simulate_history(&v, &prof, &mut Passive(passive))?;
-    progress(0.5, "semi-active");
+    let total = prof.steps() as f64 * dt;
+    let hp = sim::simulate_history_observed(&v, &prof, &mut Passive(passive), &mut |t| {
+        progress(0.5 * t / total, &format!("passive {t:.0}/{total:.0} s simulated"))
+    })?;
     let lut = LookupTable::new(ctl.lookup, th)?;
     let mut pol = Switched::new(lut, designs, dt, ctl.stiffness_lag_s)?;
-    let hs = sim::simulate_history(&v, &prof, &mut pol)?;
+    let hs = sim::simulate_history_observed(&v, &prof, &mut pol, &mut |t| {
+        progress(0.5 + 0.5 * t / total, &format!("semi-active {t:.0}/{total:.0} s simulated"))
+    })?;
     let switches = pol.controller.switches();
 
     let nseg = prof.segment_starts.len() - 1;

@@ -102,18 +102,33 @@ pub fn run(params: &Value, inputs: &[(String, Table)]) -> Result<Output, NodeErr
     groups.dedup();
     groups.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
     groups.dedup();
+    let find = |gc: &str, gm: f64, gp: &str, susp: &str, metric: &str| {
+        (0..t4.num_rows()).find(|&i| c[i] == gc && m[i] == gm && p[i] == gp && s[i] == susp && me[i] == metric)
+    };
+    let cell = |i: Option<usize>| i.map(|i| format!("{:.4} [{:.4}, {:.4}]", mean[i], lo[i], hi[i])).unwrap_or_else(|| "–".into());
     for (gi, (gc, gm, gp)) in groups.iter().enumerate() {
         let num = published::thesis_course_number(gc).map(|cn| 4 + 9 * (cn - 1) as usize + 3 * [454.5, 504.5, 554.5].iter().position(|x| x == gm).unwrap_or(9) + ["segment_1", "segment_2", "whole"].iter().position(|x| x == gp).unwrap_or(9));
         let title = match num {
             Some(k) if k <= 30 => format!("Table 4-{k}"),
             _ => format!("Result {}", gi + 1),
         };
-        let _ = writeln!(md, "### {title} – {gc}, {gm} kg, {gp}\n");
-        let _ = writeln!(md, "| suspension | metric | mean | 95 % CI | seeds | improvement % | published | published improvement % |\n|---|---|---|---|---|---|---|---|");
-        for i in 0..t4.num_rows() {
-            if &c[i] == gc && m[i] == *gm && &p[i] == gp && published::TABLES_4_METRICS.contains(&me[i].as_str()) {
-                let _ = writeln!(md, "| {} | {} | {:.4} | [{:.4}, {:.4}] | {} | {} | {} | {} |", s[i], me[i], mean[i], lo[i], hi[i], n[i], opt(imp[i], 2), opt(publ[i], 4), opt(pimp[i], 2));
-            }
+        let seeds = find(gc, *gm, gp, "passive", "sprung_accel_rms").map(|i| n[i]).unwrap_or(0);
+        let _ = writeln!(md, "### {title} – {gc}, {gm} kg, {gp} ({seeds} road seeds; mean [95 % CI])\n");
+        let _ = writeln!(md, "| {gm} kg | RMS sprung accel (m/s²) | RMS suspension defl. (m) | RMS tire defl. (m) | improvement: accel (%) | improvement: suspension (%) | improvement: tire (%) |\n|---|---|---|---|---|---|---|");
+        let ms = published::TABLES_4_METRICS;
+        let pas: Vec<Option<usize>> = ms.iter().map(|x| find(gc, *gm, gp, "passive", x)).collect();
+        let semi: Vec<Option<usize>> = ms.iter().map(|x| find(gc, *gm, gp, "semi_active", x)).collect();
+        let imp_cell = |i: Option<usize>| {
+            i.and_then(|i| imp[i].map(|v| format!("{v:.2} [{:.2}, {:.2}]", t4.opt_f64s("improvement_ci95_low").ok().and_then(|c| c[i]).unwrap_or(f64::NAN), t4.opt_f64s("improvement_ci95_high").ok().and_then(|c| c[i]).unwrap_or(f64::NAN))))
+                .unwrap_or_else(|| "–".into())
+        };
+        let _ = writeln!(md, "| Passive | {} | {} | {} | N/A | N/A | N/A |", cell(pas[0]), cell(pas[1]), cell(pas[2]));
+        let _ = writeln!(md, "| Semi-active | {} | {} | {} | {} | {} | {} |", cell(semi[0]), cell(semi[1]), cell(semi[2]), imp_cell(semi[0]), imp_cell(semi[1]), imp_cell(semi[2]));
+        if pas.iter().any(|i| i.and_then(|i| publ[i]).is_some()) {
+            let pv = |i: Option<usize>| opt(i.and_then(|i| publ[i]), 4);
+            let pi = |i: Option<usize>| opt(i.and_then(|i| pimp[i]), 2);
+            let _ = writeln!(md, "| Passive (published) | {} | {} | {} | N/A | N/A | N/A |", pv(pas[0]), pv(pas[1]), pv(pas[2]));
+            let _ = writeln!(md, "| Semi-active (published) | {} | {} | {} | {} | {} | {} |", pv(semi[0]), pv(semi[1]), pv(semi[2]), pi(semi[0]), pi(semi[1]), pi(semi[2]));
         }
         let _ = writeln!(md);
     }

@@ -216,6 +216,18 @@ pub fn simulate_history(
     profile: &Profile,
     policy: &mut dyn Policy,
 ) -> Result<History, ModelError> {
+    simulate_history_observed(vehicle, profile, policy, &mut |_| {})
+}
+
+/// [`simulate_history`] that also reports the simulated time \[s\] to
+/// `observe` once per simulated second (for progress displays).
+pub fn simulate_history_observed(
+    vehicle: &Vehicle,
+    profile: &Profile,
+    policy: &mut dyn Policy,
+    observe: &mut dyn FnMut(f64),
+) -> Result<History, ModelError> {
+    let every = ((1.0 / profile.dt).round() as usize).max(1);
     let n = profile.steps();
     let mut h = History {
         dt: profile.dt,
@@ -226,7 +238,13 @@ pub fn simulate_history(
         state: Vec::with_capacity(n),
         ks: Vec::with_capacity(n),
     };
-    simulate(vehicle, profile, policy, |_, o, id, ks| {
+    let mut countdown = 0usize;
+    simulate(vehicle, profile, policy, |n, o, id, ks| {
+        if countdown == 0 {
+            observe(n as f64 * profile.dt);
+            countdown = every;
+        }
+        countdown -= 1;
         h.sprung_accel.push(o.sprung_accel);
         h.unsprung_accel.push(o.unsprung_accel);
         h.suspension_deflection.push(o.suspension_deflection);
