@@ -14,7 +14,12 @@ use std::process::ExitCode;
 
 /// Batch experiments for semi-active quarter-car suspensions.
 #[derive(Parser, Debug)]
-#[command(name = "susplab", version, about, long_about = None)]
+#[command(
+    name = "susplab",
+    version,
+    about = "Batch experiments for semi-active quarter-car suspensions",
+    after_help = "Exit codes: 0 success, 1 a run failed (a node's error, I/O), 2 bad input (unknown flag, bad experiment file, value out of range)."
+)]
 pub struct Cli {
     /// Data folder (lake and experiment outputs).
     #[arg(long, global = true, default_value = "data")]
