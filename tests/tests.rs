@@ -161,7 +161,7 @@ fn cache_reuse_and_explained_invalidation() {
         assert_eq!(p.metadata().unwrap().modified().unwrap(), *t, "{} rewritten", p.display());
     }
 
-    // Change the controller's count rule: only evaluate, tables and report
+    // Change the controller's count rule: only evaluate and the aggregates
     // depend on it.
     let exp2 = write_quick_variant(dir.path(), "q.yaml", |t| t + "controller:\n  count_rule: 300\n");
     let o = run_in(dir.path(), &["plan", exp2.to_str().unwrap(), "--json"]);
@@ -169,7 +169,7 @@ fn cache_reuse_and_explained_invalidation() {
     let plan: Value = serde_json::from_slice(&o.stdout).unwrap();
     let stale: Vec<&Value> = plan["nodes"].as_array().unwrap().iter().filter(|n| !n["cached"].as_bool().unwrap()).collect();
     let stages: Vec<&str> = stale.iter().map(|n| n["stage"].as_str().unwrap()).collect();
-    assert!(stages.iter().all(|s| ["evaluate", "tables", "report"].contains(s)), "{stages:?}");
+    assert!(stages.iter().all(|s| ["evaluate", "tables", "controller", "report"].contains(s)), "{stages:?}");
     assert_eq!(stages.iter().filter(|s| **s == "evaluate").count(), 2);
     let why = stale.iter().find(|n| n["stage"] == "evaluate").unwrap()["reasons"].to_string();
     assert!(why.contains("parameter controller.count_rule changed 335 → 300"), "{why}");
@@ -324,7 +324,7 @@ fn show_status_and_gc() {
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success() && s.contains("stage: tables") && s.contains("improvement_pct"), "{s}");
     let o = run_in(dir.path(), &["status"]);
-    assert!(String::from_utf8_lossy(&o.stdout).contains("quick: 13 nodes, 13 in the lake"));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("quick: 14 nodes, 14 in the lake"));
     // An orphan is collected, referenced files are kept.
     let orphan = dir.path().join("data/lake/road").join(format!("{}.parquet", "0".repeat(64)));
     std::fs::write(&orphan, b"x").unwrap();

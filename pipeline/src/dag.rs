@@ -15,6 +15,7 @@
 //! | `thresholds` | 1 | selection | Tables 3-7, 3-8 |
 //! | `evaluate` | m × c × s | road, selection, thresholds | per-run RMS metrics, passive and semi-active |
 //! | `tables` | 1 | every evaluate | Tables 4-4..4-30 with Monte Carlo intervals |
+//! | `controller` | 1 | every evaluate | switches and time to the class state, per course, mass and part |
 //! | `report` | 1 | everything above | `tables.md` |
 //!
 //! Each node's parameters hold exactly what its stage reads, so an edit
@@ -47,13 +48,15 @@ pub enum Stage {
     Evaluate,
     /// Monte Carlo aggregation into Tables 4-4..4-30.
     Tables,
+    /// Controller behaviour over the seeds.
+    Controller,
     /// Markdown rendering of every table.
     Report,
 }
 
 impl Stage {
     /// Every stage in dependency order.
-    pub const ALL: [Stage; 11] = [
+    pub const ALL: [Stage; 12] = [
         Stage::Road,
         Stage::Grid,
         Stage::Extremes,
@@ -64,6 +67,7 @@ impl Stage {
         Stage::Thresholds,
         Stage::Evaluate,
         Stage::Tables,
+        Stage::Controller,
         Stage::Report,
     ];
 
@@ -80,6 +84,7 @@ impl Stage {
             Stage::Thresholds => "thresholds",
             Stage::Evaluate => "evaluate",
             Stage::Tables => "tables",
+            Stage::Controller => "controller",
             Stage::Report => "report",
         }
     }
@@ -232,9 +237,11 @@ impl Dag {
             }
         }
         let courses: Value = exp.sweep.course.iter().map(|c| (c.clone(), json!(exp.courses[c]))).collect::<serde_json::Map<_, _>>().into();
-        let tables = b.add(Stage::Tables, "tables".into(), json!({"courses": courses, "masses": masses}), evals);
+        let tables = b.add(Stage::Tables, "tables".into(), json!({"courses": courses, "masses": masses}), evals.clone());
+        let controller = b.add(Stage::Controller, "controller".into(), json!({"masses": masses}), evals);
         let mut rep_inputs: Vec<(String, usize)> = vec![
             ("tables".into(), tables),
+            ("controller".into(), controller),
             ("selection".into(), selection),
             ("thresholds".into(), thresholds),
             ("invariance".into(), invariance),
@@ -324,7 +331,7 @@ mod tests {
         let a = Dag::build(&Experiment::parse("name: t\n", Path::new("t.yaml")).unwrap());
         let b = Dag::build(&Experiment::parse("name: t\nsimulation: {dt_s: 0.0005}\n", Path::new("t.yaml")).unwrap());
         for (x, y) in a.nodes.iter().zip(&b.nodes) {
-            let downstream = matches!(x.stage, Stage::Road | Stage::Evaluate | Stage::Tables | Stage::Report);
+            let downstream = matches!(x.stage, Stage::Road | Stage::Evaluate | Stage::Tables | Stage::Controller | Stage::Report);
             assert_eq!(x.key != y.key, downstream, "{}", x.label);
         }
     }

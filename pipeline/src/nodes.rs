@@ -142,6 +142,7 @@ pub fn run(stage: Stage, params: &Value, inputs: &[(String, Table)], progress: P
         Stage::Thresholds => run_thresholds(params, inputs),
         Stage::Evaluate => run_evaluate(params, inputs, progress),
         Stage::Tables => run_tables(params, inputs),
+        Stage::Controller => run_controller(inputs),
         Stage::Report => crate::report::run(params, inputs),
     }
 }
@@ -812,6 +813,48 @@ fn recording_of(id: &str, dt: f64, prof: &road::Profile, hp: &sim::History, hs: 
 }
 
 // ---------------------------------------------------------------- tables
+
+/// Controller metrics of the `evaluate` tables.
+pub const CONTROLLER_METRICS: [&str; 3] = ["switches", "time_to_class_state_s", "class_state"];
+
+fn run_controller(inputs: &[(String, Table)]) -> Result<Output, NodeError> {
+    let mut all = Table::new();
+    for (_, t) in inputs_with(inputs, "evaluate/") {
+        all.append(t)?;
+    }
+    let semi = crate::montecarlo::only_metrics(&all, &CONTROLLER_METRICS)?;
+    let stats = semi.group_stats(&["course", "mass_kg", "part", "metric"], "value")?;
+    let (mean, sd, n) = (stats.f64s("mean")?, stats.f64s("std")?, stats.i64s("n")?);
+    let half: Vec<f64> = (0..stats.num_rows())
+        .map(|i| if n[i] > 1 { crate::montecarlo::t975(n[i] as usize - 1) * sd[i] / (n[i] as f64).sqrt() } else { f64::NAN })
+        .collect();
+    // Extremes over the seeds, from the per-seed rows.
+    let (c, m, p, me, v) = (semi.strs("course")?, semi.f64s("mass_kg")?, semi.strs("part")?, semi.strs("metric")?, semi.f64s("value")?);
+    let mut ext: BTreeMap<(String, u64, String, String), (f64, f64)> = BTreeMap::new();
+    for i in 0..semi.num_rows() {
+        let e = ext.entry((c[i].clone(), m[i].to_bits(), p[i].clone(), me[i].clone())).or_insert((f64::INFINITY, f64::NEG_INFINITY));
+        // NaN (never reached) propagates into the maximum on purpose.
+        e.0 = e.0.min(v[i]);
+        e.1 = if v[i].is_nan() || e.1.is_nan() { f64::NAN } else { e.1.max(v[i]) };
+    }
+    let (sc, sm, sp, sme) = (stats.strs("course")?, stats.f64s("mass_kg")?, stats.strs("part")?, stats.strs("metric")?);
+    let key = |i: usize| (sc[i].clone(), sm[i].to_bits(), sp[i].clone(), sme[i].clone());
+    let mins: Vec<f64> = (0..stats.num_rows()).map(|i| ext.get(&key(i)).map(|e| e.0).unwrap_or(f64::NAN)).collect();
+    let maxs: Vec<f64> = (0..stats.num_rows()).map(|i| ext.get(&key(i)).map(|e| e.1).unwrap_or(f64::NAN)).collect();
+    let table = Table::builder()
+        .with_str("course", sc.to_vec())
+        .with_f64("mass_kg", sm.to_vec())
+        .with_str("part", sp.to_vec())
+        .with_str("metric", sme.to_vec())
+        .with_f64("mean", mean.to_vec())
+        .with_f64("ci95_low", mean.iter().zip(&half).map(|(a, h)| a - h).collect())
+        .with_f64("ci95_high", mean.iter().zip(&half).map(|(a, h)| a + h).collect())
+        .with_f64("min", mins)
+        .with_f64("max", maxs)
+        .with_i64("n_seeds", n.to_vec())
+        .build()?;
+    Ok(Output { table, ..Default::default() })
+}
 
 fn run_tables(params: &Value, inputs: &[(String, Table)]) -> Result<Output, NodeError> {
     let st = Stage::Tables;

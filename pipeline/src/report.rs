@@ -133,6 +133,21 @@ pub fn run(params: &Value, inputs: &[(String, Table)]) -> Result<Output, NodeErr
         let _ = writeln!(md);
     }
     sections.push("4-x");
+
+    // Controller behaviour.
+    let ctl = input(inputs, "controller")?;
+    let _ = writeln!(md, "## Controller behaviour (semi-active runs, over the road seeds)\n");
+    let _ = writeln!(md, "State switches per part, and the time from a segment's start until the controller first holds the segment's own class state (A → 4 … D → 1; NaN: never).\n");
+    let _ = writeln!(md, "| course | mass (kg) | part | metric | mean [95 % CI] | min | max | seeds |\n|---|---|---|---|---|---|---|---|");
+    let (c, m, p, me) = (ctl.strs("course")?, ctl.f64s("mass_kg")?, ctl.strs("part")?, ctl.strs("metric")?);
+    let (mean, lo, hi, mn, mx, n) = (ctl.f64s("mean")?, ctl.f64s("ci95_low")?, ctl.f64s("ci95_high")?, ctl.f64s("min")?, ctl.f64s("max")?, ctl.i64s("n_seeds")?);
+    for i in 0..ctl.num_rows() {
+        if me[i] == "class_state" {
+            continue;
+        }
+        let _ = writeln!(md, "| {} | {} | {} | {} | {:.2} [{:.2}, {:.2}] | {:.2} | {:.2} | {} |", c[i], m[i], p[i], me[i], mean[i], lo[i], hi[i], mn[i], mx[i], n[i]);
+    }
+    sections.push("controller");
     let table = Table::builder().with_str("section", sections).build()?;
     Ok(Output { table, texts: vec![("tables.md".into(), md)], ..Default::default() })
 }
