@@ -4,7 +4,7 @@ export CARGO_TARGET_DIR ?= $(HOME)/.cache/susplab-target
 SUSPLAB = $(CARGO_TARGET_DIR)/release/susplab
 PYTHON ?= python3
 
-.PHONY: all run quick thesis thesis-check test pydeps bench clean build
+.PHONY: all run quick thesis thesis-published thesis-lag thesis-check test pydeps bench clean build
 
 all: run
 
@@ -21,6 +21,14 @@ quick: build
 ## The thesis reproduction: data/experiments/thesis/ (tables.md, tables_4.parquet, ...).
 thesis: build
 	$(SUSPLAB) run experiments/thesis.yaml
+
+## The thesis with Appendix C's published thresholds (a faithful replay).
+thesis-published: build
+	$(SUSPLAB) run experiments/thesis_published.yaml
+
+## Past the thesis: a 2 s first-order lag on the spring's stiffness changes.
+thesis-lag: build
+	$(SUSPLAB) run experiments/thesis_lag.yaml
 
 ## The reading notes' §7 criteria on the full reproduction's outputs.
 thesis-check: thesis
