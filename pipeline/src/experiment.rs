@@ -602,4 +602,18 @@ mod tests {
     fn embedded_default_is_valid() {
         parse(EMBEDDED_DEFAULT).unwrap();
     }
+
+    /// Every shipped experiment parses and validates.
+    #[test]
+    fn shipped_experiments_are_valid() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments");
+        let mut n = 0;
+        for f in std::fs::read_dir(dir).unwrap().flatten() {
+            if f.path().extension().is_some_and(|e| e == "yaml") {
+                Experiment::load(&f.path()).unwrap_or_else(|e| panic!("{e}"));
+                n += 1;
+            }
+        }
+        assert!(n >= 4, "{n} experiments");
+    }
 }
