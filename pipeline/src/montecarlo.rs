@@ -36,6 +36,12 @@ pub fn t975(dof: usize) -> f64 {
     z + (z.powi(3) + z) / (4.0 * v) + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * v * v)
 }
 
+/// Half-width of the 95 % interval of a mean of `n` samples with sample
+/// standard deviation `sd`: `t_{0.975, n-1} sd / √n` (NaN for `n < 2`).
+pub fn ci95_half(sd: f64, n: i64) -> f64 {
+    if n > 1 { t975(n as usize - 1) * sd / (n as f64).sqrt() } else { f64::NAN }
+}
+
 /// Aggregates the concatenated `evaluate` tables (module doc). `courses`
 /// maps course name → segments `(S0, km/h, s)` for the published join.
 pub fn aggregate(all: &Table, courses: &BTreeMap<String, Vec<(f64, f64, f64)>>) -> Result<Table, NodeError> {
@@ -103,10 +109,10 @@ pub fn aggregate(all: &Table, courses: &BTreeMap<String, Vec<(f64, f64, f64)>>) 
     let rows = stats.num_rows();
     let mut out = (vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
     for i in 0..rows {
-        let half = if n[i] > 1 { t975(n[i] as usize - 1) * sd[i] / (n[i] as f64).sqrt() } else { f64::NAN };
+        let half = ci95_half(sd[i], n[i]);
         let (imp_mean, imp_lo, imp_hi) = match (s[i].as_str(), ilookup.get(&(c[i].clone(), m[i].to_bits(), p[i].clone(), me[i].clone()))) {
             ("semi_active", Some(&(im, isd, inn))) => {
-                let h = if inn > 1 { t975(inn as usize - 1) * isd / (inn as f64).sqrt() } else { f64::NAN };
+                let h = ci95_half(isd, inn);
                 (Some(im), Some(im - h), Some(im + h))
             }
             _ => (None, None, None),

@@ -825,9 +825,7 @@ fn run_controller(inputs: &[(String, Table)]) -> Result<Output, NodeError> {
     let semi = crate::montecarlo::only_metrics(&all, &CONTROLLER_METRICS)?;
     let stats = semi.group_stats(&["course", "mass_kg", "part", "metric"], "value")?;
     let (mean, sd, n) = (stats.f64s("mean")?, stats.f64s("std")?, stats.i64s("n")?);
-    let half: Vec<f64> = (0..stats.num_rows())
-        .map(|i| if n[i] > 1 { crate::montecarlo::t975(n[i] as usize - 1) * sd[i] / (n[i] as f64).sqrt() } else { f64::NAN })
-        .collect();
+    let half: Vec<f64> = (0..stats.num_rows()).map(|i| crate::montecarlo::ci95_half(sd[i], n[i])).collect();
     // Extremes over the seeds, from the per-seed rows.
     let (c, m, p, me, v) = (semi.strs("course")?, semi.f64s("mass_kg")?, semi.strs("part")?, semi.strs("metric")?, semi.f64s("value")?);
     let mut ext: BTreeMap<(String, u64, String, String), (f64, f64)> = BTreeMap::new();
