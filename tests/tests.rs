@@ -379,6 +379,24 @@ fn thesis_failures(exp_dir: &Path, passive_tol: f64, last_digit: f64) -> Vec<Str
     if sign_cells == 0 {
         fails.push("no semi-active cell was compared".into());
     }
+    // The mass-invariant designs (Table 3-6) against the published ones:
+    // damping within 3 %, stiffness within 2 % for C, B and A. (D's
+    // published stiffness, 19278.61 N/m, is 9 % above the exact optimum of
+    // its rule, which sits on the ks = 17600 N/m bound: not checked.)
+    let (sel, _, _) = Lake::read_path(&exp_dir.join("selection.parquet")).unwrap();
+    let (scope, class, ks, cs) = (sel.strs("scope").unwrap(), sel.strs("class").unwrap(), sel.f64s("ks").unwrap(), sel.f64s("cs").unwrap());
+    for i in 0..sel.num_rows() {
+        if scope[i] != "all_masses" {
+            continue;
+        }
+        let p = published::SELECTION.iter().find(|r| r.0 == 0.0 && r.1 == class[i]).unwrap();
+        if (cs[i] / p.3 - 1.0).abs() > 0.03 {
+            fails.push(format!("Table 3-6 class {}: cs {:.1} vs published {}", class[i], cs[i], p.3));
+        }
+        if class[i] != "D" && (ks[i] / p.2 - 1.0).abs() > 0.02 {
+            fails.push(format!("Table 3-6 class {}: ks {:.1} vs published {}", class[i], ks[i], p.2));
+        }
+    }
     // Class-state entry within 30 s on the A and D segments of course 1, and
     // switch counts reported for every course.
     let mut evaluated = 0;
