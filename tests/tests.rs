@@ -524,3 +524,24 @@ fn every_table_moves_with_the_vehicle() {
     let md = std::fs::read_to_string(dir.path().join("data/experiments/quick_kt/tables.md")).unwrap();
     assert!(md.contains("Table 3-1") && md.contains("published"));
 }
+
+/// Two runs of the same experiment at once on one data folder: both
+/// succeed, and every lake file is whole and identical to a lone run's.
+#[test]
+fn concurrent_runs_do_not_clobber() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    let spawn = || bin().current_dir(dir.path()).args(["--data", "data", "-q", "run", exp.to_str().unwrap()]).spawn().unwrap();
+    let (mut a, mut b) = (spawn(), spawn());
+    assert!(a.wait().unwrap().success() && b.wait().unwrap().success());
+    let lone = tempfile::tempdir().unwrap();
+    let exp2 = write_quick_variant(lone.path(), "q.yaml", |t| t);
+    assert!(run_in(lone.path(), &["-q", "run", exp2.to_str().unwrap()]).status.success());
+    let (x, y) = (lake_files(&dir.path().join("data")), lake_files(&lone.path().join("data")));
+    assert_eq!(x.iter().map(|p| p.file_name()).collect::<Vec<_>>(), y.iter().map(|p| p.file_name()).collect::<Vec<_>>());
+    for (p, q) in x.iter().zip(&y) {
+        if p.extension().is_some_and(|e| e == "parquet") {
+            assert_eq!(std::fs::read(p).unwrap(), std::fs::read(q).unwrap(), "{}", p.display());
+        }
+    }
+}
