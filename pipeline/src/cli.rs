@@ -210,7 +210,10 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                 let stale = plan.status.iter().filter(|s| matches!(s, Status::Stale(_))).count();
                 println!("experiment {}: {} nodes, {} cached, {} to run", exp.name, dag.nodes.len(), dag.nodes.len() - stale, stale);
                 for (n, s) in dag.nodes.iter().zip(&plan.status) {
-                    let inputs: Vec<String> = n.inputs.iter().map(|(r, i)| format!("{r}={}", &dag.nodes[*i].key[..8])).collect();
+                    let mut inputs: Vec<String> = n.inputs.iter().take(6).map(|(r, i)| format!("{r}={}", &dag.nodes[*i].key[..8])).collect();
+                    if n.inputs.len() > 6 {
+                        inputs.push(format!("… and {} more inputs (--json lists all)", n.inputs.len() - 6));
+                    }
                     match s {
                         Status::Cached => println!("  cached  {} {}  {}", &n.key[..12], n.label, inputs.join(" ")),
                         Status::Stale(why) => {

@@ -99,6 +99,8 @@ impl Stage {
             Stage::Tables => 2,
             // 2: Tables 4-x in the thesis' layout.
             Stage::Report => 2,
+            // 2: the vehicle parameter holds the unsprung part only.
+            Stage::Selection => 2,
             _ => 1,
         }
     }
@@ -204,7 +206,7 @@ impl Dag {
             "selection".into(),
             json!({
                 "rules": exp.selection.rules, "cap_road_s0": exp.selection.cap_road_s0,
-                "masses": masses, "vehicle": vehicle(0.0), "objectives": objectives,
+                "masses": masses, "vehicle": {"mus": v.unsprung_mass_kg, "kt": v.tire_stiffness_n_per_m}, "objectives": objectives,
             }),
             sel_inputs,
         );

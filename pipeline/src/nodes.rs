@@ -446,7 +446,12 @@ fn run_selection(params: &Value, inputs: &[(String, Table)]) -> Result<Output, N
     let rules: Vec<Rule> = p(st, params, "rules")?;
     let cap_s0: f64 = p(st, params, "cap_road_s0")?;
     let masses: Vec<f64> = p(st, params, "masses")?;
-    let vp: VehicleP = p(st, params, "vehicle")?;
+    #[derive(Deserialize)]
+    struct Unsprung {
+        mus: f64,
+        kt: f64,
+    }
+    let vp: Unsprung = p(st, params, "vehicle")?;
     let o: ObjectivesP = p(st, params, "objectives")?;
     let cap_grid = SpectralGrid::new(RoadInput::new(cap_s0, o.speed_kmh / 3.6)?, Band::new(o.band_hz[0], o.band_hz[1])?, o.nodes);
     let paretos = inputs_with(inputs, "pareto/");
