@@ -101,6 +101,8 @@ impl Stage {
             Stage::Report => 2,
             // 2: the vehicle parameter holds the unsprung part only.
             Stage::Selection => 2,
+            // 2: figure title.
+            Stage::Invariance => 2,
             _ => 1,
         }
     }

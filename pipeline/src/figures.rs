@@ -115,7 +115,7 @@ pub fn overlay(masses: &[String], norms: &[Vec<[f64; 4]>], below: f64) -> Vec<u8
         })
         .collect();
     Figure {
-        title: format!("Overlay of the masses' normalised sets where handling < {below}"),
+        title: format!("Normalised sets of all masses where handling < {below} (Fig. 3-8)"),
         xlabel: "normalised comfort".into(),
         panels: vec![Panel { title: "normalised rattle against normalised comfort".into(), ylabel: "rattle".into(), series }],
         width: 900,
