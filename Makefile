@@ -4,7 +4,7 @@ export CARGO_TARGET_DIR ?= $(HOME)/.cache/susplab-target
 SUSPLAB = $(CARGO_TARGET_DIR)/release/susplab
 PYTHON ?= python3
 
-.PHONY: all run quick thesis thesis-published thesis-lag thesis-check test pydeps bench clean build
+.PHONY: all run quick thesis thesis-published thesis-lag thesis-hysteresis thesis-check test pydeps bench clean build
 
 all: run
 
@@ -29,6 +29,10 @@ thesis-published: build
 ## Past the thesis: a 2 s first-order lag on the spring's stiffness changes.
 thesis-lag: build
 	$(SUSPLAB) run experiments/thesis_lag.yaml
+
+## Past the thesis: 10 % hysteresis on the controller thresholds.
+thesis-hysteresis: build
+	$(SUSPLAB) run experiments/thesis_hysteresis.yaml
 
 ## The reading notes' §7 criteria on the full reproduction's outputs.
 thesis-check: thesis

@@ -395,7 +395,7 @@ const KNOWN_FIELDS: &[&str] = &[
     "nodes", "dt_s", "s0", "duration_s", "population", "generations", "sbx_eta", "crossover_prob", "mutation_eta",
     "seed", "hv_samples", "n", "rules", "cap_road_s0", "class", "targets", "weights", "max_suspension_rms_m", "combine",
     "source", "placement", "mass_kg", "sample_rate_hz", "window", "count_rule", "deadband", "initial_state",
-    "stiffness_lag_s", "rrd_seeds", "course", "count", "start",
+    "stiffness_lag_s", "hysteresis", "rrd_seeds", "course", "count", "start",
 ];
 
 /// The experiment compiled into the repository, run when none is named.

@@ -21,6 +21,12 @@
 //! at most one per sample, and are recounted only when the state (and with
 //! it the thresholds) changes.
 //!
+//! **Hysteresis** (optional, beyond the thesis: its "statistical deadband"
+//! future work). With `hysteresis = h > 0` a boundary the current state has
+//! not crossed counts against `(1 + h) ·` its threshold and a boundary it
+//! has crossed against `(1 - h) ·` its threshold, so a road hovering at a
+//! boundary no longer flips the state back and forth. `h = 0` is the thesis.
+//!
 //! The thesis switches `(ks, cs)` instantly. The pneumatic spring is slow, so
 //! [`Switched`] can give the stiffness a first-order lag (time constant
 //! `tau` \[s\], updated at the controller rate); damping still switches at
@@ -57,6 +63,8 @@ pub struct LookupSettings {
     pub deadband: usize,
     /// Initial state, 1..=4 (3).
     pub initial_state: usize,
+    /// Relative hysteresis on the thresholds, in [0, 1) (0: the thesis).
+    pub hysteresis: f64,
 }
 
 impl Default for LookupSettings {
@@ -67,6 +75,7 @@ impl Default for LookupSettings {
             count_rule: 335,
             deadband: 500,
             initial_state: 3,
+            hysteresis: 0.0,
         }
     }
 }
@@ -134,6 +143,15 @@ impl LookupTable {
         count("count_rule", settings.count_rule, 1, settings.window)?;
         count("deadband", settings.deadband, 1, 10_000_000)?;
         count("initial_state", settings.initial_state, 1, 4)?;
+        if !(0.0..1.0).contains(&settings.hysteresis) {
+            return Err(ModelError {
+                quantity: "controller hysteresis",
+                symbol: "hysteresis",
+                value: settings.hysteresis,
+                unit: "",
+                allowed: "a number in [0, 1)".into(),
+            });
+        }
         Ok(Self {
             settings,
             thresholds,
@@ -151,8 +169,12 @@ impl LookupTable {
         self.switches
     }
 
+    /// The current state's thresholds with hysteresis applied: boundary `b`
+    /// (0 = C↔D, 1 = B↔C, 2 = A↔B) is crossed when `state <= b + 1`.
     fn thr(&self) -> [f64; 3] {
-        self.thresholds.0[self.state - 1]
+        let t = self.thresholds.0[self.state - 1];
+        let h = self.settings.hysteresis;
+        std::array::from_fn(|b| if self.state <= b + 1 { t[b] * (1.0 - h) } else { t[b] * (1.0 + h) })
     }
 
     fn recount(&mut self) {
@@ -369,6 +391,27 @@ mod tests {
             let expect = 35200.0 - (35200.0 - 28000.0) * (1.0 - alpha).powi(i as i32 + 1);
             assert!((ks[k0 + i] - expect).abs() < 1e-6, "tick {i}: {} vs {expect}", ks[k0 + i]);
         }
+    }
+
+    /// Hysteresis: a signal just above the B↔C boundary of state 3 moves
+    /// the thesis' controller (h = 0) to state 2, but not one with h = 0.1;
+    /// and in state 2 a signal just below that boundary keeps h = 0.1 in
+    /// state 2 while h = 0 drops back to 3.
+    #[test]
+    fn hysteresis_holds_the_state_near_a_boundary() {
+        let run = |h: f64, start: usize, amp: f64| {
+            let s = LookupSettings { hysteresis: h, initial_state: start, ..Default::default() };
+            let mut c = LookupTable::new(s, thresholds()).unwrap();
+            *feed(&mut c, amp, 1600).last().unwrap()
+        };
+        // feed() puts 2·amp on half the samples; state 3's B<->C is 7.5,
+        // state 2's is 8.0.
+        assert_eq!(run(0.0, 3, 7.6 / 2.0), 2);
+        assert_eq!(run(0.1, 3, 7.6 / 2.0), 3);
+        assert_eq!(run(0.0, 2, 7.9 / 2.0), 3);
+        assert_eq!(run(0.1, 2, 7.9 / 2.0), 2);
+        let bad = LookupSettings { hysteresis: 1.5, ..Default::default() };
+        assert!(LookupTable::new(bad, thresholds()).is_err());
     }
 
     #[test]
