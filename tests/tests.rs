@@ -100,6 +100,7 @@ fn metrics_rejects_bad_input() {
     let o = bin().args(base).arg("--frobnicate").output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--frobnicate"));
+    assert_eq!(stderr(&o).trim().lines().count(), 1, "{}", stderr(&o));
 }
 
 // ------------------------------------------------------------- thesis tables
