@@ -166,6 +166,32 @@ impl Dag {
         (0..self.nodes.len()).filter(|&i| keep[i]).collect()
     }
 
+    /// The DAG restricted to the nodes where `keep` is true, renumbered in
+    /// the same order. Every input of a kept node must be kept.
+    ///
+    /// # Panics
+    /// If a kept node reads a dropped one (a programming error).
+    pub fn retain(self, keep: &[bool]) -> Dag {
+        let mut new_index = vec![usize::MAX; self.nodes.len()];
+        let mut nodes = vec![];
+        for (i, mut n) in self.nodes.into_iter().enumerate() {
+            if !keep[i] {
+                continue;
+            }
+            for (role, j) in n.inputs.iter_mut() {
+                assert!(
+                    new_index[*j] != usize::MAX,
+                    "{} keeps {role} but not its node",
+                    n.label
+                );
+                *j = new_index[*j];
+            }
+            new_index[i] = nodes.len();
+            nodes.push(n);
+        }
+        Dag { nodes }
+    }
+
     /// For each node, the nodes that read it.
     pub fn dependents(&self) -> Vec<Vec<usize>> {
         let mut out = vec![vec![]; self.nodes.len()];

@@ -25,6 +25,8 @@ pub enum Style {
     Step,
     /// Dots.
     Points,
+    /// Large markers (a few labelled points).
+    Markers,
 }
 
 /// One series of a panel.
@@ -254,11 +256,19 @@ impl Figure {
                                 .into_iter()
                                 .map(|pt| Circle::new(pt, 2, color.filled())),
                         ),
+                        Style::Markers => chart.draw_series(
+                            s.x.iter()
+                                .zip(&s.y)
+                                .filter(|(a, b)| a.is_finite() && b.is_finite())
+                                .map(|(a, b)| Circle::new((*a, *b), 6, color.filled())),
+                        ),
                     }
                     .expect("SVG into a string");
-                    drawn.label(s.label.as_str()).legend(move |(lx, ly)| {
-                        Rectangle::new([(lx, ly - 4), (lx + 16, ly + 4)], color.filled())
-                    });
+                    if !s.label.is_empty() {
+                        drawn.label(s.label.as_str()).legend(move |(lx, ly)| {
+                            Rectangle::new([(lx, ly - 4), (lx + 16, ly + 4)], color.filled())
+                        });
+                    }
                 }
                 if p.series.iter().any(|s| !s.label.is_empty()) {
                     chart

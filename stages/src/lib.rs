@@ -21,6 +21,7 @@
 
 pub mod closed_loop;
 pub mod comfort;
+pub mod comparison;
 pub mod controller;
 pub mod design;
 pub mod error;

@@ -113,8 +113,14 @@ impl ObjectivesP {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SegmentP {
-    /// Roughness S0 \[m³\].
+    /// Roughness S0 \[m³\] (thesis convention; for an ISO 8608 segment
+    /// the equivalent that gives its road class).
     pub s0: f64,
+    /// The ISO 8608 spectrum `(Gd(n0) [m³], w, [n_lo, n_hi] [cycles/m])`
+    /// of an ISO-form segment (absent for a thesis-form one, so the keys
+    /// of thesis courses do not move).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub iso: Option<(f64, f64, [f64; 2])>,
     /// Speed \[km/h\].
     pub speed_kmh: f64,
     /// Duration \[s\].
@@ -128,7 +134,8 @@ pub fn segments_of(exp: &Experiment, name: &str) -> Vec<SegmentP> {
         .map(|segs| {
             segs.iter()
                 .map(|s| SegmentP {
-                    s0: s.s0,
+                    s0: s.class_s0(),
+                    iso: s.iso(),
                     speed_kmh: s.speed_kmh,
                     duration_s: s.duration_s,
                 })

@@ -14,16 +14,27 @@
 //! | `evaluate` | compute | mass × course × seed | road, selection, thresholds | per-run RMS metrics, passive and semi-active |
 //! | `tables` | compute | 1 | evaluate@run | Tables 4-4..4-30 with Monte Carlo intervals |
 //! | `controller` | compute | 1 | evaluate@run | switches and time to the class state |
+//! | `control_run` | compute | controller × mass × course × seed | road (selection, thresholds for the lookup laws) | one law's metrics per part |
+//! | `controllers` | compute | 1 | run@controller@run | every law against the baseline: means, intervals, paired improvements |
 //! | `figures` | presentation | 1 | pareto@m, grid@m, extremes@m | Figs. 3-5..3-8 |
 //! | `record` | presentation | mass × course × recorded seed | road, selection, thresholds | time histories: Parquet, `.rrd`, figures |
 //! | `report` | presentation | 1 | tables, controller, selection, thresholds, invariance, extremes@m, ga_quality@m | `tables.md` |
+//! | `controllers_report` | presentation | 1 | controllers | `controllers.md`, trade-off figures |
+//!
+//! **Targets.** An experiment's `targets` (stage names) keep only the
+//! nodes of those stages, everything they read, and the presentation
+//! nodes all of whose inputs are kept ([`build`]); a controller study
+//! without lookup laws then runs no GA.
 //!
 //! **Adding a stage** is one new module implementing
 //! [`crate::stage::Stage`] and one line in [`STAGES`], after the stages it
 //! reads. Nothing else in the engine names it.
 
 pub mod common;
+pub mod control_run;
 pub mod controller;
+pub mod controllers;
+pub mod controllers_report;
 pub mod evaluate;
 pub mod extremes;
 pub mod figures;
@@ -44,7 +55,7 @@ use crate::experiment::Experiment;
 use crate::stage::FieldError;
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 14] = [
+pub static STAGES: [StageEntry; 17] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -56,9 +67,12 @@ pub static STAGES: [StageEntry; 14] = [
     entry::<evaluate::Evaluate>(),
     entry::<tables::Tables>(),
     entry::<controller::Controller>(),
+    entry::<control_run::ControlRun>(),
+    entry::<controllers::Controllers>(),
     entry::<figures::Figures>(),
     entry::<record::Record>(),
     entry::<report::Report>(),
+    entry::<controllers_report::ControllersReport>(),
 ];
 
 /// The stage called `name`.
@@ -73,7 +87,51 @@ pub fn build(exp: &Experiment) -> Result<Dag, FieldError> {
     for s in &STAGES {
         (s.expand)(exp, &mut b)?;
     }
-    Ok(b.finish())
+    let dag = b.finish();
+    if exp.targets.is_empty() {
+        return Ok(dag);
+    }
+    let mut keep = vec![false; dag.nodes.len()];
+    for (i, t) in exp.targets.iter().enumerate() {
+        let Some(entry) = stage(t) else {
+            let names: Vec<&str> = STAGES.iter().map(|s| s.name).collect();
+            return Err(FieldError::new(
+                format!("targets[{i}]"),
+                format!("unknown stage {t:?}: the stages are {}", names.join(", ")),
+            ));
+        };
+        let nodes: Vec<usize> = (0..dag.nodes.len())
+            .filter(|&j| dag.nodes[j].stage.name == entry.name)
+            .collect();
+        if nodes.is_empty() {
+            return Err(FieldError::new(
+                format!("targets[{i}]"),
+                format!(
+                    "stage {t:?} has no nodes in this experiment (e.g. `controllers` needs controllers.laws)"
+                ),
+            ));
+        }
+        for j in nodes {
+            keep[j] = true;
+        }
+    }
+    // Inputs precede their readers: one backward pass keeps every ancestor.
+    for i in (0..dag.nodes.len()).rev() {
+        if keep[i] {
+            for &(_, j) in &dag.nodes[i].inputs {
+                keep[j] = true;
+            }
+        }
+    }
+    for (i, n) in dag.nodes.iter().enumerate() {
+        if n.stage.kind == crate::stage::Kind::Presentation
+            && !n.inputs.is_empty()
+            && n.inputs.iter().all(|(_, j)| keep[*j])
+        {
+            keep[i] = true;
+        }
+    }
+    Ok(dag.retain(&keep))
 }
 
 #[cfg(test)]

@@ -10,6 +10,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
+use stages::iso8608::{self, IsoSpectrum, RandomSegment, RoadSpectrum};
 use stages::road::{self, Band, Harmonics};
 
 /// The stage.
@@ -73,7 +74,28 @@ impl Stage for Road {
     fn run(p: Params, _inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
         let c = course(&p.course)?;
         let dt = p.dt_s;
-        let prof = road::synthesize(&c, dt, Band::new(p.band_hz[0], p.band_hz[1])?, p.seed)?;
+        let band = Band::new(p.band_hz[0], p.band_hz[1])?;
+        // A course with an ISO 8608 segment takes the synthesis of both
+        // conventions; a thesis-only course the thesis' own (bit-identical
+        // where both apply, stages::iso8608).
+        let prof = if p.course.iter().any(|s| s.iso.is_some()) {
+            let segs = p
+                .course
+                .iter()
+                .zip(&c.segments)
+                .map(|(s, seg)| match s.iso {
+                    Some((g, w, b)) => Ok(RandomSegment::new(
+                        RoadSpectrum::Iso(IsoSpectrum::new(g, w, b[0], b[1])?),
+                        s.speed_kmh,
+                        s.duration_s,
+                    )?),
+                    None => Ok(RandomSegment::from_thesis(seg, band)),
+                })
+                .collect::<Result<Vec<_>, stages::ModelError>>()?;
+            iso8608::synthesize(&segs, dt, p.seed)?
+        } else {
+            road::synthesize(&c, dt, band, p.seed)?
+        };
         let h = &prof.harmonics;
         let (mut seg, mut k, mut f, mut a, mut th, mut start, mut end) =
             (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);

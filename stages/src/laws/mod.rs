@@ -49,6 +49,7 @@ pub mod passive;
 pub mod sh_add;
 pub mod skyhook_continuous;
 pub mod skyhook_on_off;
+pub mod spec;
 
 #[cfg(test)]
 mod reference_case;
@@ -63,6 +64,7 @@ pub use passive::Passive;
 pub use sh_add::ShAdd;
 pub use skyhook_continuous::SkyhookContinuous;
 pub use skyhook_on_off::SkyhookOnOff;
+pub use spec::{LawSpec, LookupParts};
 
 use crate::closed_loop::{Sample, run};
 use crate::controller::LookupTable;

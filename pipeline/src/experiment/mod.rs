@@ -19,6 +19,10 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+pub mod controllers;
+pub use controllers::{ControllerEntry, ControllersSpec, LawKind};
+use stages::laws::LawSpec;
+
 /// A located problem with an experiment file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExperimentError {
@@ -115,6 +119,18 @@ pub struct Experiment {
     /// Values to expand as a cartesian product.
     #[serde(default)]
     pub sweep: SweepSpec,
+    /// Control laws compared on the sweep's roads (none by default).
+    #[serde(default, skip_serializing_if = "controllers_empty")]
+    pub controllers: ControllersSpec,
+    /// Stages whose results are wanted; the DAG keeps only them, what they
+    /// read, and the presentation nodes of what is kept (empty: every
+    /// stage).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub targets: Vec<String>,
+}
+
+fn controllers_empty(c: &ControllersSpec) -> bool {
+    *c == ControllersSpec::default()
 }
 
 /// Vehicle parameters \[SI\].
@@ -202,12 +218,27 @@ impl Default for SimulationSpec {
     }
 }
 
-/// One course segment.
+/// One course segment: in the thesis' convention (`s0`, two slopes, the
+/// temporal band `objectives.band_hz`) or in ISO 8608's (`gd_n0` at
+/// `n0 = 0.1` cycle/m, waviness `w`, a spatial band in cycles/m); see
+/// `stages::iso8608` for both and their conversion.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SegmentSpec {
-    /// Roughness \[m³\].
+    /// Roughness `S0 = S(1/2π cycle/m)` \[m³\] (thesis convention); NaN
+    /// for an ISO 8608 segment ([`SegmentSpec::class_s0`] gives its
+    /// equivalent).
+    #[serde(default = "nan", skip_serializing_if = "is_nan")]
     pub s0: f64,
+    /// ISO 8608 `Gd(n0)` \[m³\] at `n0 = 0.1` cycle/m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gd_n0: Option<f64>,
+    /// ISO 8608 waviness `w` (2 by default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waviness: Option<f64>,
+    /// ISO 8608 spatial band \[cycles/m\] (0.011–2.83 by default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub band_cycles_per_m: Option<[f64; 2]>,
     /// Speed \[km/h\].
     pub speed_kmh: f64,
     /// Duration \[s\] (100 by default, reading notes §2).
@@ -219,10 +250,67 @@ fn default_duration() -> f64 {
     100.0
 }
 
+fn nan() -> f64 {
+    f64::NAN
+}
+
+fn is_nan(x: &f64) -> bool {
+    x.is_nan()
+}
+
+impl SegmentSpec {
+    /// The ISO 8608 spectrum of an ISO-form segment: `(Gd(n0), w, [n_lo,
+    /// n_hi])`; `None` for a thesis-form one.
+    pub fn iso(&self) -> Option<(f64, f64, [f64; 2])> {
+        let (lo, hi) = stages::iso8608::ISO_BAND;
+        self.gd_n0.map(|g| {
+            (
+                g,
+                self.waviness.unwrap_or(2.0),
+                self.band_cycles_per_m.unwrap_or([lo, hi]),
+            )
+        })
+    }
+
+    /// The thesis-convention roughness of the segment: `s0`, or for an
+    /// ISO 8608 segment the `S0` whose spectrum matches `Gd` at `1/2π`
+    /// cycle/m (`stages::iso8608::s0_from_gd_n0`), which places it in a
+    /// road class.
+    pub fn class_s0(&self) -> f64 {
+        match self.iso() {
+            Some((g, w, _)) => stages::iso8608::s0_from_gd_n0(g, w),
+            None => self.s0,
+        }
+    }
+
+    /// Checks that exactly one convention is given; an error names what
+    /// is wrong or missing.
+    fn resolve(&mut self) -> Result<(), String> {
+        match (self.iso(), self.s0.is_nan()) {
+            (None, true) => Err("give the roughness: s0 (thesis convention, m³) or gd_n0 (ISO 8608, m³ at 0.1 cycle/m)".into()),
+            (Some(_), false) => Err("give s0 (thesis convention) or gd_n0 (ISO 8608), not both".into()),
+            (None, false) => {
+                if self.waviness.is_some() || self.band_cycles_per_m.is_some() {
+                    Err("waviness and band_cycles_per_m belong to an ISO 8608 segment: give gd_n0 instead of s0".into())
+                } else {
+                    Ok(())
+                }
+            }
+            (Some((g, w, b)), true) => {
+                stages::iso8608::IsoSpectrum::new(g, w, b[0], b[1]).map_err(|e| e.to_string())?;
+                Ok(())
+            }
+        }
+    }
+}
+
 /// The thesis' three courses (Tables 4-1..4-3).
 pub fn default_courses() -> BTreeMap<String, Vec<SegmentSpec>> {
     let seg = |s0: f64, v: f64| SegmentSpec {
         s0,
+        gd_n0: None,
+        waviness: None,
+        band_cycles_per_m: None,
         speed_kmh: v,
         duration_s: 100.0,
     };
@@ -555,7 +643,7 @@ impl Default for SweepSpec {
 }
 
 /// The experiment compiled into the repository, run when none is named.
-pub const EMBEDDED_DEFAULT: &str = include_str!("../../experiments/quick.yaml");
+pub const EMBEDDED_DEFAULT: &str = include_str!("../../../experiments/quick.yaml");
 
 impl Experiment {
     /// Reads and validates an experiment file.
@@ -580,11 +668,151 @@ impl Experiment {
                 message: explain_yaml_error(&e.to_string()),
             }
         })?;
-        exp.controller
-            .resolve()
+        exp.resolve_segments()
+            .and_then(|()| exp.controller.resolve())
             .and_then(|()| exp.validate())
             .map_err(|(field, message)| ExperimentError::at(path, text, field, message))?;
         Ok(exp)
+    }
+
+    /// Resolves the course segments (ISO 8608 form to a class roughness).
+    fn resolve_segments(&mut self) -> Result<(), (String, String)> {
+        for (name, segs) in self.courses.iter_mut() {
+            for (i, s) in segs.iter_mut().enumerate() {
+                s.resolve().map_err(|m| {
+                    let f = if s.gd_n0.is_some() { "gd_n0" } else { "s0" };
+                    (format!("courses.{name}[{i}].{f}"), m)
+                })?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The controller entries resolved to laws, in file order, with their
+    /// names (after validation every entry resolves).
+    pub fn controller_laws(&self) -> Result<Vec<(String, LawSpec)>, (String, String)> {
+        let c = &self.controllers;
+        let ks = c.ks_n_per_m.unwrap_or(self.vehicle.passive_ks_n_per_m);
+        let damper = c.damper_ns_per_m.unwrap_or(self.design_space.cs_ns_per_m);
+        c.laws
+            .iter()
+            .enumerate()
+            .map(|(i, e)| {
+                e.resolve(&format!("controllers.laws[{i}]"), ks, damper)
+                    .map(|l| (e.name.clone(), l))
+            })
+            .collect()
+    }
+
+    /// The sprung masses the controllers run at.
+    pub fn controller_masses(&self) -> Vec<f64> {
+        self.controllers
+            .mass_kg
+            .clone()
+            .unwrap_or_else(|| self.sweep.mass_kg.clone())
+    }
+
+    /// The name of the controllers' baseline entry.
+    pub fn controller_baseline(&self) -> Option<String> {
+        let c = &self.controllers;
+        c.baseline.clone().or_else(|| {
+            c.laws
+                .iter()
+                .find(|e| e.law == LawKind::Passive)
+                .map(|e| e.name.clone())
+        })
+    }
+
+    /// Checks the `controllers` section: names, baseline, every law's
+    /// parameters, the hardware and the metric settings.
+    fn validate_controllers(&self) -> Result<(), (String, String)> {
+        let c = &self.controllers;
+        if c.laws.is_empty() {
+            return Ok(());
+        }
+        let err = |f: String, e: stages::ModelError| (f, e.to_string());
+        c.metrics
+            .validate()
+            .map_err(|e| err(format!("controllers.metrics.{}", e.symbol), e))?;
+        let hw = c
+            .hardware
+            .hardware()
+            .map_err(|e| err("controllers.hardware".into(), e))?;
+        hw.decimation(self.simulation.dt_s)
+            .map_err(|e| err("controllers.hardware.control_rate_hz".into(), e))?;
+        let laws = self.controller_laws()?;
+        for (i, m) in self.controller_masses().iter().enumerate() {
+            if !self.sweep.mass_kg.contains(m) {
+                return Err((
+                    format!("controllers.mass_kg[{i}]"),
+                    format!(
+                        "{m} kg is not in sweep.mass_kg {:?}: the controllers run on the sweep's masses",
+                        self.sweep.mass_kg
+                    ),
+                ));
+            }
+        }
+        let v = &self.vehicle;
+        let m = self.controller_masses().first().copied().unwrap_or(504.5);
+        let car = stages::vehicle::Vehicle::new(m, v.unsprung_mass_kg, v.tire_stiffness_n_per_m)
+            .map_err(|e| err("vehicle".into(), e))?;
+        let mut seen = std::collections::BTreeSet::new();
+        for (i, (name, law)) in laws.iter().enumerate() {
+            let at = format!("controllers.laws[{i}]");
+            if name.is_empty()
+                || !name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+            {
+                return Err((
+                    format!("{at}.name"),
+                    format!(
+                        "{name:?} is not a valid controller name: use letters, digits, '-' and '_' only"
+                    ),
+                ));
+            }
+            if !seen.insert(name.clone()) {
+                return Err((
+                    format!("{at}.name"),
+                    format!("controller {name:?} is listed twice: give each entry its own name"),
+                ));
+            }
+            law.validate(&car, self.controller.lookup())
+                .map_err(|x| (controllers::field_of_symbol(&at, x.symbol), x.to_string()))?;
+            if law.needs_lookup() && self.controller.stiffness_lag_s.is_some() {
+                return Err((
+                    format!("{at}.law"),
+                    format!(
+                        "law {} runs without a stiffness lag; remove controller.stiffness_lag_s or compare the lagged table through the thesis tables",
+                        law.law_name()
+                    ),
+                ));
+            }
+        }
+        let base = self.controller_baseline().ok_or_else(|| {
+            (
+                "controllers.baseline".to_string(),
+                "no passive entry to compare with: add one, e.g. {name: passive, law: passive, cs_ns_per_m: 1500}".to_string(),
+            )
+        })?;
+        match c.laws.iter().find(|e| e.name == base) {
+            Some(e) if e.law == LawKind::Passive => Ok(()),
+            Some(_) => Err((
+                "controllers.baseline".into(),
+                format!("the baseline {base:?} is not a passive entry: name one of law passive"),
+            )),
+            None => Err((
+                "controllers.baseline".into(),
+                format!(
+                    "unknown controller {base:?}: the entries are {}",
+                    c.laws
+                        .iter()
+                        .map(|e| e.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )),
+        }
     }
 
     /// Checks every value the schema cannot: ranges, references, emptiness.
@@ -645,7 +873,7 @@ impl Experiment {
                 ));
             }
             for (i, s) in segs.iter().enumerate() {
-                Segment::new(s.s0, s.speed_kmh, s.duration_s)
+                Segment::new(s.class_s0(), s.speed_kmh, s.duration_s)
                     .map_err(|e| err(&format!("courses.{name}[{i}].{}", field_of(&e)), e))?;
             }
         }
@@ -753,7 +981,7 @@ impl Experiment {
                 "the sweep is empty: give at least one seed, e.g. {count: 20}".into(),
             ));
         }
-        Ok(())
+        self.validate_controllers()
     }
 
     /// Plausibility warnings: values that validate but that no real car of
@@ -818,7 +1046,7 @@ impl Experiment {
         }
         for (name, segs) in &self.courses {
             for (i, seg) in segs.iter().enumerate() {
-                if !(1e-7..=1e-2).contains(&seg.s0) {
+                if seg.gd_n0.is_none() && !(1e-7..=1e-2).contains(&seg.s0) {
                     w.push((
                         format!("courses.{name}[{i}].s0"),
                         format!("s0 = {} m³ is outside 1e-7 .. 1e-2 m³ (class A's mean is 4e-6, H's 65536e-6)", seg.s0),

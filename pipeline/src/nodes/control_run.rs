@@ -1,0 +1,159 @@
+//! `control_run`: one run of one control law of `controllers.laws` over
+//! one road realisation (`stages::closed_loop` through the experiment's
+//! hardware), with the metrics of `stages::comparison` per part in the
+//! long schema. One node per (controller, mass, course, seed), on the same
+//! `road` nodes as `evaluate`, so every law is paired seed by seed with
+//! every other. The key holds the resolved law, not its name: renaming an
+//! entry recomputes nothing.
+
+use super::common::{SegmentP, VehicleP, designs_from, segments_of, thresholds_from};
+use super::road::profile_from_table;
+use crate::dag::{DagBuilder, Stage};
+use crate::experiment::Experiment;
+use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress};
+use crate::table::Table;
+use serde::{Deserialize, Serialize};
+use stages::closed_loop::simulate_any_history;
+use stages::comparison::{LAW_METRICS, MetricOptions, law_metrics, settled_parts};
+use stages::controller::LookupSettings;
+use stages::evaluation;
+use stages::hardware::Hardware;
+use stages::laws::{LawSpec, LookupParts};
+
+/// The stage.
+pub struct ControlRun;
+
+/// Parameters.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    /// Vehicle.
+    pub vehicle: VehicleP,
+    /// The law, resolved.
+    pub law: LawSpec,
+    /// The lookup table's settings (lookup laws only).
+    pub lookup: Option<LookupSettings>,
+    /// Damper, sensors, control rate.
+    pub hardware: Hardware,
+    /// How the metrics are taken.
+    pub metrics: MetricOptions,
+    /// Course name.
+    pub course: String,
+    /// Its segments.
+    pub segments: Vec<SegmentP>,
+    /// Road seed.
+    pub seed: u64,
+    /// Sprung mass \[kg\].
+    pub mass_kg: f64,
+}
+
+/// Output columns and units.
+pub const COLUMNS: [(&str, &str); 8] = [
+    ("mass_kg", "kg"),
+    ("course", "name"),
+    ("seed", "road seed"),
+    ("part", "segment_<i> or whole, after the settling time"),
+    ("metric", "name"),
+    ("value", "see unit"),
+    ("model", "quarter_car"),
+    ("unit", "unit of value"),
+];
+
+/// The variant of controller `name` on mass `m`, course `c`, seed `s`.
+pub fn variant(name: &str, m: f64, course: &str, seed: u64) -> String {
+    format!("{name}_{}", super::evaluate::variant(m, course, seed))
+}
+
+impl Stage for ControlRun {
+    const NAME: &'static str = "control_run";
+    const VERSION: u32 = 1;
+    const KIND: Kind = Kind::Compute;
+    const ABOUT: &'static str =
+        "one control law over one road: comfort, road holding, damper activity per part";
+    const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
+    type Params = Params;
+
+    fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
+        if exp.controllers.laws.is_empty() {
+            return Ok(());
+        }
+        let laws = exp
+            .controller_laws()
+            .map_err(|(f, m)| FieldError::new(f, m))?;
+        let hardware = exp
+            .controllers
+            .hardware
+            .hardware()
+            .map_err(|e| FieldError::new("controllers.hardware", e))?;
+        for (name, law) in &laws {
+            for m in exp.controller_masses() {
+                for c in &exp.sweep.course {
+                    for s in exp.sweep.seed.values() {
+                        let mut inputs = vec![(
+                            "road".to_string(),
+                            dag.get("road", &super::road::variant(c, s)),
+                        )];
+                        if law.needs_lookup() {
+                            inputs.push(("selection".into(), dag.get("selection", "")));
+                            inputs.push(("thresholds".into(), dag.get("thresholds", "")));
+                        }
+                        let p = Params {
+                            vehicle: VehicleP::of(exp, m),
+                            law: *law,
+                            lookup: law.needs_lookup().then(|| exp.controller.lookup()),
+                            hardware,
+                            metrics: exp.controllers.metrics,
+                            course: c.clone(),
+                            segments: segments_of(exp, c),
+                            seed: s,
+                            mass_kg: m,
+                        };
+                        dag.add::<ControlRun>(variant(name, m, c, s), &p, inputs)?;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
+        let v = p.vehicle.vehicle()?;
+        let prof = profile_from_table(inputs.one("road")?)?;
+        let lookup = match p.lookup {
+            Some(settings) if p.law.needs_lookup() => Some(LookupParts {
+                settings,
+                thresholds: thresholds_from(inputs.one("thresholds")?)?,
+                designs: designs_from(inputs.one("selection")?)?,
+            }),
+            _ => None,
+        };
+        let mut law = p.law.build(&v, lookup.as_ref())?;
+        let designs = stages::laws::Law::designs(&law);
+        let h = simulate_any_history(&v, &prof, &mut law, &p.hardware)?;
+        let start = designs[h.design.first().copied().unwrap_or(0) as usize];
+        let parts = settled_parts(evaluation::parts(&prof), prof.dt, p.metrics.settle_s);
+        let values = law_metrics(&v, start, &prof, &h, &parts, &p.metrics);
+        let (mut part, mut metric, mut value, mut unit) = (vec![], vec![], vec![], vec![]);
+        for (pt, row) in parts.iter().zip(&values) {
+            for ((name, u), x) in LAW_METRICS.iter().zip(row) {
+                part.push(pt.name.clone());
+                metric.push(name.to_string());
+                value.push(*x);
+                unit.push(u.to_string());
+            }
+        }
+        let n = part.len();
+        Ok(Output::table(
+            Table::builder()
+                .with_f64("mass_kg", vec![p.mass_kg; n])
+                .with_str("course", vec![p.course.clone(); n])
+                .with_i64("seed", vec![p.seed as i64; n])
+                .with_str("part", part)
+                .with_str("metric", metric)
+                .with_f64("value", value)
+                .with_str("model", vec!["quarter_car".to_string(); n])
+                .with_str("unit", unit)
+                .build()?,
+        ))
+    }
+}

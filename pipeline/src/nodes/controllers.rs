@@ -1,0 +1,374 @@
+//! `controllers`: every control law of `controllers.laws` against the
+//! baseline entry, aggregated over the road seeds. One node per
+//! experiment, `controllers.parquet`, one row per (controller, course,
+//! mass, part, metric).
+//!
+//! For each group the seeds give `x_1..x_n`: `mean`, its 95 % interval
+//! `x̄ ± t_{0.975,n-1} s/√n` (`ci95_low`, `ci95_high`; NaN for one seed)
+//! and `n_seeds`; `baseline` is the baseline entry's mean of the same
+//! group; `improvement_pct` is the mean over seeds of the per-seed paired
+//! `100 (b_i - x_i) / b_i` (`b_i` the baseline on the same road), with its
+//! own 95 % interval — null where the baseline value is 0 (counts of a
+//! passive damper). The group-by runs in polars (`Table::group_stats`), as
+//! for the thesis tables (`crate::montecarlo`). `comfort` is the
+//! ISO 2631-1 Annex C band of the mean weighted RMS (indicative, vertical
+//! axis only), on `sprung_accel_weighted_rms` rows.
+
+use crate::dag::{DagBuilder, Stage};
+use crate::experiment::Experiment;
+use crate::montecarlo::ci95_half;
+use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress};
+use crate::table::Table;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The stage.
+pub struct Controllers;
+
+/// Parameters.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    /// `(name, law)` of every entry, in file order.
+    pub entries: Vec<(String, String)>,
+    /// The baseline entry.
+    pub baseline: String,
+}
+
+/// Output columns and units.
+pub const COLUMNS: [(&str, &str); 17] = [
+    ("controller", "entry name"),
+    ("law", "law of the entry"),
+    ("course", "name"),
+    ("mass_kg", "kg"),
+    ("part", "segment_<i> or whole"),
+    ("metric", "name"),
+    ("mean", "see unit"),
+    ("ci95_low", "see unit"),
+    ("ci95_high", "see unit"),
+    ("n_seeds", "count"),
+    ("baseline", "the baseline entry's mean, see unit"),
+    ("improvement_pct", "%"),
+    ("improvement_ci95_low", "%"),
+    ("improvement_ci95_high", "%"),
+    ("comfort", "ISO 2631-1 band (indicative)"),
+    ("model", "quarter_car"),
+    ("unit", "unit of mean"),
+];
+
+impl Stage for Controllers {
+    const NAME: &'static str = "controllers";
+    const VERSION: u32 = 1;
+    const KIND: Kind = Kind::Compute;
+    const ABOUT: &'static str =
+        "every control law against the baseline: means, intervals, paired improvements";
+    const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
+    type Params = Params;
+
+    fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
+        if exp.controllers.laws.is_empty() {
+            return Ok(());
+        }
+        let laws = exp
+            .controller_laws()
+            .map_err(|(f, m)| FieldError::new(f, m))?;
+        let mut inputs = vec![];
+        for (name, _) in &laws {
+            for m in exp.controller_masses() {
+                for c in &exp.sweep.course {
+                    for s in exp.sweep.seed.values() {
+                        let v = super::evaluate::variant(m, c, s);
+                        let node =
+                            dag.get("control_run", &super::control_run::variant(name, m, c, s));
+                        inputs.push((format!("run@{name}@{v}"), node));
+                    }
+                }
+            }
+        }
+        let p = Params {
+            entries: laws
+                .iter()
+                .map(|(n, l)| (n.clone(), l.law_name().to_string()))
+                .collect(),
+            baseline: exp.controller_baseline().unwrap_or_default(),
+        };
+        dag.add::<Controllers>("", &p, inputs)?;
+        Ok(())
+    }
+
+    fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
+        Ok(Output::table(summarise(&p, inputs)?))
+    }
+}
+
+/// Group key: (controller, course, mass bits, part, metric).
+type Key = (String, String, u64, String, String);
+
+fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError> {
+    // Every per-seed row, with its controller; the baseline's values by
+    // (course, mass, seed, part, metric).
+    let (mut ctl, mut course, mut mass, mut part, mut metric, mut value) =
+        (vec![], vec![], vec![], vec![], vec![], vec![]);
+    let mut units: BTreeMap<String, String> = BTreeMap::new();
+    let mut base: BTreeMap<(String, u64, i64, String, String), f64> = BTreeMap::new();
+    let mut rows: Vec<(String, String, u64, i64, String, String, f64)> = vec![];
+    for (tag, t) in inputs.all("run") {
+        let name = tag.split_once('@').map_or(tag, |(n, _)| n).to_string();
+        let (c, m, s, pt, me, v, u) = (
+            t.strs("course")?,
+            t.f64s("mass_kg")?,
+            t.i64s("seed")?,
+            t.strs("part")?,
+            t.strs("metric")?,
+            t.f64s("value")?,
+            t.strs("unit")?,
+        );
+        for i in 0..t.num_rows() {
+            units.entry(me[i].clone()).or_insert_with(|| u[i].clone());
+            if name == p.baseline {
+                base.insert(
+                    (
+                        c[i].clone(),
+                        m[i].to_bits(),
+                        s[i],
+                        pt[i].clone(),
+                        me[i].clone(),
+                    ),
+                    v[i],
+                );
+            }
+            rows.push((
+                name.clone(),
+                c[i].clone(),
+                m[i].to_bits(),
+                s[i],
+                pt[i].clone(),
+                me[i].clone(),
+                v[i],
+            ));
+        }
+    }
+    let (mut ic, mut icourse, mut imass, mut ipart, mut imetric, mut ival) =
+        (vec![], vec![], vec![], vec![], vec![], vec![]);
+    for (n, c, m, s, pt, me, v) in &rows {
+        ctl.push(n.clone());
+        course.push(c.clone());
+        mass.push(f64::from_bits(*m));
+        part.push(pt.clone());
+        metric.push(me.clone());
+        value.push(*v);
+        if let Some(&b) = base.get(&(c.clone(), *m, *s, pt.clone(), me.clone()))
+            && b != 0.0
+        {
+            ic.push(n.clone());
+            icourse.push(c.clone());
+            imass.push(f64::from_bits(*m));
+            ipart.push(pt.clone());
+            imetric.push(me.clone());
+            ival.push(100.0 * (b - v) / b);
+        }
+    }
+    let keys = ["controller", "course", "mass_kg", "part", "metric"];
+    let all = Table::builder()
+        .with_str("controller", ctl)
+        .with_str("course", course)
+        .with_f64("mass_kg", mass)
+        .with_str("part", part)
+        .with_str("metric", metric)
+        .with_f64("value", value)
+        .build()?;
+    let imp = Table::builder()
+        .with_str("controller", ic)
+        .with_str("course", icourse)
+        .with_f64("mass_kg", imass)
+        .with_str("part", ipart)
+        .with_str("metric", imetric)
+        .with_f64("improvement", ival)
+        .build()?;
+    let stats = all.group_stats(&keys, "value")?;
+    let istats = imp.group_stats(&keys, "improvement")?;
+    let key_of = |t: &Table, i: usize| -> Result<Key, NodeError> {
+        Ok((
+            t.strs("controller")?[i].clone(),
+            t.strs("course")?[i].clone(),
+            t.f64s("mass_kg")?[i].to_bits(),
+            t.strs("part")?[i].clone(),
+            t.strs("metric")?[i].clone(),
+        ))
+    };
+    let mut ilookup: BTreeMap<Key, (f64, f64)> = BTreeMap::new();
+    for i in 0..istats.num_rows() {
+        let (mean, sd, n) = (
+            istats.f64s("mean")?[i],
+            istats.f64s("std")?[i],
+            istats.i64s("n")?[i],
+        );
+        ilookup.insert(key_of(&istats, i)?, (mean, ci95_half(sd, n)));
+    }
+    let mut means: BTreeMap<Key, f64> = BTreeMap::new();
+    for i in 0..stats.num_rows() {
+        means.insert(key_of(&stats, i)?, stats.f64s("mean")?[i]);
+    }
+    // Rows in file order of the controllers, then the group order.
+    let order: BTreeMap<&str, usize> = p
+        .entries
+        .iter()
+        .enumerate()
+        .map(|(i, (n, _))| (n.as_str(), i))
+        .collect();
+    let mut idx: Vec<usize> = (0..stats.num_rows()).collect();
+    let sc = stats.strs("controller")?;
+    idx.sort_by_key(|&i| (order.get(sc[i].as_str()).copied().unwrap_or(usize::MAX), i));
+    let law_of: BTreeMap<&str, &str> = p
+        .entries
+        .iter()
+        .map(|(n, l)| (n.as_str(), l.as_str()))
+        .collect();
+    let mut out = Out::default();
+    for i in idx {
+        let k = key_of(&stats, i)?;
+        let (mean, sd, n) = (
+            stats.f64s("mean")?[i],
+            stats.f64s("std")?[i],
+            stats.i64s("n")?[i],
+        );
+        let half = ci95_half(sd, n);
+        let bkey = (
+            p.baseline.clone(),
+            k.1.clone(),
+            k.2,
+            k.3.clone(),
+            k.4.clone(),
+        );
+        let imp = ilookup.get(&k).copied();
+        out.controller.push(k.0.clone());
+        out.law
+            .push(law_of.get(k.0.as_str()).copied().unwrap_or("").to_string());
+        out.course.push(k.1.clone());
+        out.mass.push(f64::from_bits(k.2));
+        out.part.push(k.3.clone());
+        out.comfort.push(if k.4 == "sprung_accel_weighted_rms" {
+            stages::comfort::comfort_label(mean)
+        } else {
+            String::new()
+        });
+        out.unit.push(units.get(&k.4).cloned().unwrap_or_default());
+        out.metric.push(k.4);
+        out.mean.push(mean);
+        out.lo.push(mean - half);
+        out.hi.push(mean + half);
+        out.n.push(n);
+        out.baseline.push(means.get(&bkey).copied());
+        out.imp.push(imp.map(|x| x.0));
+        out.imp_lo.push(imp.map(|x| x.0 - x.1));
+        out.imp_hi.push(imp.map(|x| x.0 + x.1));
+    }
+    let rows = out.controller.len();
+    Ok(Table::builder()
+        .with_str("controller", out.controller)
+        .with_str("law", out.law)
+        .with_str("course", out.course)
+        .with_f64("mass_kg", out.mass)
+        .with_str("part", out.part)
+        .with_str("metric", out.metric)
+        .with_f64("mean", out.mean)
+        .with_f64("ci95_low", out.lo)
+        .with_f64("ci95_high", out.hi)
+        .with_i64("n_seeds", out.n)
+        .with_opt_f64("baseline", out.baseline)
+        .with_opt_f64("improvement_pct", out.imp)
+        .with_opt_f64("improvement_ci95_low", out.imp_lo)
+        .with_opt_f64("improvement_ci95_high", out.imp_hi)
+        .with_str("comfort", out.comfort)
+        .with_str("model", vec!["quarter_car".to_string(); rows])
+        .with_str("unit", out.unit)
+        .build()?)
+}
+
+#[derive(Default)]
+struct Out {
+    controller: Vec<String>,
+    law: Vec<String>,
+    course: Vec<String>,
+    mass: Vec<f64>,
+    part: Vec<String>,
+    metric: Vec<String>,
+    mean: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    n: Vec<i64>,
+    baseline: Vec<Option<f64>>,
+    imp: Vec<Option<f64>>,
+    imp_lo: Vec<Option<f64>>,
+    imp_hi: Vec<Option<f64>>,
+    comfort: Vec<String>,
+    unit: Vec<String>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run_table(seed: i64, aw: f64, count: f64) -> Table {
+        Table::builder()
+            .with_f64("mass_kg", vec![400.0; 2])
+            .with_str("course", vec!["r".to_string(); 2])
+            .with_i64("seed", vec![seed; 2])
+            .with_str("part", vec!["whole".to_string(); 2])
+            .with_str(
+                "metric",
+                vec![
+                    "sprung_accel_weighted_rms".to_string(),
+                    "stiffness_switches".to_string(),
+                ],
+            )
+            .with_f64("value", vec![aw, count])
+            .with_str("unit", vec!["m/s²".to_string(), "count".to_string()])
+            .build()
+            .unwrap()
+    }
+
+    /// Paired improvements against values worked by hand: baseline aw
+    /// 1.0 and 2.0 on seeds 0 and 1, the law 0.9 and 1.5: per-seed
+    /// improvements 10 % and 25 %, mean 17.5 %, sd 10.607, interval
+    /// ± 12.706·10.607/√2 = ± 95.30.
+    #[test]
+    fn improvements_are_paired_per_seed() {
+        let items = vec![
+            ("run@base@a".to_string(), run_table(0, 1.0, 0.0)),
+            ("run@base@b".to_string(), run_table(1, 2.0, 0.0)),
+            ("run@sky@a".to_string(), run_table(0, 0.9, 3.0)),
+            ("run@sky@b".to_string(), run_table(1, 1.5, 5.0)),
+        ];
+        let p = Params {
+            entries: vec![
+                ("base".into(), "passive".into()),
+                ("sky".into(), "skyhook_on_off".into()),
+            ],
+            baseline: "base".into(),
+        };
+        let t = summarise(&p, &Inputs::new(&items)).unwrap();
+        let ctl = t.strs("controller").unwrap();
+        let met = t.strs("metric").unwrap();
+        let row = (0..t.num_rows())
+            .find(|&i| ctl[i] == "sky" && met[i] == "sprung_accel_weighted_rms")
+            .unwrap();
+        let imp = t.opt_f64s("improvement_pct").unwrap()[row].unwrap();
+        assert!((imp - 17.5).abs() < 1e-12, "{imp}");
+        let hi = t.opt_f64s("improvement_ci95_high").unwrap()[row].unwrap();
+        let half = 12.7062 * (2.0f64 * 7.5 * 7.5).sqrt() / 2f64.sqrt();
+        assert!((hi - imp - half).abs() < 1e-9, "{hi}");
+        assert_eq!(t.opt_f64s("baseline").unwrap()[row], Some(1.5));
+        assert!((t.f64s("mean").unwrap()[row] - 1.2).abs() < 1e-12);
+        assert_eq!(t.strs("law").unwrap()[row], "skyhook_on_off");
+        assert!(t.strs("comfort").unwrap()[row].contains("indicative"));
+        // A count the baseline never has: no improvement, but a mean.
+        let row = (0..t.num_rows())
+            .find(|&i| ctl[i] == "sky" && met[i] == "stiffness_switches")
+            .unwrap();
+        assert_eq!(t.opt_f64s("improvement_pct").unwrap()[row], None);
+        assert_eq!(t.f64s("mean").unwrap()[row], 4.0);
+        // File order: the baseline's rows first.
+        assert_eq!(ctl[0], "base");
+    }
+}

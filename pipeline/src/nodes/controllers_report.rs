@@ -1,0 +1,360 @@
+//! `controllers_report`: what a person reads of the `controllers` table —
+//! per course and mass a trade-off figure (comfort, the weighted RMS body
+//! acceleration, against road holding, the dynamic tire load ratio, over
+//! the whole course; every controller a point with its 95 % intervals as
+//! whiskers, the passive entries joined as a curve in order of damping),
+//! and `controllers.md`, the table of improvements with intervals. A
+//! presentation stage.
+
+use crate::dag::{DagBuilder, Stage};
+use crate::experiment::Experiment;
+use crate::plot::{Figure, PALETTE, Panel, Series, Style};
+use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
+use crate::table::Table;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write;
+
+/// The stage.
+pub struct ControllersReport;
+
+/// Parameters.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    /// Experiment name (the title).
+    pub experiment: String,
+    /// Passive entries with their damping \[N·s/m\], joined as a curve.
+    pub passive: Vec<(String, f64)>,
+}
+
+/// The metrics of the markdown table, with their headers.
+const SHOWN: [(&str, &str); 5] = [
+    ("sprung_accel_weighted_rms", "a_w"),
+    ("dynamic_tire_load_ratio", "DLC"),
+    ("suspension_deflection_rms", "stroke RMS"),
+    ("damper_switching_rate", "switches"),
+    ("dissipated_power", "power"),
+];
+
+impl Stage for ControllersReport {
+    const NAME: &'static str = "controllers_report";
+    const VERSION: u32 = 1;
+    const KIND: Kind = Kind::Presentation;
+    const ABOUT: &'static str =
+        "controllers.md and a comfort / road-holding trade-off figure per course";
+    const COLUMNS: &'static [(&'static str, &'static str)] =
+        &[("file", "file name"), ("what", "text"), ("bytes", "bytes")];
+    type Params = Params;
+
+    fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
+        let Some(c) = dag.find("controllers", "") else {
+            return Ok(());
+        };
+        let laws = exp
+            .controller_laws()
+            .map_err(|(f, m)| FieldError::new(f, m))?;
+        let passive = laws
+            .iter()
+            .filter_map(|(n, l)| match l {
+                stages::laws::LawSpec::Passive { cs, .. } => Some((n.clone(), *cs)),
+                _ => None,
+            })
+            .collect();
+        let p = Params {
+            experiment: exp.name.clone(),
+            passive,
+        };
+        dag.add::<ControllersReport>("", &p, vec![("controllers".into(), c)])?;
+        Ok(())
+    }
+
+    fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
+        let t = inputs.one("controllers")?;
+        let rows = Rows::of(t)?;
+        let mut out = Output::default();
+        let mut index: (Vec<String>, Vec<String>, Vec<i64>) = (vec![], vec![], vec![]);
+        for (course, mass) in rows.cases() {
+            let svg = trade_off(&p, &rows, &course, mass);
+            let name = format!("trade_off_{course}_{mass}kg.svg");
+            index.0.push(name.clone());
+            index
+                .1
+                .push(format!("comfort against road holding, {course}, {mass} kg"));
+            index.2.push(svg.len() as i64);
+            out.sides.push((name, Side::Text(svg)));
+        }
+        let md = markdown(&p, &rows);
+        index.0.push("controllers.md".into());
+        index.1.push("improvements over the baseline".into());
+        index.2.push(md.len() as i64);
+        out.sides.push(("controllers.md".into(), Side::Text(md)));
+        out.table = Table::builder()
+            .with_str("file", index.0)
+            .with_str("what", index.1)
+            .with_i64("bytes", index.2)
+            .build()?;
+        Ok(out)
+    }
+
+    fn stable_name(_variant: &str) -> String {
+        "controllers/index.parquet".into()
+    }
+    fn side_name(_variant: &str, side: &str) -> String {
+        match side {
+            "controllers.md" => "controllers.md".into(),
+            other => format!("controllers/{other}"),
+        }
+    }
+}
+
+/// One row of the `controllers` table.
+struct Row {
+    controller: String,
+    law: String,
+    course: String,
+    mass: f64,
+    part: String,
+    metric: String,
+    mean: f64,
+    lo: f64,
+    hi: f64,
+    n: i64,
+    imp: Option<(f64, f64, f64)>,
+    comfort: String,
+    unit: String,
+}
+
+struct Rows(Vec<Row>);
+
+impl Rows {
+    fn of(t: &Table) -> Result<Self, NodeError> {
+        let (c, l, co, m, pt, me) = (
+            t.strs("controller")?,
+            t.strs("law")?,
+            t.strs("course")?,
+            t.f64s("mass_kg")?,
+            t.strs("part")?,
+            t.strs("metric")?,
+        );
+        let (mean, lo, hi, n) = (
+            t.f64s("mean")?,
+            t.f64s("ci95_low")?,
+            t.f64s("ci95_high")?,
+            t.i64s("n_seeds")?,
+        );
+        let (imp, ilo, ihi) = (
+            t.opt_f64s("improvement_pct")?,
+            t.opt_f64s("improvement_ci95_low")?,
+            t.opt_f64s("improvement_ci95_high")?,
+        );
+        let (comfort, unit) = (t.strs("comfort")?, t.strs("unit")?);
+        Ok(Rows(
+            (0..t.num_rows())
+                .map(|i| Row {
+                    controller: c[i].clone(),
+                    law: l[i].clone(),
+                    course: co[i].clone(),
+                    mass: m[i],
+                    part: pt[i].clone(),
+                    metric: me[i].clone(),
+                    mean: mean[i],
+                    lo: lo[i],
+                    hi: hi[i],
+                    n: n[i],
+                    imp: imp[i]
+                        .map(|x| (x, ilo[i].unwrap_or(f64::NAN), ihi[i].unwrap_or(f64::NAN))),
+                    comfort: comfort[i].clone(),
+                    unit: unit[i].clone(),
+                })
+                .collect(),
+        ))
+    }
+
+    /// (course, mass) pairs, in first-seen order.
+    fn cases(&self) -> Vec<(String, f64)> {
+        let mut out: Vec<(String, f64)> = vec![];
+        for r in &self.0 {
+            if !out.iter().any(|(c, m)| *c == r.course && *m == r.mass) {
+                out.push((r.course.clone(), r.mass));
+            }
+        }
+        out
+    }
+
+    /// Controllers in row order.
+    fn controllers(&self) -> Vec<(String, String)> {
+        let mut out: Vec<(String, String)> = vec![];
+        for r in &self.0 {
+            if !out.iter().any(|(c, _)| *c == r.controller) {
+                out.push((r.controller.clone(), r.law.clone()));
+            }
+        }
+        out
+    }
+
+    fn get(&self, ctl: &str, course: &str, mass: f64, part: &str, metric: &str) -> Option<&Row> {
+        self.0.iter().find(|r| {
+            r.controller == ctl
+                && r.course == course
+                && r.mass == mass
+                && r.part == part
+                && r.metric == metric
+        })
+    }
+}
+
+/// The trade-off figure of one (course, mass): x the dynamic tire load
+/// ratio, y the weighted RMS body acceleration, whole course.
+fn trade_off(p: &Params, rows: &Rows, course: &str, mass: f64) -> String {
+    let at = |c: &str, m: &str| rows.get(c, course, mass, "whole", m);
+    let mut series = vec![];
+    let mut curve: Vec<(f64, f64, f64)> = p
+        .passive
+        .iter()
+        .filter_map(|(n, cs)| {
+            Some((
+                *cs,
+                at(n, "dynamic_tire_load_ratio")?.mean,
+                at(n, "sprung_accel_weighted_rms")?.mean,
+            ))
+        })
+        .collect();
+    curve.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if curve.len() > 1 {
+        series.push(Series {
+            label: "passive designs (by damping)".into(),
+            x: curve.iter().map(|c| c.1).collect(),
+            y: curve.iter().map(|c| c.2).collect(),
+            color: [120, 120, 120],
+            style: Style::Line,
+        });
+    }
+    for (k, (name, law)) in rows.controllers().iter().enumerate() {
+        let (Some(x), Some(y)) = (
+            at(name, "dynamic_tire_load_ratio"),
+            at(name, "sprung_accel_weighted_rms"),
+        ) else {
+            continue;
+        };
+        let color = PALETTE[k % PALETTE.len()];
+        // The point and its two 95 % whiskers as one line series each.
+        series.push(Series {
+            label: format!("{name} ({law})"),
+            x: vec![x.mean],
+            y: vec![y.mean],
+            color,
+            style: Style::Markers,
+        });
+        if x.lo.is_finite() && y.lo.is_finite() {
+            series.push(Series {
+                label: String::new(),
+                x: vec![x.lo, x.hi],
+                y: vec![y.mean, y.mean],
+                color,
+                style: Style::Line,
+            });
+            series.push(Series {
+                label: String::new(),
+                x: vec![x.mean, x.mean],
+                y: vec![y.lo, y.hi],
+                color,
+                style: Style::Line,
+            });
+        }
+    }
+    Figure {
+        title: format!(
+            "{}: comfort against road holding, {course}, {mass} kg",
+            p.experiment
+        ),
+        xlabel: "dynamic tire load ratio rms(F_dyn)/F_static (1)".into(),
+        panels: vec![Panel {
+            title: "mean over seeds, whiskers: 95 % interval".into(),
+            ylabel: "weighted RMS body acceleration a_w (m/s²)".into(),
+            series,
+        }],
+        width: 900,
+        panel_height: 560,
+    }
+    .svg()
+}
+
+/// `controllers.md`: per (course, mass), one line per controller.
+fn markdown(p: &Params, rows: &Rows) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# {}: controllers against the baseline\n", p.experiment);
+    let _ = writeln!(
+        s,
+        "Whole course after the settling time. Each cell: the mean over seeds [95 % interval], then the paired improvement over the baseline in % [95 % interval] (positive: better than the baseline; for `switches` and `power` higher is only different). Comfort band: ISO 2631-1 Annex C, indicative (vertical axis only).\n"
+    );
+    for (course, mass) in rows.cases() {
+        let _ = writeln!(s, "## {course}, {mass} kg\n");
+        let mut head = "| controller | law | n |".to_string();
+        let mut rule = "|---|---|---|".to_string();
+        for (m, h) in SHOWN {
+            let unit = rows
+                .0
+                .iter()
+                .find(|r| r.metric == m)
+                .map(|r| r.unit.as_str())
+                .unwrap_or("");
+            let _ = write!(head, " {h} ({unit}) |");
+            rule.push_str("---|");
+        }
+        head.push_str(" comfort |");
+        rule.push_str("---|");
+        let _ = writeln!(s, "{head}\n{rule}");
+        for (name, law) in rows.controllers() {
+            let Some(first) = rows.get(&name, &course, mass, "whole", SHOWN[0].0) else {
+                continue;
+            };
+            let _ = write!(s, "| {name} | {law} | {} |", first.n);
+            for (m, _) in SHOWN {
+                match rows.get(&name, &course, mass, "whole", m) {
+                    Some(r) => {
+                        let _ = write!(s, " {} [{}, {}]", g(r.mean), g(r.lo), g(r.hi));
+                        if let Some((i, lo, hi)) = r.imp {
+                            let _ = write!(s, "; {i:+.1} % [{lo:+.1}, {hi:+.1}]");
+                        }
+                        s.push_str(" |");
+                    }
+                    None => s.push_str(" – |"),
+                }
+            }
+            let band = first.comfort.split(" (indicative").next().unwrap_or("");
+            let _ = writeln!(s, " {band} |");
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Four significant digits.
+fn g(x: f64) -> String {
+    if !x.is_finite() {
+        return "–".into();
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let mag = x.abs().log10().floor() as i32;
+    if !(-3..5).contains(&mag) {
+        return format!("{x:.3e}");
+    }
+    let d = (3 - mag).max(0) as usize;
+    format!("{x:.d$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::g;
+
+    #[test]
+    fn four_significant_digits() {
+        assert_eq!(g(1.23456), "1.235");
+        assert_eq!(g(0.012345), "0.01235");
+        assert_eq!(g(1234.5), "1234");
+        assert_eq!(g(123456.0), "1.235e5");
+        assert_eq!(g(f64::NAN), "–");
+    }
+}
