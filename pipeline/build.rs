@@ -17,10 +17,15 @@ const NUMERIC: [&str; 6] = [
 ];
 
 fn main() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    // The manifest directory of *this* build, read when the script runs:
+    // `env!` would bake in the directory the script was compiled in, and a
+    // build cache shared between clones reuses the compiled script.
+    let manifest = std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR");
+    let root = Path::new(&manifest).join("..");
     let lock = root.join("Cargo.lock");
     println!("cargo:rerun-if-changed={}", lock.display());
-    let text = std::fs::read_to_string(&lock).unwrap_or_default();
+    let text = std::fs::read_to_string(&lock)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", lock.display()));
     let mut found = Vec::new();
     let mut name = String::new();
     for line in text.lines() {
@@ -34,6 +39,11 @@ fn main() {
     }
     found.sort();
     found.dedup();
+    assert!(
+        found.len() >= 5,
+        "Cargo.lock at {} names too few numeric crates: {found:?}",
+        lock.display()
+    );
     println!("cargo:rustc-env=SUSPLAB_NUMERIC_CRATES={}", found.join(","));
 
     // The commit: HEAD, re-read whenever HEAD or a ref moves.

@@ -105,6 +105,21 @@ pub const FIELDS: &[Field] = &[
         "roughness S0 at Ω0 = 1/(2π) cycle/m, thesis convention: class means A 4e-6, B 16e-6, C 64e-6, D 256e-6",
     ),
     f(
+        "courses.<name>[].gd_n0",
+        "m³",
+        "ISO 8608 form instead of s0: displacement PSD Gd(n0) at n0 = 0.1 cycle/m (class A 16e-6, B 64e-6, C 256e-6, D 1024e-6 geometric means)",
+    ),
+    f(
+        "courses.<name>[].waviness",
+        "dimensionless",
+        "ISO 8608 waviness w, Gd(n) = Gd(n0)(n/n0)^-w (2 by default)",
+    ),
+    f(
+        "courses.<name>[].band_cycles_per_m",
+        "cycle/m",
+        "ISO 8608 spatial band [n_lo, n_hi] ([0.011, 2.83] by default); the temporal band is speed × this",
+    ),
+    f(
         "courses.<name>[].speed_kmh",
         "km/h",
         "speed over the segment",
@@ -280,6 +295,123 @@ pub const FIELDS: &[Field] = &[
     ),
     f("sweep.seed.count", "count", "number of seeds"),
     f("sweep.seed.start", "seed", "first seed"),
+    f(
+        "targets",
+        "stage names",
+        "keep only these stages' nodes, what they read and their presentation (empty: every stage)",
+    ),
+    f(
+        "controllers",
+        "section",
+        "control laws compared on the sweep's roads, seed by seed, against a passive baseline",
+    ),
+    f(
+        "controllers.baseline",
+        "name",
+        "the passive entry improvements are measured against (default: the first passive entry)",
+    ),
+    f(
+        "controllers.damper_ns_per_m",
+        "N·s/m",
+        "default damper range [c_min, c_max] (default: design_space.cs_ns_per_m)",
+    ),
+    f(
+        "controllers.ks_n_per_m",
+        "N/m",
+        "default fixed spring of the fixed-spring laws (default: vehicle.passive_ks_n_per_m)",
+    ),
+    f(
+        "controllers.mass_kg",
+        "kg",
+        "sprung masses the laws run at, each one of sweep.mass_kg (default: all of them)",
+    ),
+    f(
+        "controllers.metrics",
+        "section",
+        "how the metrics are taken",
+    ),
+    f(
+        "controllers.metrics.settle_s",
+        "s",
+        "seconds at the start of every course left out of every metric (0)",
+    ),
+    f(
+        "controllers.metrics.rattle_space_m",
+        "m",
+        "stroke beyond which a sample counts as a rattle-space exceedance (0.1)",
+    ),
+    f(
+        "controllers.metrics.switch_threshold_ns_per_m",
+        "N·s/m",
+        "a change of the damper coefficient above this counts as a switch (10)",
+    ),
+    f(
+        "controllers.hardware",
+        "section",
+        "damper dynamics, sensors, control rate (default: ideal, the law at every step)",
+    ),
+    f(
+        "controllers.hardware.control_rate_hz",
+        "Hz",
+        "control rate: the simulation rate divided by a whole number (null: every step)",
+    ),
+    f(
+        "controllers.hardware.damper_bandwidth_hz",
+        "Hz",
+        "bandwidth of the damper's first-order lag (0: ideal)",
+    ),
+    f(
+        "controllers.hardware.sensors",
+        "section",
+        "body_accel, wheel_accel, stroke: {noise_rms, bias}; velocity: ideal | filtered; leak_hz; stroke_rate_cutoff_hz; seed",
+    ),
+    f(
+        "controllers.laws",
+        "list",
+        "the entries: {name, law, parameters}; law one of passive, lookup_table, skyhook_on_off, skyhook_continuous, groundhook_on_off, hybrid, add, sh_add, clipped_lqr, lookup_skyhook",
+    ),
+    f(
+        "controllers.laws[].name",
+        "name",
+        "entry name (a column value)",
+    ),
+    f("controllers.laws[].law", "name", "which law"),
+    f(
+        "controllers.laws[].ks_n_per_m",
+        "N/m",
+        "fixed spring of this entry",
+    ),
+    f(
+        "controllers.laws[].cs_ns_per_m",
+        "N·s/m",
+        "damping of a passive entry",
+    ),
+    f(
+        "controllers.laws[].damper_ns_per_m",
+        "N·s/m",
+        "damper range [c_min, c_max] of this entry",
+    ),
+    f(
+        "controllers.laws[].c_sky_ns_per_m",
+        "N·s/m",
+        "skyhook gain (skyhook_continuous, lookup_skyhook)",
+    ),
+    f("controllers.laws[].gain_ns_per_m", "N·s/m", "hybrid gain G"),
+    f(
+        "controllers.laws[].alpha",
+        "dimensionless",
+        "hybrid blend α in [0, 1] (1: skyhook, 0: groundhook)",
+    ),
+    f(
+        "controllers.laws[].crossover_hz",
+        "Hz",
+        "SH-ADD crossover frequency (α = 2π f)",
+    ),
+    f(
+        "controllers.laws[].lqr",
+        "section",
+        "clipped-LQR weights {q_accel, q_tire, q_stroke or q: 3×3, r}: Q ⪰ 0 on (body accel, tire deflection, stroke), r > 0 on force",
+    ),
 ];
 
 /// The entry of a concrete path (`courses.course1[0].s0` matches

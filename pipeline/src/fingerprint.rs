@@ -230,6 +230,19 @@ mod tests {
     use super::*;
     use serde_json::json;
 
+    /// The salt names the numeric crates with their locked versions (an
+    /// empty list once came from a build script reading another clone's
+    /// `Cargo.lock`).
+    #[test]
+    fn salt_names_the_numeric_crates() {
+        for c in ["nalgebra=", "rustfft=", "realfft=", "polars=", "parquet="] {
+            assert!(
+                NUMERIC_CRATES.contains(c),
+                "{c} missing from {NUMERIC_CRATES:?}"
+            );
+        }
+    }
+
     #[test]
     fn key_is_stable_and_sensitive() {
         let p = json!({"b": 1.5, "a": [1, 2]});

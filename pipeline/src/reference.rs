@@ -241,6 +241,33 @@ mod tests {
         let v = serde_json::to_value(default_experiment()).unwrap();
         let mut paths = vec![];
         leaves(&v, String::new(), &mut paths);
+        // The optional sections and forms, every field given once.
+        let full = Experiment::parse(
+            "name: full\n\
+             courses: {iso: [{gd_n0: 256.0e-6, waviness: 2, band_cycles_per_m: [0.011, 2.83], speed_kmh: 72}]}\n\
+             sweep: {course: [iso]}\n\
+             targets: [controllers]\n\
+             controllers:\n  baseline: p\n  damper_ns_per_m: [300, 3000]\n  ks_n_per_m: 20000\n  mass_kg: [504.5]\n\
+             \x20 hardware: {control_rate_hz: 500, damper_bandwidth_hz: 20}\n\
+             \x20 laws:\n\
+             \x20   - {name: p, law: passive, ks_n_per_m: 20000, cs_ns_per_m: 1500}\n\
+             \x20   - {name: s, law: skyhook_continuous, damper_ns_per_m: [300, 3000], c_sky_ns_per_m: 2500}\n\
+             \x20   - {name: h, law: hybrid, gain_ns_per_m: 2500, alpha: 0.5}\n\
+             \x20   - {name: a, law: sh_add, crossover_hz: 1.5}\n\
+             \x20   - {name: q, law: clipped_lqr, lqr: {q_accel: 1, q_tire: 1, q_stroke: 0, r: 1.0e-6}}\n",
+            std::path::Path::new("full.yaml"),
+        )
+        .unwrap();
+        leaves(
+            &serde_json::to_value(full).unwrap(),
+            String::new(),
+            &mut paths,
+        );
+        // Sections whose leaves are documented as one line.
+        paths.retain(|p| {
+            !p.starts_with("controllers.hardware.sensors.")
+                && !p.starts_with("controllers.laws[].lqr.")
+        });
         let mut have: Vec<String> = paths
             .iter()
             .filter(|p| !p.is_empty() && !p.ends_with("[]"))

@@ -163,10 +163,10 @@ mod tests {
     }
 
     /// Stage names are unique and every stage expands at least one node
-    /// for the default experiment.
+    /// for the default experiment with the shipped controllers section.
     #[test]
     fn dispatch_table_is_complete() {
-        let d = dag("name: t\n");
+        let d = dag(&format!("name: t\n{CONTROLLERS}"));
         for (i, s) in STAGES.iter().enumerate() {
             assert!(
                 STAGES[..i].iter().all(|o| o.name != s.name),
@@ -179,6 +179,61 @@ mod tests {
                 s.name
             );
         }
+    }
+
+    const CONTROLLERS: &str = "controllers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n    - {name: t, law: lookup_table}\n    - {name: s, law: skyhook_on_off}\n";
+
+    /// A controllers section adds nodes and moves no thesis node's key.
+    #[test]
+    fn controllers_leave_the_thesis_keys_alone() {
+        let a = dag("name: t\n");
+        let b = dag(&format!("name: t\n{CONTROLLERS}"));
+        for n in &a.nodes {
+            let j = b.by_label(&n.label).unwrap();
+            assert_eq!(b.nodes[j].key, n.key, "{}", n.label);
+        }
+        let runs = b
+            .nodes
+            .iter()
+            .filter(|n| n.stage.name == "control_run")
+            .count();
+        assert_eq!(runs, 3 * 3 * 3 * 20);
+        // Only the lookup law reads the thesis' selection.
+        let reads_selection = b
+            .nodes
+            .iter()
+            .filter(|n| {
+                n.stage.name == "control_run" && n.inputs.iter().any(|(r, _)| r == "selection")
+            })
+            .count();
+        assert_eq!(reads_selection, 3 * 3 * 20);
+    }
+
+    /// Targets keep what they read and the presentation of it, nothing
+    /// else; without a lookup law no design stage runs.
+    #[test]
+    fn targets_prune_the_dag() {
+        let d = dag(&format!(
+            "name: t\ntargets: [controllers]\ncontrollers:\n  laws:\n    - {{name: p, law: passive, cs_ns_per_m: 3000}}\n    - {{name: s, law: skyhook_on_off}}\n"
+        ));
+        let mut stages: Vec<&str> = d.nodes.iter().map(|n| n.stage.name).collect();
+        stages.dedup();
+        assert_eq!(
+            stages,
+            ["road", "control_run", "controllers", "controllers_report"]
+        );
+        for (i, n) in d.nodes.iter().enumerate() {
+            assert!(n.inputs.iter().all(|(_, j)| *j < i), "{}", n.label);
+        }
+        let d = dag(&format!("name: t\ntargets: [controllers]\n{CONTROLLERS}"));
+        assert!(d.nodes.iter().any(|n| n.stage.name == "selection"));
+        assert!(!d.nodes.iter().any(|n| n.stage.name == "evaluate"));
+        let e = build(
+            &Experiment::parse("name: t\ntargets: [controlers]\n", Path::new("t.yaml")).unwrap(),
+        )
+        .unwrap_err();
+        assert!(e.message.contains("unknown stage"), "{}", e.message);
+        assert_eq!(e.field, "targets[0]");
     }
 
     /// Presentation never feeds a result.
