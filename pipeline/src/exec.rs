@@ -476,6 +476,28 @@ impl PausePoint {
     }
 }
 
+/// A test hook that holds one node mid-run: with
+/// `SUSPLAB_TEST_PAUSE_NODE=LABEL` and `SUSPLAB_TEST_PAUSE_FILE=P`, the
+/// node `LABEL`, once claimed, does not start its stage until `P` exists,
+/// and writes `P.paused` when it stops there. It lets a test kill a node's
+/// process (or its batch job) while the node runs, without a race. Unset in
+/// normal use.
+fn pause_in_node(label: &str) {
+    let (Some(node), Some(release)) = (
+        std::env::var_os("SUSPLAB_TEST_PAUSE_NODE"),
+        std::env::var_os("SUSPLAB_TEST_PAUSE_FILE"),
+    ) else {
+        return;
+    };
+    if node == label {
+        PausePoint {
+            after: 0,
+            release: PathBuf::from(release),
+        }
+        .wait_if_due(0);
+    }
+}
+
 /// What happened to one node.
 enum Outcome {
     Computed(f64),
@@ -742,7 +764,7 @@ fn run_single(
         }
     }
     obs.start(1, 0);
-    let held = Mutex::new(BTreeMap::new());
+    let held: Mutex<BTreeMap<String, String>> = Mutex::new(BTreeMap::new());
     let pool = WorkerPool::new(if opts.jobs == 0 {
         std::thread::available_parallelism()
             .map(|n| n.get())
@@ -750,7 +772,30 @@ fn run_single(
     } else {
         opts.jobs
     });
-    let out = claim_and_run(ws, exp, dag, i, obs, &held, &pool, !forced);
+    // The claim's lease is renewed while the node runs, as in `run`: a
+    // batch job's node may take longer than one lease.
+    let stop = Mutex::new(false);
+    let stop_cv = Condvar::new();
+    let out = std::thread::scope(|scope| {
+        scope.spawn(|| {
+            let mut g = stop.lock().unwrap_or_else(|e| e.into_inner());
+            while !*g {
+                g = stop_cv
+                    .wait_timeout(g, ws.claims.lease() / 3)
+                    .unwrap_or_else(|e| e.into_inner())
+                    .0;
+                if let Ok(h) = held.lock() {
+                    for (key, label) in h.iter() {
+                        let _ = ws.claims.renew(key, label);
+                    }
+                }
+            }
+        });
+        let out = claim_and_run(ws, exp, dag, i, obs, &held, &pool, !forced);
+        *stop.lock().unwrap_or_else(|e| e.into_inner()) = true;
+        stop_cv.notify_all();
+        out
+    });
     obs.finish();
     match out? {
         Outcome::Computed(cpu) => Ok(Summary {
@@ -819,6 +864,7 @@ fn claim_and_run(
     if let Ok(mut h) = held.lock() {
         h.insert(n.key.clone(), n.label.clone());
     }
+    pause_in_node(&n.label);
     let (result, cpu) = pool.run(|| run_node(ws, exp, dag, i, obs));
     if let Ok(mut h) = held.lock() {
         h.remove(&n.key);

@@ -4,8 +4,10 @@
 //! per stale node, each running `susplab run --node KEY` against the same
 //! data folder, the DAG's edges as `--dependency=afterok:<ids>`, and a final
 //! `susplab publish` job (`afterany`) that writes the stable names and the
-//! final manifest. It records each submission in
-//! `data/experiments/<name>/slurm.json`, waits for it by polling `squeue`
+//! final manifest. It records each submission in its own file,
+//! `data/experiments/<name>/slurm/<submission>.json` (written once,
+//! atomically, so concurrent submitters never share a file; the last
+//! submission is the greatest id), waits for it by polling `squeue`
 //! and `scontrol show job` (no accounting database is needed), reports a
 //! failed job with its node, exit code and log, and asks on Ctrl-C whether
 //! to `scancel` what it submitted.
@@ -62,12 +64,14 @@ pub struct Job {
     pub log: PathBuf,
 }
 
-/// A submission as `slurm.json` records it.
+/// A submission as its record `slurm/<submission>.json` holds it.
 #[derive(Debug, Clone, Serialize, Deserialize, Default)]
 pub struct Submission {
     /// Experiment name.
     pub experiment: String,
-    /// Submission id (ms since the Unix epoch): the log folder's name.
+    /// Submission id, `<ms since the Unix epoch>-<submitter pid>` (unique
+    /// on one host even for submitters started in the same millisecond):
+    /// the record's and the log folder's name.
     pub submission: String,
     /// Node jobs, in submission order.
     pub jobs: Vec<Job>,
@@ -78,14 +82,34 @@ pub struct Submission {
     pub publish: Option<Job>,
 }
 
-fn path_of(ws: &Workspace, name: &str) -> PathBuf {
-    ws.experiment_dir(name).join("slurm.json")
+fn records_dir(ws: &Workspace, name: &str) -> PathBuf {
+    ws.experiment_dir(name).join("slurm")
+}
+
+/// Orders submission ids by time, then submitter.
+fn id_order(id: &str) -> (u64, u64) {
+    let (ms, pid) = id.split_once('-').unwrap_or((id, "0"));
+    (ms.parse().unwrap_or(0), pid.parse().unwrap_or(0))
+}
+
+/// Every recorded submission of an experiment, oldest first.
+pub fn submissions(ws: &Workspace, name: &str) -> Vec<Submission> {
+    let Ok(rd) = std::fs::read_dir(records_dir(ws, name)) else {
+        return vec![];
+    };
+    let mut subs: Vec<Submission> = rd
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".json"))
+        .filter_map(|e| std::fs::read(e.path()).ok())
+        .filter_map(|b| serde_json::from_slice::<Submission>(&b).ok())
+        .collect();
+    subs.sort_by_key(|s| id_order(&s.submission));
+    subs
 }
 
 /// The last submission of an experiment, if any.
 pub fn last_submission(ws: &Workspace, name: &str) -> Option<Submission> {
-    let bytes = std::fs::read(path_of(ws, name)).ok()?;
-    serde_json::from_slice(&bytes).ok()
+    submissions(ws, name).pop()
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ExecError + '_ {
@@ -188,16 +212,32 @@ pub fn submit(
     let plan = exec::plan(ws, exp, dag, &[]);
     exec::write_manifest(ws, exp, dag, RunState::Running, &[], None, warnings)?;
 
-    let submission = crate::claims::now_ms().to_string();
+    let submission = format!("{}-{}", crate::claims::now_ms(), std::process::id());
     let log_dir = data.join("slurm").join(&submission);
     std::fs::create_dir_all(&log_dir).map_err(io(&log_dir))?;
 
-    // Jobs of the last submission still queued or running, by key.
-    let previous = last_submission(ws, &exp.name).unwrap_or_default();
-    let prev_ids: Vec<String> = previous.jobs.iter().map(|j| j.job_id.clone()).collect();
+    // Node jobs of earlier submissions still queued or running, by key. A
+    // submission's node jobs have all ended once its publish job (afterany
+    // on every one of them) has, so only those with a live publish job are
+    // asked about.
+    let earlier = submissions(ws, &exp.name);
+    let publish_ids: Vec<String> = earlier
+        .iter()
+        .filter_map(|s| s.publish.as_ref().map(|p| p.job_id.clone()))
+        .collect();
+    let open = live_jobs(&publish_ids)?;
+    let prev_jobs: Vec<&Job> = earlier
+        .iter()
+        .filter(|s| {
+            s.publish
+                .as_ref()
+                .is_some_and(|p| open.contains_key(&p.job_id))
+        })
+        .flat_map(|s| &s.jobs)
+        .collect();
+    let prev_ids: Vec<String> = prev_jobs.iter().map(|j| j.job_id.clone()).collect();
     let live = live_jobs(&prev_ids)?;
-    let prev_live: HashMap<&str, &str> = previous
-        .jobs
+    let prev_live: HashMap<&str, &str> = prev_jobs
         .iter()
         .filter(|j| live.contains_key(&j.job_id))
         .map(|j| (j.key.as_str(), j.job_id.as_str()))
@@ -294,7 +334,7 @@ pub fn submit(
         job_id: id.split(';').next().unwrap_or("").to_string(),
         log,
     });
-    let path = path_of(ws, &exp.name);
+    let path = records_dir(ws, &exp.name).join(format!("{submission}.json"));
     crate::fsutil::write_atomic(&path, &serde_json::to_vec_pretty(&sub).unwrap_or_default())
         .map_err(io(&path))?;
 
