@@ -1525,6 +1525,12 @@ fn slurm_job_cancelled_mid_run_is_reported_and_resubmission_finishes() {
     for skipped in ["selection: skipped", "tables: skipped", "report: skipped"] {
         assert!(err.contains(skipped), "{skipped} in {err}");
     }
+    assert!(
+        err.contains(&format!(
+            "ga_quality/504.5kg: skipped: input {victim} is missing"
+        )),
+        "{err}"
+    );
     let plan = String::from_utf8_lossy(&run_in(dir.path(), &["plan", e]).stdout).into_owned();
     for done in [
         "road/short_s0",

@@ -421,7 +421,21 @@ fn wait(
             continue;
         }
         let error = if state == "CANCELLED" && code == "0:0" && is_dependency_cancel(&j.job_id) {
-            "skipped: an input's job failed".to_string()
+            let missing: Vec<&str> = n
+                .into_iter()
+                .flat_map(|n| &n.inputs)
+                .map(|(_, i)| &dag.nodes[*i])
+                .filter(|m| !matches!(ws.lake.is_valid(m.stage.name, &m.key), Ok(true)))
+                .map(|m| m.label.as_str())
+                .collect();
+            if missing.is_empty() {
+                "skipped: an input's job failed".to_string()
+            } else {
+                format!(
+                    "skipped: input {} is missing (its job failed or was skipped)",
+                    missing.join(", ")
+                )
+            }
         } else {
             format!(
                 "job {} {state}, exit code {code}, log {}",
