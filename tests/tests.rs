@@ -897,6 +897,50 @@ fn thesis_check_full_run() {
     assert!(fails.is_empty(), "{}", fails.join("\n"));
 }
 
+/// `run --node` (what a batch job runs) keeps its claim alive while its
+/// node runs: held at the test pause point for six leases, the claim is
+/// still live, then the node finishes and its claim is gone.
+#[test]
+fn run_node_renews_its_claim_while_it_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    let release = Release(dir.path().join("release"));
+    let mut child = bin()
+        .current_dir(dir.path())
+        .env("SUSPLAB_LEASE_S", "0.5")
+        .env("SUSPLAB_TEST_PAUSE_NODE", "grid/504.5kg")
+        .env("SUSPLAB_TEST_PAUSE_FILE", &release.0)
+        .args(["--data", "data", "-q", "run", exp.to_str().unwrap()])
+        .args(["--node", "grid/504.5kg"])
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while !dir.path().join("release.paused").exists() {
+        assert!(t0.elapsed().as_secs() < 60, "never paused");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    std::thread::sleep(std::time::Duration::from_secs(3));
+    let claims: Vec<PathBuf> = std::fs::read_dir(dir.path().join("data/claims"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "claim"))
+        .collect();
+    assert_eq!(claims.len(), 1, "{claims:?}");
+    let info: Value = serde_json::from_slice(&std::fs::read(&claims[0]).unwrap()).unwrap();
+    let now_ms = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_millis() as u64;
+    assert!(
+        info["expires_unix_ms"].as_u64().unwrap() > now_ms,
+        "lease lapsed while the node ran: {info}"
+    );
+    drop(release);
+    assert!(child.wait().unwrap().success());
+    assert!(!claims[0].exists(), "claim released");
+}
+
 /// A truncated lake file is reported by `plan` and recomputed by `run`;
 /// `run --node KEY` recomputes exactly one node whose inputs are present.
 #[test]
@@ -1416,8 +1460,8 @@ fn slurm_failure_is_reported_and_resubmission_finishes() {
         "invariance",
     ] {
         assert!(
-            plan.lines().any(|l| l.starts_with("  cached")
-                && l.trim_end().split_whitespace().nth(2) == Some(done)),
+            plan.lines()
+                .any(|l| l.starts_with("  cached") && l.split_whitespace().nth(2) == Some(done)),
             "{done} cached:\n{plan}"
         );
     }
@@ -1540,8 +1584,8 @@ fn slurm_job_cancelled_mid_run_is_reported_and_resubmission_finishes() {
         "invariance",
     ] {
         assert!(
-            plan.lines().any(|l| l.starts_with("  cached")
-                && l.trim_end().split_whitespace().nth(2) == Some(done)),
+            plan.lines()
+                .any(|l| l.starts_with("  cached") && l.split_whitespace().nth(2) == Some(done)),
             "{done} cached:\n{plan}"
         );
     }

@@ -103,6 +103,13 @@ pub fn submissions(ws: &Workspace, name: &str) -> Vec<Submission> {
         .filter_map(|e| std::fs::read(e.path()).ok())
         .filter_map(|b| serde_json::from_slice::<Submission>(&b).ok())
         .collect();
+    // A record of the earlier layout, one `slurm.json` per experiment.
+    if let Some(old) = std::fs::read(ws.experiment_dir(name).join("slurm.json"))
+        .ok()
+        .and_then(|b| serde_json::from_slice::<Submission>(&b).ok())
+    {
+        subs.push(old);
+    }
     subs.sort_by_key(|s| id_order(&s.submission));
     subs
 }

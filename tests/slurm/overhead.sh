@@ -2,6 +2,7 @@
 # Measures what the Slurm path costs per node on the running cluster
 # (`make slurm-up`), separately: the sbatch call, a trivial job's turnaround
 # (scheduling, start, teardown), a chain of dependent trivial jobs, the
+# throughput of separate jobs against one job array, the
 # start-up of `run --node` on a cached node, and `quick` (and with
 # `--thesis` also `thesis`) run locally and through Slurm. The README's
 # "Overhead per node" table comes from this script.
@@ -40,6 +41,17 @@ for _ in $(seq 6); do prev="$(sb --dependency=afterok:"$prev")"; done
 until gone "$prev"; do sleep 0.02; done
 chain=$(( $(now) - t ))
 awk -v c="$chain" 'BEGIN{printf "%-44s %7.3f s, %5.3f s per level\n", "chain of 7 afterok trivial jobs", c/1e6, c/7e6}'
+
+# Throughput: 60 separate trivial jobs against one array of 60 tasks.
+t=$(now); ids=()
+for _ in $(seq 60); do ids+=("$(sb)"); done
+for id in "${ids[@]}"; do until gone "$id"; do sleep 0.05; done; done
+jobs=$(( $(now) - t ))
+t=$(now); arr="$(sb --array=0-59)"
+while [ -n "$(squeue -h -r -j "$arr" -o %i 2>/dev/null)" ]; do sleep 0.05; done
+array=$(( $(now) - t ))
+awk -v j="$jobs" -v a="$array" 'BEGIN{printf "%-44s %7.2f s jobs, %7.2f s array (%5.3f / %5.3f s per task)\n",
+  "60 trivial jobs against an array of 60", j/1e6, a/1e6, j/60e6, a/60e6}'
 
 run_local() { # experiment file -> wall seconds of a cold local run
   local d; d="$(mktemp -d -p "$WORK")"
