@@ -10,7 +10,7 @@ CARGO_FLAGS = --release --workspace --locked
 SUSPLAB = $(CARGO_TARGET_DIR)/release/susplab
 PYTHON ?= python3
 
-.PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis \
+.PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis controllers controllers-reference controllers-readme \
         thesis-check check-timing golden test pydeps bench fmt clean \
         slurm-up slurm-down
 
@@ -42,6 +42,23 @@ thesis-lag: build
 ## Past the thesis: 10 % hysteresis on the controller thresholds.
 thesis-hysteresis: build
 	$(SUSPLAB) run experiments/thesis_hysteresis.yaml
+
+## Controllers side by side (experiments/controllers.yaml): the lookup table
+## against the semi-active laws on the thesis car; prints the headline.
+controllers: build
+	$(SUSPLAB) run experiments/controllers.yaml
+	@cat data/experiments/controllers/controllers_headline.md
+
+## The fixed-spring reference case (experiments/controllers_reference.yaml).
+controllers-reference: build
+	$(SUSPLAB) run experiments/controllers_reference.yaml
+	@cat data/experiments/controllers_reference/controllers_headline.md
+
+## Rewrites the README's controller headline from a run of `controllers`.
+controllers-readme: controllers
+	@awk -v f=data/experiments/controllers/controllers_headline.md \
+	  '/<!-- controllers-headline:begin -->/ {print; while ((getline l < f) > 0) print l; skip=1; next} \
+	   /<!-- controllers-headline:end -->/ {skip=0} !skip' README.md > README.md.tmp && mv README.md.tmp README.md
 
 ## The reading notes' §7 criteria on the full reproduction's outputs.
 thesis-check: thesis

@@ -521,6 +521,93 @@ fn impossible_inputs_are_refused_before_anything_runs() {
     }
 }
 
+/// Every bad controller entry is refused before anything runs, in one line
+/// naming the file, line and column, the field and the allowed values.
+#[test]
+fn controller_laws_refuse_bad_parameters() {
+    let dir = tempfile::tempdir().unwrap();
+    let head = "name: x\ncontrollers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n";
+    let cases: [(&str, &str, &[&str]); 9] = [
+        (
+            "law.yaml",
+            "    - {name: b, law: skyhok}\n",
+            &["law.yaml:5:", "skyhook_on_off"],
+        ),
+        (
+            "gain.yaml",
+            "    - {name: b, law: skyhook_continuous, c_sky_ns_per_m: 0}\n",
+            &[
+                "gain.yaml:5:",
+                "controllers.laws[1].c_sky_ns_per_m",
+                "c_sky",
+            ],
+        ),
+        (
+            "range.yaml",
+            "    - {name: b, law: add, damper_ns_per_m: [3000, 300]}\n",
+            &[
+                "range.yaml:5:",
+                "controllers.laws[1].damper_ns_per_m",
+                "greater than c_min",
+            ],
+        ),
+        (
+            "cross.yaml",
+            "    - {name: b, law: sh_add, crossover_hz: -1}\n",
+            &[
+                "cross.yaml:5:",
+                "controllers.laws[1].crossover_hz",
+                "crossover",
+            ],
+        ),
+        (
+            "r.yaml",
+            "    - {name: b, law: clipped_lqr, lqr: {q_accel: 1, q_tire: 1, r: 0}}\n",
+            &["r.yaml:5:", "controllers.laws[1].lqr", "lqr.r"],
+        ),
+        (
+            "q.yaml",
+            "    - {name: b, law: clipped_lqr, lqr: {q: [[1, 0, 0], [0, -1, 0], [0, 0, 1]], r: 1.0e-6}}\n",
+            &[
+                "q.yaml:5:",
+                "controllers.laws[1].lqr",
+                "positive semi-definite",
+            ],
+        ),
+        (
+            "missing.yaml",
+            "    - {name: b, law: hybrid, gain_ns_per_m: 2500}\n",
+            &[
+                "missing.yaml:5:",
+                "controllers.laws[1].alpha",
+                "needs alpha",
+            ],
+        ),
+        (
+            "stray.yaml",
+            "    - {name: b, law: add, c_sky_ns_per_m: 2500}\n",
+            &["stray.yaml:5:", "takes no c_sky_ns_per_m"],
+        ),
+        (
+            "twice.yaml",
+            "    - {name: p, law: add}\n",
+            &["twice.yaml:5:", "controllers.laws[1].name", "listed twice"],
+        ),
+    ];
+    for (name, entry, expect) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, format!("{head}{entry}")).unwrap();
+        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
+        for x in expect {
+            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
+        }
+    }
+    assert!(!dir.path().join("data/lake").exists(), "nothing ran");
+}
+
 /// The refusals above take well under a second (a sweep of 10⁸ seeds once
 /// took more than 20 s to plan). Timed, so not in the default suite:
 /// `make check-timing`.

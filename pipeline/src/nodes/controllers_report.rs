@@ -83,6 +83,13 @@ impl Stage for ControllersReport {
             index.2.push(svg.len() as i64);
             out.sides.push((name, Side::Text(svg)));
         }
+        let head = headline(&rows);
+        index.0.push("headline.md".into());
+        index
+            .1
+            .push("improvement of comfort and road holding per law and course".into());
+        index.2.push(head.len() as i64);
+        out.sides.push(("headline.md".into(), Side::Text(head)));
         let md = markdown(&p, &rows);
         index.0.push("controllers.md".into());
         index.1.push("improvements over the baseline".into());
@@ -102,6 +109,7 @@ impl Stage for ControllersReport {
     fn side_name(_variant: &str, side: &str) -> String {
         match side {
             "controllers.md" => "controllers.md".into(),
+            "headline.md" => "controllers_headline.md".into(),
             other => format!("controllers/{other}"),
         }
     }
@@ -323,6 +331,35 @@ fn markdown(p: &Params, rows: &Rows) -> String {
             }
             let band = first.comfort.split(" (indicative").next().unwrap_or("");
             let _ = writeln!(s, " {band} |");
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The headline table: one line per controller, one column per (course,
+/// mass), each cell the paired improvement over the baseline of the
+/// weighted RMS body acceleration and of the dynamic tire load ratio,
+/// whole course, with 95 % intervals.
+fn headline(rows: &Rows) -> String {
+    let cases = rows.cases();
+    let mut s = String::from("| controller | law |");
+    let mut rule = String::from("|---|---|");
+    for (c, m) in &cases {
+        let _ = write!(s, " {c}, {m} kg: a_w / DLC improvement (%) |");
+        rule.push_str("---|");
+    }
+    let _ = writeln!(s, "\n{rule}");
+    let cell = |r: Option<&Row>| match r.and_then(|r| r.imp) {
+        Some((i, lo, hi)) => format!("{i:+.1} [{lo:+.1}, {hi:+.1}]"),
+        None => "–".into(),
+    };
+    for (name, law) in rows.controllers() {
+        let _ = write!(s, "| {name} | {law} |");
+        for (c, m) in &cases {
+            let aw = rows.get(&name, c, *m, "whole", "sprung_accel_weighted_rms");
+            let dlc = rows.get(&name, c, *m, "whole", "dynamic_tire_load_ratio");
+            let _ = write!(s, " {} / {} |", cell(aw), cell(dlc));
         }
         s.push('\n');
     }
