@@ -25,8 +25,12 @@ pub enum Style {
     Step,
     /// Dots.
     Points,
-    /// Large markers (a few labelled points).
+    /// Large markers (a few points).
     Markers,
+    /// Large markers, each with the series label written beside it (no
+    /// legend entry): for a few named points that a legend could not tell
+    /// apart.
+    Annotated,
 }
 
 /// One series of a panel.
@@ -262,15 +266,33 @@ impl Figure {
                                 .filter(|(a, b)| a.is_finite() && b.is_finite())
                                 .map(|(a, b)| Circle::new((*a, *b), 6, color.filled())),
                         ),
+                        Style::Annotated => chart.draw_series(
+                            s.x.iter()
+                                .zip(&s.y)
+                                .filter(|(a, b)| a.is_finite() && b.is_finite())
+                                .map(|(a, b)| {
+                                    EmptyElement::at((*a, *b))
+                                        + Circle::new((0, 0), 6, color.filled())
+                                        + Text::new(
+                                            s.label.clone(),
+                                            (9, -5),
+                                            ("sans-serif", 11).into_font().color(&BLACK),
+                                        )
+                                }),
+                        ),
                     }
                     .expect("SVG into a string");
-                    if !s.label.is_empty() {
+                    if !s.label.is_empty() && s.style != Style::Annotated {
                         drawn.label(s.label.as_str()).legend(move |(lx, ly)| {
                             Rectangle::new([(lx, ly - 4), (lx + 16, ly + 4)], color.filled())
                         });
                     }
                 }
-                if p.series.iter().any(|s| !s.label.is_empty()) {
+                if p
+                    .series
+                    .iter()
+                    .any(|s| !s.label.is_empty() && s.style != Style::Annotated)
+                {
                     chart
                         .configure_series_labels()
                         .background_style(WHITE.mix(0.85))

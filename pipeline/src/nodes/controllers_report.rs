@@ -230,14 +230,14 @@ fn trade_off(p: &Params, rows: &Rows, course: &str, mass: f64) -> String {
     curve.sort_by(|a, b| a.0.total_cmp(&b.0));
     if curve.len() > 1 {
         series.push(Series {
-            label: "passive designs (by damping)".into(),
+            label: "passive designs, joined in order of damping".into(),
             x: curve.iter().map(|c| c.1).collect(),
             y: curve.iter().map(|c| c.2).collect(),
             color: [120, 120, 120],
             style: Style::Line,
         });
     }
-    for (k, (name, law)) in rows.controllers().iter().enumerate() {
+    for (k, (name, _law)) in rows.controllers().iter().enumerate() {
         let (Some(x), Some(y)) = (
             at(name, "dynamic_tire_load_ratio"),
             at(name, "sprung_accel_weighted_rms"),
@@ -247,11 +247,11 @@ fn trade_off(p: &Params, rows: &Rows, course: &str, mass: f64) -> String {
         let color = PALETTE[k % PALETTE.len()];
         // The point and its two 95 % whiskers as one line series each.
         series.push(Series {
-            label: format!("{name} ({law})"),
+            label: name.clone(),
             x: vec![x.mean],
             y: vec![y.mean],
             color,
-            style: Style::Markers,
+            style: Style::Annotated,
         });
         if x.lo.is_finite() && y.lo.is_finite() {
             series.push(Series {
