@@ -18,7 +18,7 @@ sweep:
   course: [course1, course2, course3]
   seed: {count: 8}
 outputs:
-  rrd_seeds: []
+  rrd_seeds: [0]
 targets: [controllers]
 controllers:
   baseline: passive

@@ -26,7 +26,7 @@ sweep:
   course: [iso_256]
   seed: {count: 8}
 outputs:
-  rrd_seeds: []
+  rrd_seeds: [0]
 targets: [controllers]
 controllers:
   baseline: passive_nominal

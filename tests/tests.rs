@@ -750,6 +750,145 @@ fn recordings_decode_to_rows_logged() {
     }
 }
 
+// ------------------------------------------------------------- controllers
+
+/// `quick` with a controllers section: every law on the same roads, the
+/// summary paired against the baseline, its report and recording; the
+/// baseline's own improvement is 0 and a law equal to the baseline in all
+/// but name computes nothing new.
+#[test]
+fn controllers_run_on_the_same_roads() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "c.yaml", |t| {
+        t + "controllers:\n  baseline: base\n  metrics: {settle_s: 5}\n  laws:\n    - {name: base, law: passive, cs_ns_per_m: 3000}\n    - {name: same, law: passive, cs_ns_per_m: 3000}\n    - {name: table, law: lookup_table}\n    - {name: sky, law: skyhook_continuous, c_sky_ns_per_m: 4000}\n"
+    });
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/quick");
+    let (t, _, _) = Lake::read_path(&out.join("controllers.parquet")).unwrap();
+    let (ctl, part, metric) = (
+        t.strs("controller").unwrap(),
+        t.strs("part").unwrap(),
+        t.strs("metric").unwrap(),
+    );
+    let (imp, n) = (
+        t.opt_f64s("improvement_pct").unwrap(),
+        t.i64s("n_seeds").unwrap(),
+    );
+    let mean = t.f64s("mean").unwrap();
+    let row = |c: &str, m: &str| {
+        (0..t.num_rows())
+            .find(|&i| ctl[i] == c && part[i] == "whole" && metric[i] == m)
+            .unwrap_or_else(|| panic!("no row {c} {m}"))
+    };
+    for c in ["base", "same", "table", "sky"] {
+        assert_eq!(n[row(c, "sprung_accel_weighted_rms")], 2, "{c}");
+    }
+    assert_eq!(imp[row("base", "sprung_accel_weighted_rms")], Some(0.0));
+    assert_eq!(imp[row("same", "dynamic_tire_load_ratio")], Some(0.0));
+    // Skyhook on this road is better for comfort than the firm passive car.
+    let sky = imp[row("sky", "sprung_accel_weighted_rms")].unwrap();
+    assert!(sky > 5.0, "skyhook comfort improvement {sky} %");
+    // The lookup table switches its spring; the passive car never does.
+    assert!(mean[row("table", "stiffness_switches")] >= 1.0);
+    assert_eq!(mean[row("base", "stiffness_switches")], 0.0);
+    // Parts start after the settling time: the first segment is 25 s long.
+    assert!(part.iter().any(|p| p == "segment_1"));
+    let md = std::fs::read_to_string(out.join("controllers.md")).unwrap();
+    assert!(md.contains("| sky | skyhook_continuous | 2 |"), "{md}");
+    let svg = std::fs::read_to_string(out.join("controllers/trade_off_short_504.5kg.svg")).unwrap();
+    assert!(
+        svg.contains("dynamic tire load ratio") && svg.contains("\nsky\n</text>"),
+        "labels as text"
+    );
+    let rrd = out.join("rrd/controllers_504.5kg_short_s0.rrd");
+    let counts = susplab::recording::rrd_row_counts(&rrd).unwrap();
+    for e in [
+        "sprung_accel/sky",
+        "dynamic_tire_load/table",
+        "ks/table",
+        "road/elevation",
+    ] {
+        assert_eq!(counts.get(e).copied(), Some(6000), "{e}: {counts:?}");
+    }
+    // `same` is `base` under another name: its runs share base's keys.
+    let o = run_in(dir.path(), &["plan", "--json", exp.to_str().unwrap()]);
+    let plan: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let key = |label: &str| {
+        plan["nodes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|n| n["label"] == label)
+            .map(|n| n["key"].clone())
+            .unwrap()
+    };
+    assert_eq!(
+        key("control_run/same_504.5kg_short_s1"),
+        key("control_run/base_504.5kg_short_s1")
+    );
+}
+
+/// An ISO 8608 segment's road has the variance of its spectrum over its
+/// spatial band, and a controllers-only target runs no design stage.
+#[test]
+fn iso_roads_and_targets() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = dir.path().join("iso.yaml");
+    std::fs::write(
+        &exp,
+        "name: iso\nvehicle: {unsprung_mass_kg: 50, tire_stiffness_n_per_m: 250000}\n\
+         courses:\n  r:\n    - {gd_n0: 256.0e-6, waviness: 2, band_cycles_per_m: [0.011, 2.83], speed_kmh: 72, duration_s: 200}\n\
+         sweep: {mass_kg: [400], course: [r], seed: [0]}\noutputs: {rrd_seeds: []}\ntargets: [controllers]\n\
+         controllers:\n  laws:\n    - {name: p, law: passive, ks_n_per_m: 20000, cs_ns_per_m: 1500}\n",
+    )
+    .unwrap();
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/iso");
+    let mut stages: Vec<String> = std::fs::read_dir(dir.path().join("data/lake"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    stages.sort();
+    assert_eq!(
+        stages,
+        ["control_run", "controllers", "controllers_report", "road"]
+    );
+    // The road's lines are the ISO spectrum on the DFT grid f_k = k/T:
+    // A_k² / 2 = G(f_k) Δf with G(f) = Gd(f/V)/V, Gd(n) = Gd(n0)(n/n0)^-2,
+    // over the temporal band V·[n_lo, n_hi] (to 1e-12). Their sum, the
+    // variance, is the band integral Gd(n0) n0² (1/n_lo - 1/n_hi) up to
+    // the rectangle rule's excess at the steep low edge, about
+    // G(f_lo)Δf/2 relative to the integral (1.1 % here): within 1.5 %.
+    let (road, _, _) = Lake::read_path(&out.join("road/r_s0.parquet")).unwrap();
+    let (a, f) = (
+        road.f64s("amplitude_m").unwrap(),
+        road.f64s("f_hz").unwrap(),
+    );
+    let (v, df): (f64, f64) = (20.0, 1.0 / 200.0);
+    assert!(
+        (f[0] - (0.011 * v / df).ceil() * df).abs() < 1e-9,
+        "first line {}",
+        f[0]
+    );
+    assert!((f[f.len() - 1] - (2.83 * v / df).floor() * df).abs() < 1e-9);
+    for (ak, fk) in a.iter().zip(f) {
+        let g = 256e-6 * (fk / v / 0.1).powi(-2) / v;
+        assert!(
+            (ak * ak / 2.0 / (g * df) - 1.0).abs() < 1e-12,
+            "line at {fk} Hz"
+        );
+    }
+    let var: f64 = a.iter().map(|x| x * x / 2.0).sum();
+    let want = 256e-6 * 0.01 * (1.0 / 0.011 - 1.0 / 2.83);
+    assert!(
+        (var / want - 1.0).abs() < 0.015,
+        "variance {var} against {want}"
+    );
+}
+
 /// Python readers: every stable name reads with polars and pandas
 /// (pyarrow), provenance included. Needs `pip install polars pandas
 /// pyarrow` (done by `.ci/run`).

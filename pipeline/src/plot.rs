@@ -288,8 +288,7 @@ impl Figure {
                         });
                     }
                 }
-                if p
-                    .series
+                if p.series
                     .iter()
                     .any(|s| !s.label.is_empty() && s.style != Style::Annotated)
                 {

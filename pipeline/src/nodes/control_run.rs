@@ -13,12 +13,13 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
-use stages::closed_loop::simulate_any_history;
+use stages::closed_loop::{LawHistory, simulate_any_history};
 use stages::comparison::{LAW_METRICS, MetricOptions, law_metrics, settled_parts};
 use stages::controller::LookupSettings;
 use stages::evaluation;
 use stages::hardware::Hardware;
 use stages::laws::{LawSpec, LookupParts};
+use stages::vehicle::Suspension;
 
 /// The stage.
 pub struct ControlRun;
@@ -64,6 +65,67 @@ pub fn variant(name: &str, m: f64, course: &str, seed: u64) -> String {
     format!("{name}_{}", super::evaluate::variant(m, course, seed))
 }
 
+/// Runs the law of `p` on `v` over `prof`; the history and the design the
+/// run started in (shared with the recording stage).
+pub fn simulate(
+    p: &Params,
+    v: &stages::vehicle::Vehicle,
+    prof: &stages::road::Profile,
+    inputs: &Inputs,
+) -> Result<(LawHistory, Suspension), NodeError> {
+    let lookup = match p.lookup {
+        Some(settings) if p.law.needs_lookup() => Some(LookupParts {
+            settings,
+            thresholds: thresholds_from(inputs.one("thresholds")?)?,
+            designs: designs_from(inputs.one("selection")?)?,
+        }),
+        _ => None,
+    };
+    let mut law = p.law.build(v, lookup.as_ref())?;
+    let designs = stages::laws::Law::designs(&law);
+    let h = simulate_any_history(v, prof, &mut law, &p.hardware)?;
+    let start = designs[h.design.first().copied().unwrap_or(0) as usize];
+    Ok((h, start))
+}
+
+/// The parameters of controller `law` on mass `m`, course `c`, seed `s`.
+pub fn params_of(
+    exp: &Experiment,
+    law: &LawSpec,
+    m: f64,
+    c: &str,
+    s: u64,
+) -> Result<Params, FieldError> {
+    Ok(Params {
+        vehicle: VehicleP::of(exp, m),
+        law: *law,
+        lookup: law.needs_lookup().then(|| exp.controller.lookup()),
+        hardware: exp
+            .controllers
+            .hardware
+            .hardware()
+            .map_err(|e| FieldError::new("controllers.hardware", e))?,
+        metrics: exp.controllers.metrics,
+        course: c.to_string(),
+        segments: segments_of(exp, c),
+        seed: s,
+        mass_kg: m,
+    })
+}
+
+/// The inputs of a run of `law` on course `c`, seed `s`.
+pub fn inputs_of(dag: &DagBuilder, law: &LawSpec, c: &str, s: u64) -> Vec<(String, usize)> {
+    let mut inputs = vec![(
+        "road".to_string(),
+        dag.get("road", &super::road::variant(c, s)),
+    )];
+    if law.needs_lookup() {
+        inputs.push(("selection".into(), dag.get("selection", "")));
+        inputs.push(("thresholds".into(), dag.get("thresholds", "")));
+    }
+    inputs
+}
+
 impl Stage for ControlRun {
     const NAME: &'static str = "control_run";
     const VERSION: u32 = 1;
@@ -80,35 +142,16 @@ impl Stage for ControlRun {
         let laws = exp
             .controller_laws()
             .map_err(|(f, m)| FieldError::new(f, m))?;
-        let hardware = exp
-            .controllers
-            .hardware
-            .hardware()
-            .map_err(|e| FieldError::new("controllers.hardware", e))?;
         for (name, law) in &laws {
             for m in exp.controller_masses() {
                 for c in &exp.sweep.course {
                     for s in exp.sweep.seed.values() {
-                        let mut inputs = vec![(
-                            "road".to_string(),
-                            dag.get("road", &super::road::variant(c, s)),
-                        )];
-                        if law.needs_lookup() {
-                            inputs.push(("selection".into(), dag.get("selection", "")));
-                            inputs.push(("thresholds".into(), dag.get("thresholds", "")));
-                        }
-                        let p = Params {
-                            vehicle: VehicleP::of(exp, m),
-                            law: *law,
-                            lookup: law.needs_lookup().then(|| exp.controller.lookup()),
-                            hardware,
-                            metrics: exp.controllers.metrics,
-                            course: c.clone(),
-                            segments: segments_of(exp, c),
-                            seed: s,
-                            mass_kg: m,
-                        };
-                        dag.add::<ControlRun>(variant(name, m, c, s), &p, inputs)?;
+                        let p = params_of(exp, law, m, c, s)?;
+                        dag.add::<ControlRun>(
+                            variant(name, m, c, s),
+                            &p,
+                            inputs_of(dag, law, c, s),
+                        )?;
                     }
                 }
             }
@@ -119,18 +162,7 @@ impl Stage for ControlRun {
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
         let v = p.vehicle.vehicle()?;
         let prof = profile_from_table(inputs.one("road")?)?;
-        let lookup = match p.lookup {
-            Some(settings) if p.law.needs_lookup() => Some(LookupParts {
-                settings,
-                thresholds: thresholds_from(inputs.one("thresholds")?)?,
-                designs: designs_from(inputs.one("selection")?)?,
-            }),
-            _ => None,
-        };
-        let mut law = p.law.build(&v, lookup.as_ref())?;
-        let designs = stages::laws::Law::designs(&law);
-        let h = simulate_any_history(&v, &prof, &mut law, &p.hardware)?;
-        let start = designs[h.design.first().copied().unwrap_or(0) as usize];
+        let (h, start) = simulate(&p, &v, &prof, inputs)?;
         let parts = settled_parts(evaluation::parts(&prof), prof.dt, p.metrics.settle_s);
         let values = law_metrics(&v, start, &prof, &h, &parts, &p.metrics);
         let (mut part, mut metric, mut value, mut unit) = (vec![], vec![], vec![], vec![]);

@@ -20,6 +20,7 @@
 //! | `record` | presentation | mass × course × recorded seed | road, selection, thresholds | time histories: Parquet, `.rrd`, figures |
 //! | `report` | presentation | 1 | tables, controller, selection, thresholds, invariance, extremes@m, ga_quality@m | `tables.md` |
 //! | `controllers_report` | presentation | 1 | controllers | `controllers.md`, trade-off figures |
+//! | `control_record` | presentation | mass × course × recorded seed | road (selection, thresholds) | every controller's time histories: Parquet, `.rrd` |
 //!
 //! **Targets.** An experiment's `targets` (stage names) keep only the
 //! nodes of those stages, everything they read, and the presentation
@@ -31,6 +32,7 @@
 //! reads. Nothing else in the engine names it.
 
 pub mod common;
+pub mod control_record;
 pub mod control_run;
 pub mod controller;
 pub mod controllers;
@@ -55,7 +57,7 @@ use crate::experiment::Experiment;
 use crate::stage::FieldError;
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 17] = [
+pub static STAGES: [StageEntry; 18] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -73,6 +75,7 @@ pub static STAGES: [StageEntry; 17] = [
     entry::<record::Record>(),
     entry::<report::Report>(),
     entry::<controllers_report::ControllersReport>(),
+    entry::<control_record::ControlRecord>(),
 ];
 
 /// The stage called `name`.

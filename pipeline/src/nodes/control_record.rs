@@ -1,0 +1,143 @@
+//! `control_record`: time histories of every controller of
+//! `controllers.laws` on one recorded road (`outputs.rrd_seeds`), side by
+//! side: re-simulated from the same parameters and inputs as their
+//! `control_run` nodes (deterministic, milliseconds per run). Writes the
+//! histories at 100 Hz as Parquet (`time_s`, `road_m`, then
+//! `<controller>__<signal>` columns) and one rerun recording with an
+//! entity per controller and signal, so the viewer overlays the
+//! controllers of a signal. A presentation stage.
+
+use super::control_run::{self, inputs_of, params_of};
+use super::road::profile_from_table;
+use crate::dag::{DagBuilder, Stage};
+use crate::experiment::Experiment;
+use crate::recording::{Recording, Series, WriteOptions};
+use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
+use crate::table::Table;
+use serde::{Deserialize, Serialize};
+
+/// The stage.
+pub struct ControlRecord;
+
+/// Parameters.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    /// `(name, run parameters)` of every controller, in file order.
+    pub runs: Vec<(String, control_run::Params)>,
+    /// Rate of the stored histories \[Hz\].
+    pub rate_hz: f64,
+}
+
+/// The signals recorded per controller, with units.
+pub const SIGNALS: [(&str, &str); 5] = [
+    ("sprung_accel", "m/s²"),
+    ("suspension_deflection", "m"),
+    ("dynamic_tire_load", "N"),
+    ("damping", "N·s/m"),
+    ("ks", "N/m"),
+];
+
+impl Stage for ControlRecord {
+    const NAME: &'static str = "control_record";
+    const VERSION: u32 = 1;
+    const KIND: Kind = Kind::Presentation;
+    const ABOUT: &'static str =
+        "every controller's time histories on a recorded road: Parquet, .rrd";
+    const COLUMNS: &'static [(&'static str, &'static str)] = &[
+        ("time_s", "s"),
+        ("road_m", "m"),
+        ("<controller>__<signal>", "see control_record::SIGNALS"),
+    ];
+    type Params = Params;
+
+    fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
+        if exp.controllers.laws.is_empty() {
+            return Ok(());
+        }
+        let laws = exp
+            .controller_laws()
+            .map_err(|(f, m)| FieldError::new(f, m))?;
+        let seeds = exp.sweep.seed.values();
+        for m in exp.controller_masses() {
+            for c in &exp.sweep.course {
+                for &s in exp.outputs.rrd_seeds.iter().filter(|s| seeds.contains(s)) {
+                    let mut inputs = vec![];
+                    let mut runs = vec![];
+                    for (name, law) in &laws {
+                        for input in inputs_of(dag, law, c, s) {
+                            if !inputs.contains(&input) {
+                                inputs.push(input);
+                            }
+                        }
+                        runs.push((name.clone(), params_of(exp, law, m, c, s)?));
+                    }
+                    let p = Params {
+                        runs,
+                        rate_hz: 100.0,
+                    };
+                    dag.add::<ControlRecord>(super::evaluate::variant(m, c, s), &p, inputs)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
+        let prof = profile_from_table(inputs.one("road")?)?;
+        let dt = prof.dt;
+        let step = ((1.0 / (p.rate_hz * dt)).round() as usize).max(1);
+        let idx: Vec<usize> = (0..prof.steps()).step_by(step).collect();
+        let pick = |v: &[f64]| idx.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+        let time: Vec<f64> = idx.iter().map(|&i| i as f64 * dt).collect();
+        let mut b = Table::builder()
+            .with_f64("time_s", time.clone())
+            .with_f64("road_m", pick(&prof.elevation));
+        let mut series = vec![Series::new("road/elevation", pick(&prof.elevation))];
+        let Some((_, first)) = p.runs.first() else {
+            return Err(NodeError::Other("control_record: no controller".into()));
+        };
+        for (name, run) in &p.runs {
+            let v = run.vehicle.vehicle()?;
+            let (h, _) = control_run::simulate(run, &v, &prof, inputs)?;
+            let load: Vec<f64> = h.tire_deflection.iter().map(|y| -v.kt() * y).collect();
+            let signals: [&[f64]; 5] = [
+                &h.sprung_accel,
+                &h.suspension_deflection,
+                &load,
+                &h.damping,
+                &h.ks,
+            ];
+            for ((sig, _), x) in SIGNALS.iter().zip(signals) {
+                let values = pick(x);
+                b = b.with_f64(&format!("{name}__{sig}"), values.clone());
+                series.push(Series::new(format!("{sig}/{name}"), values));
+            }
+        }
+        let id = format!(
+            "controllers_{}kg_{}_s{}",
+            first.mass_kg, first.course, first.seed
+        );
+        let rec = Recording {
+            application_id: "susplab".into(),
+            recording_id: id,
+            time_s: time,
+            series,
+        };
+        let stepped = p.runs.iter().map(|(n, _)| format!("ks/{n}")).collect();
+        Ok(Output::table(b.build()?).with(
+            "controllers.rrd",
+            Side::Recording(rec, WriteOptions { stepped }),
+        ))
+    }
+
+    fn stable_name(variant: &str) -> String {
+        format!("controllers/timehistory/{variant}.parquet")
+    }
+    fn side_name(variant: &str, side: &str) -> String {
+        match side {
+            "controllers.rrd" => format!("rrd/controllers_{variant}.rrd"),
+            other => format!("controllers/{variant}_{other}"),
+        }
+    }
+}
