@@ -29,6 +29,11 @@ pub trait Stage {
     const ABOUT: &'static str;
     /// Columns of the primary output and their units.
     const COLUMNS: &'static [(&'static str, &'static str)];
+    /// Side outputs of its inputs the stage reads, by how their names end
+    /// (`".svg"`); none by default. They reach `run` through
+    /// [`Inputs::sides`]. A side output is a function of its node's key like
+    /// the primary table, so reading one keeps the key complete.
+    const SIDE_INPUTS: &'static [&'static str] = &[];
     /// Typed parameters: what the key hashes and the run reads.
     type Params: Serialize + DeserializeOwned;
     /// Adds the stage's nodes (module doc).
@@ -67,6 +72,8 @@ pub struct StageEntry {
     pub about: &'static str,
     /// [`Stage::COLUMNS`].
     pub columns: &'static [(&'static str, &'static str)],
+    /// [`Stage::SIDE_INPUTS`].
+    pub side_inputs: &'static [&'static str],
     /// [`Stage::expand`].
     pub expand: fn(&Experiment, &mut DagBuilder) -> Result<(), FieldError>,
     /// Deserialises the params and calls [`Stage::run`].
@@ -103,6 +110,7 @@ pub const fn entry<S: Stage>() -> StageEntry {
         kind: S::KIND,
         about: S::ABOUT,
         columns: S::COLUMNS,
+        side_inputs: S::SIDE_INPUTS,
         expand: S::expand,
         run: run_erased::<S>,
         stable_name: S::stable_name,
@@ -301,6 +309,11 @@ impl DagBuilder {
     pub fn get(&self, stage: &str, variant: &str) -> usize {
         self.find(stage, variant)
             .unwrap_or_else(|| panic!("no node {stage}/{variant} to wire"))
+    }
+
+    /// Node `i` as added so far (its label, key and stable names).
+    pub fn node(&self, i: usize) -> &Node {
+        &self.nodes[i]
     }
 
     /// The variant of node `i`.

@@ -32,7 +32,7 @@ use crate::experiment::Experiment;
 use crate::fsutil::{link_atomic, write_atomic};
 use crate::lake::{Lake, LakeError, Provenance};
 use crate::progress::Observer;
-use crate::stage::{Inputs, NodeError, Side};
+use crate::stage::{InputSide, Inputs, NodeError, Side};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -857,15 +857,15 @@ fn run_node(
             };
             inputs.push((role.clone(), t));
         }
+        let sides = input_sides(ws, dag, n)?;
         let progress = |f: f64, msg: &str| obs.node_progress(&n.label, f, msg);
-        let out = (n.stage.run)(&n.params, &Inputs::new(&inputs), &progress).map_err(
-            |e: NodeError| {
+        let out = (n.stage.run)(&n.params, &Inputs::with_sides(&inputs, &sides), &progress)
+            .map_err(|e: NodeError| {
                 ExecError::Failed(vec![Failure {
                     label: n.label.clone(),
                     error: e.to_string(),
                 }])
-            },
-        )?;
+            })?;
         let prov = Provenance {
             experiment: exp.name.clone(),
             stage: n.stage.name.to_string(),
@@ -903,6 +903,48 @@ fn run_node(
     })();
     obs.node_finished(&n.label, result.is_ok(), wall0.elapsed().as_secs_f64());
     result
+}
+
+/// The side outputs of `n`'s inputs whose names end as its stage asks
+/// (`Stage::SIDE_INPUTS`), per input in wiring order and by name. Nothing
+/// is listed for a stage that asks for none.
+fn input_sides(ws: &Workspace, dag: &Dag, n: &Node) -> Result<Vec<InputSide>, ExecError> {
+    let wanted = n.stage.side_inputs;
+    let mut out = vec![];
+    if wanted.is_empty() {
+        return Ok(out);
+    }
+    let mut listings: BTreeMap<&str, Vec<String>> = BTreeMap::new();
+    for (role, j) in &n.inputs {
+        let m = &dag.nodes[*j];
+        let names = listings.entry(m.stage.name).or_insert_with(|| {
+            let dir = ws.lake.lake_dir().join(m.stage.name);
+            let mut v: Vec<String> = std::fs::read_dir(dir)
+                .into_iter()
+                .flatten()
+                .flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect();
+            v.sort();
+            v
+        });
+        let prefix = format!("{}.", m.key);
+        for f in names.iter() {
+            let Some(side) = f.strip_prefix(&prefix) else {
+                continue;
+            };
+            if side != "parquet" && wanted.iter().any(|w| side.ends_with(w)) {
+                let path = ws.side_path(m.stage.name, &m.key, side);
+                let bytes = std::fs::read(&path).map_err(io(&path))?;
+                out.push(InputSide {
+                    role: role.clone(),
+                    name: side.to_string(),
+                    bytes,
+                });
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// Writes the manifest: every node of the DAG, the run's state and
@@ -1070,4 +1112,58 @@ pub fn gc(ws: &Workspace, dry_run: bool) -> Result<GcReport, ExecError> {
     }
     keep.clear();
     Ok(report)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A stage that asks for side outputs gets those of its inputs whose
+    /// names end as asked, per input and by name; temporaries, Parquet
+    /// sides and other nodes' files are not read.
+    #[test]
+    fn side_outputs_reach_a_stage_that_reads_them() {
+        let exp =
+            Experiment::parse(crate::experiment::EMBEDDED_DEFAULT, Path::new("q.yaml")).unwrap();
+        let dag = crate::nodes::build(&exp).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let ws = Workspace::new(dir.path());
+        let node = |label: &str| &dag.nodes[dag.by_label(label).unwrap()];
+        let (report, figures, html) = (node("report"), node("figures"), node("html"));
+        let write = |n: &Node, name: &str, text: &str| {
+            let p = ws.side_path(n.stage.name, &n.key, name);
+            std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+            std::fs::write(p, text).unwrap();
+        };
+        write(report, "tables.md", "# t");
+        write(figures, "pareto_504.5kg.svg", "<svg/>");
+        write(figures, "overlay.svg", "<svg>o</svg>");
+        write(figures, "all.parquet", "not read");
+        let tmp = ws
+            .lake
+            .lake_dir()
+            .join("figures")
+            .join(format!(".{}.x.svg.1.tmp", figures.key));
+        std::fs::write(tmp, "half").unwrap();
+        write(node("grid/504.5kg"), "x.svg", "another node");
+        let sides = input_sides(&ws, &dag, html).unwrap();
+        let got: Vec<(&str, &str, &[u8])> = sides
+            .iter()
+            .map(|s| (s.role.as_str(), s.name.as_str(), s.bytes.as_slice()))
+            .collect();
+        assert_eq!(
+            got,
+            vec![
+                ("report", "tables.md", &b"# t"[..]),
+                ("figures", "overlay.svg", &b"<svg>o</svg>"[..]),
+                ("figures", "pareto_504.5kg.svg", &b"<svg/>"[..]),
+            ]
+        );
+        // A stage that asks for none reads nothing.
+        assert!(input_sides(&ws, &dag, report).unwrap().is_empty());
+        let inputs = Inputs::with_sides(&[], &sides);
+        assert_eq!(inputs.side("report", "tables.md").unwrap(), b"# t");
+        assert!(inputs.side("report", "nope.md").is_err());
+        assert_eq!(inputs.sides("figures").len(), 2);
+    }
 }

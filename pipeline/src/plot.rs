@@ -1,7 +1,15 @@
 //! Figures as SVG: stacked line, step or scatter panels with axes, ticks,
 //! titles and legends, drawn with plotters' SVG backend. Text is SVG text
 //! (no font files), and dense series are reduced to what the pixels can
-//! show (min/max decimation for lines, one point per pixel for scatters).
+//! show (min/max decimation for lines, one point per cell of
+//! [`POINT_CELL_PX`] pixels for scatters). A panel whose values are all
+//! whole numbers (a controller state) gets whole-number ticks.
+
+/// Side of the pixel cell a scatter keeps one point of: the dots have a
+/// radius of 2 px, so a 3 px grid draws the same picture as every point.
+pub const POINT_CELL_PX: usize = 3;
+
+use std::fmt::Write;
 
 /// An RGB colour.
 pub type Rgb = [u8; 3];
@@ -164,16 +172,80 @@ fn padded_range<'a>(vals: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Tick labels with as many decimals as the axis span needs.
-fn tick_label(v: f64, span: f64) -> String {
+/// Runs of `<circle>` elements that share their style, as one `<g>` holding
+/// the style and bare circles (`cx`, `cy`, `r`): a third of the bytes for a
+/// scatter. plotters writes one element per line, `cx`, `cy`, `r` first.
+fn group_circles(svg: &str) -> String {
+    let mut out = String::with_capacity(svg.len());
+    let mut open: Option<&str> = None;
+    for line in svg.lines() {
+        let parsed = line
+            .strip_prefix("<circle ")
+            .and_then(|rest| rest.strip_suffix("/>"))
+            .and_then(|body| {
+                let mut it = body.splitn(4, ' ');
+                let (a, b, c, style) = (it.next()?, it.next()?, it.next()?, it.next()?);
+                (a.starts_with("cx=") && b.starts_with("cy=") && c.starts_with("r="))
+                    .then_some(((a, b, c), style))
+            });
+        match parsed {
+            Some(((a, b, c), style)) => {
+                if open != Some(style) {
+                    if open.is_some() {
+                        out.push_str("</g>\n");
+                    }
+                    let _ = writeln!(out, "<g {style}>");
+                    open = Some(style);
+                }
+                let _ = writeln!(out, "<circle {a} {b} {c}/>");
+            }
+            None => {
+                if open.take().is_some() {
+                    out.push_str("</g>\n");
+                }
+                out.push_str(line);
+                out.push('\n');
+            }
+        }
+    }
+    if open.is_some() {
+        out.push_str("</g>\n");
+    }
+    out
+}
+
+/// The `[lo - 0.5, hi + 0.5]` range of a panel whose finite values are all
+/// whole numbers (at least one), or `None`.
+fn integral_range<'a>(vals: impl Iterator<Item = &'a f64>) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &v in vals.filter(|v| v.is_finite()) {
+        if v.fract() != 0.0 {
+            return None;
+        }
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    (lo.is_finite() && hi - lo <= 20.0).then(|| (lo - 0.5, hi + 0.5))
+}
+
+/// Tick labels with as many decimals as the tick step needs, for an axis
+/// spanning `span` with about `ticks` labels: the step plotters picks is
+/// the 1-2-5 value at or above `span / ticks`.
+fn tick_label(v: f64, span: f64, ticks: usize) -> String {
     if v == 0.0 {
         return "0".into();
     }
-    let mag = span.abs().max(1e-300).log10().floor();
-    if span.abs() < 1e-3 || v.abs() >= 1e5 {
+    if span.abs() < 1e-4 || v.abs() >= 1e5 {
         return format!("{v:.2e}");
     }
-    let decimals = (2.0 - mag).clamp(0.0, 6.0) as usize;
+    let raw = span.abs().max(1e-300) / ticks.max(1) as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw * (1.0 - 1e-9))
+        .unwrap_or(10.0 * mag);
+    let decimals = (-step.log10().floor()).clamp(0.0, 6.0) as usize;
     format!("{v:.decimals$}")
 }
 
@@ -196,51 +268,66 @@ impl Figure {
                 .iter()
                 .flat_map(|p| p.series.iter().flat_map(|s| s.x.iter())),
         );
+        // Legends go in a right margin, beside the data rather than over
+        // it, and every panel keeps the same margin so the x axes align.
+        let legend = |p: &Panel| p.series.iter().filter(|s| !s.label.is_empty()).count() > 1;
+        let legend_w: u32 = if self.panels.iter().any(legend) {
+            120
+        } else {
+            16
+        };
         let mut buf = String::new();
         {
             let root = SVGBackend::with_string(&mut buf, (w, h)).into_drawing_area();
             root.fill(&WHITE).expect("SVG into a string");
             let root = root
-                .titled(&self.title, ("sans-serif", 20))
+                .titled(&self.title, ("sans-serif", 22))
                 .expect("SVG into a string");
             let areas = root.split_evenly((n as usize, 1));
             let last = self.panels.len().saturating_sub(1);
             for (k, (p, area)) in self.panels.iter().zip(areas.iter()).enumerate() {
-                let (y0, y1) = padded_range(p.series.iter().flat_map(|s| s.y.iter()));
-                let xlab = if k == last { 46 } else { 22 };
+                let integral = integral_range(p.series.iter().flat_map(|s| s.y.iter()));
+                let (y0, y1) = integral
+                    .unwrap_or_else(|| padded_range(p.series.iter().flat_map(|s| s.y.iter())));
+                let xlab = if k == last { 52 } else { 24 };
                 let mut chart = ChartBuilder::on(area)
-                    .caption(&p.title, ("sans-serif", 15))
+                    .caption(&p.title, ("sans-serif", 17))
                     .margin_left(8)
-                    .margin_right(16)
+                    .margin_right(legend_w)
                     .margin_top(4)
                     .x_label_area_size(xlab)
-                    .y_label_area_size(78)
+                    .y_label_area_size(84)
                     .build_cartesian_2d(x0..x1, y0..y1)
                     .expect("SVG into a string");
                 let (xs, ys) = (x1 - x0, y1 - y0);
-                let xfmt = |v: &f64| tick_label(*v, xs);
-                let yfmt = |v: &f64| tick_label(*v, ys);
+                let y_ticks = integral.map_or(5, |(lo, hi)| (hi - lo).round() as usize);
+                let xfmt = |v: &f64| tick_label(*v, xs, 10);
+                let yfmt = |v: &f64| match integral {
+                    Some(_) if v.fract() == 0.0 => format!("{v:.0}"),
+                    Some(_) => String::new(),
+                    None => tick_label(*v, ys, y_ticks),
+                };
                 let mut mesh = chart.configure_mesh();
                 mesh.light_line_style(RGBColor(235, 235, 235))
                     .bold_line_style(RGBColor(215, 215, 215))
                     .x_labels(10)
-                    .y_labels(5)
+                    .y_labels(y_ticks)
                     .x_label_formatter(&xfmt)
                     .y_label_formatter(&yfmt)
                     .y_desc(p.ylabel.as_str())
-                    .axis_desc_style(("sans-serif", 13))
-                    .label_style(("sans-serif", 11));
+                    .axis_desc_style(("sans-serif", 15))
+                    .label_style(("sans-serif", 13));
                 if k == last {
                     mesh.x_desc(self.xlabel.as_str());
                 }
                 mesh.draw().expect("SVG into a string");
-                let cols = (self.width.saturating_sub(110)).max(50);
+                let cols = (self.width.saturating_sub(100 + legend_w as usize)).max(50);
                 let rows = self.panel_height.max(50);
                 for (i, s) in p.series.iter().enumerate() {
                     let [r, g, b] = s.color;
                     let alpha = if i == 0 { 1.0 } else { 0.7 };
                     let color = RGBColor(r, g, b).mix(alpha);
-                    let drawn = match s.style {
+                    match s.style {
                         Style::Line => chart.draw_series(LineSeries::new(
                             minmax_decimate(&s.x, &s.y, x0, x1, cols),
                             color.stroke_width(1),
@@ -250,30 +337,42 @@ impl Figure {
                             color.stroke_width(2),
                         )),
                         Style::Points => chart.draw_series(
-                            pixel_points(&s.x, &s.y, (x0, x1), (y0, y1), cols, rows)
-                                .into_iter()
-                                .map(|pt| Circle::new(pt, 2, color.filled())),
+                            pixel_points(
+                                &s.x,
+                                &s.y,
+                                (x0, x1),
+                                (y0, y1),
+                                cols / POINT_CELL_PX,
+                                rows / POINT_CELL_PX,
+                            )
+                            .into_iter()
+                            .map(|pt| Circle::new(pt, 2, color.filled())),
                         ),
                     }
                     .expect("SVG into a string");
-                    drawn.label(s.label.as_str()).legend(move |(lx, ly)| {
-                        Rectangle::new([(lx, ly - 4), (lx + 16, ly + 4)], color.filled())
-                    });
                 }
-                if p.series.iter().any(|s| !s.label.is_empty()) {
-                    chart
-                        .configure_series_labels()
-                        .background_style(WHITE.mix(0.85))
-                        .border_style(RGBColor(180, 180, 180))
-                        .label_font(("sans-serif", 12))
-                        .position(SeriesLabelPosition::UpperRight)
-                        .draw()
+                if legend(p) {
+                    let lx = w as i32 - legend_w as i32 + 14;
+                    for (i, s) in p.series.iter().filter(|s| !s.label.is_empty()).enumerate() {
+                        let [r, g, b] = s.color;
+                        let ly = 34 + 20 * i as i32;
+                        area.draw(&Rectangle::new(
+                            [(lx, ly + 3), (lx + 16, ly + 11)],
+                            RGBColor(r, g, b).filled(),
+                        ))
                         .expect("SVG into a string");
+                        area.draw(&Text::new(
+                            s.label.as_str(),
+                            (lx + 22, ly),
+                            ("sans-serif", 15).into_font().color(&BLACK),
+                        ))
+                        .expect("SVG into a string");
+                    }
                 }
             }
             root.present().expect("SVG into a string");
         }
-        buf
+        group_circles(&buf)
     }
 }
 
@@ -354,6 +453,84 @@ mod svg_tests {
             assert!(text.contains(label), "{label:?} missing from the SVG text");
         }
         assert!(svg.len() < 400_000, "{} bytes", svg.len());
+    }
+
+    /// A controller-state panel (values 1..4) is ticked 1, 2, 3, 4, not
+    /// 1.00 … 4.00.
+    #[test]
+    fn whole_number_panels_get_whole_number_ticks() {
+        let x: Vec<f64> = (0..1000).map(|i| i as f64).collect();
+        let y: Vec<f64> = x.iter().map(|v| 1.0 + (v / 250.0).floor()).collect();
+        let fig = Figure {
+            title: "States".into(),
+            xlabel: "Time (s)".into(),
+            panels: vec![Panel {
+                title: "Controller state".into(),
+                ylabel: "State".into(),
+                series: vec![Series {
+                    label: "semi-active".into(),
+                    x,
+                    y,
+                    color: PALETTE[1],
+                    style: Style::Step,
+                }],
+            }],
+            width: 600,
+            panel_height: 150,
+        };
+        let text = well_formed_text(&fig.svg()).unwrap();
+        let words: Vec<&str> = text.split_whitespace().collect();
+        for k in ["1", "2", "3", "4"] {
+            assert!(words.contains(&k), "tick {k} missing: {words:?}");
+        }
+        assert!(
+            !words.iter().any(|w| w.contains('.')),
+            "fractional tick: {words:?}"
+        );
+    }
+
+    /// 40,000 scattered points: one per 3 px cell at most, drawn as bare
+    /// circles inside styled groups, and well under the size of one
+    /// element per point.
+    #[test]
+    fn dense_scatters_are_thinned_and_grouped() {
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (x, y): (Vec<f64>, Vec<f64>) = (0..40_000).map(|_| (next(), next())).unzip();
+        let fig = Figure {
+            title: "Scatter".into(),
+            xlabel: "Normalised comfort (–)".into(),
+            panels: vec![Panel {
+                title: "cloud".into(),
+                ylabel: "Normalised rattle (–)".into(),
+                series: vec![Series {
+                    label: "m".into(),
+                    x,
+                    y,
+                    color: PALETTE[0],
+                    style: Style::Points,
+                }],
+            }],
+            width: 900,
+            panel_height: 420,
+        };
+        let svg = fig.svg();
+        well_formed_text(&svg).unwrap();
+        let circles = svg.matches("<circle").count();
+        let cells = (790 / POINT_CELL_PX + 1) * (420 / POINT_CELL_PX + 1);
+        assert!(circles > 1000 && circles <= cells, "{circles} circles");
+        assert!(
+            svg.lines()
+                .filter(|l| l.starts_with("<circle"))
+                .all(|l| !l.contains("fill")),
+            "styled circle outside a group"
+        );
+        assert!(svg.len() < 60 * circles, "{} bytes", svg.len());
     }
 
     #[test]

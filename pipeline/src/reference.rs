@@ -81,8 +81,21 @@ fn comment(out: &mut String, indent: usize, path: &str) {
 /// The complete effective default experiment as commented YAML, or one
 /// section of it. The text parses back into the same experiment.
 pub fn defaults_yaml(section: Option<&str>) -> Result<String, String> {
-    let exp = default_experiment();
-    let v = serde_json::to_value(&exp).map_err(|e| e.to_string())?;
+    let body = experiment_yaml(&default_experiment(), section)?;
+    Ok(if section.is_none() {
+        format!(
+            "# Every field of a susplab experiment with its default (the thesis' settings).\n# Units in brackets; write only the fields you change.\n{body}"
+        )
+    } else {
+        body
+    })
+}
+
+/// An experiment with every field resolved (defaults filled in), as
+/// commented YAML, or one section of it; the form `defaults` prints. The
+/// text parses back into the same experiment.
+pub fn experiment_yaml(exp: &Experiment, section: Option<&str>) -> Result<String, String> {
+    let v = serde_json::to_value(exp).map_err(|e| e.to_string())?;
     let Value::Object(top) = v else {
         return Err("the experiment does not serialise to a mapping".into());
     };
@@ -96,12 +109,6 @@ pub fn defaults_yaml(section: Option<&str>) -> Result<String, String> {
         ));
     }
     let mut out = String::new();
-    if section.is_none() {
-        let _ = writeln!(
-            out,
-            "# Every field of a susplab experiment with its default (the thesis' settings).\n# Units in brackets; write only the fields you change."
-        );
-    }
     let order: Vec<&str> = FIELDS
         .iter()
         .filter(|f| !f.path.contains('.'))
@@ -281,6 +288,19 @@ mod tests {
                 .unwrap_err()
                 .contains("the sections are")
         );
+    }
+
+    /// A shipped experiment, resolved and printed, parses back into itself
+    /// (the YAML `report.html` shows).
+    #[test]
+    fn resolved_experiment_round_trips() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments/thesis_lag.yaml");
+        let exp = Experiment::load(&path).unwrap();
+        let text = experiment_yaml(&exp, None).unwrap();
+        let back = Experiment::parse(&text, Path::new("resolved.yaml"))
+            .unwrap_or_else(|e| panic!("{e}\n{text}"));
+        assert_eq!(back, exp);
+        assert!(!text.contains("with its default"), "{text}");
     }
 
     /// The committed `docs/experiment.md` and `docs/outputs.md` are the

@@ -132,18 +132,57 @@ impl Output {
     }
 }
 
+/// A side output of an input node, for a stage that declares it reads
+/// such files (`Stage::SIDE_INPUTS`).
+#[derive(Debug, Clone)]
+pub struct InputSide {
+    /// Role of the input it belongs to (`record@504.5kg_course1_s0`).
+    pub role: String,
+    /// Its name as the input node wrote it (`timehistory.svg`).
+    pub name: String,
+    /// Its content.
+    pub bytes: Vec<u8>,
+}
+
 /// The input tables of a running node, by role. A role is a name
 /// (`selection`) optionally tagged with the variant it stands for
 /// (`pareto@504.5kg`); tagged inputs are looked up by their tag, never by
-/// position.
+/// position. Side outputs of the inputs are there only for a stage that
+/// asks for them.
 pub struct Inputs<'a> {
     items: &'a [(String, Table)],
+    sides: &'a [InputSide],
 }
 
 impl<'a> Inputs<'a> {
     /// Wraps `(role, table)` pairs.
     pub fn new(items: &'a [(String, Table)]) -> Self {
-        Self { items }
+        Self { items, sides: &[] }
+    }
+    /// Wraps `(role, table)` pairs and the side outputs read with them.
+    pub fn with_sides(items: &'a [(String, Table)], sides: &'a [InputSide]) -> Self {
+        Self { items, sides }
+    }
+    /// The side outputs of the input `role` (a full role, tag included),
+    /// as `(name, content)` in name order.
+    pub fn sides(&self, role: &str) -> Vec<(&'a str, &'a [u8])> {
+        self.sides
+            .iter()
+            .filter(|s| s.role == role)
+            .map(|s| (s.name.as_str(), s.bytes.as_slice()))
+            .collect()
+    }
+    /// The side output `name` of the input `role`.
+    pub fn side(&self, role: &str, name: &str) -> Result<&'a [u8], NodeError> {
+        self.sides
+            .iter()
+            .find(|s| s.role == role && s.name == name)
+            .map(|s| s.bytes.as_slice())
+            .ok_or_else(|| NodeError::MissingInput(format!("{role} (side output {name})")))
+    }
+    /// The roles of every input, in wiring order.
+    pub fn roles(&self) -> Vec<&'a str> {
+        self.items.iter().map(|(r, _)| r.as_str()).collect()
     }
     /// The input of `role` (untagged).
     pub fn one(&self, role: &str) -> Result<&'a Table, NodeError> {

@@ -34,7 +34,8 @@ pub const COLUMNS: [(&str, &str); 3] = [
 impl Stage for Figures {
     const NAME: &'static str = "figures";
     // 2: drawn from the lake by a stage of its own. 3: SVG with real text.
-    const VERSION: u32 = 3;
+    // 4: scatters thinned to a 3 px grid.
+    const VERSION: u32 = 4;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str = "Figs. 3-5..3-8: Pareto archives and the mass overlay";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;

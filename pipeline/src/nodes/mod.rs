@@ -17,6 +17,7 @@
 //! | `figures` | presentation | 1 | pareto@m, grid@m, extremes@m | Figs. 3-5..3-8 |
 //! | `record` | presentation | mass × course × recorded seed | road, selection, thresholds | time histories: Parquet, `.rrd`, figures |
 //! | `report` | presentation | 1 | tables, controller, selection, thresholds, invariance, extremes@m, ga_quality@m | `tables.md` |
+//! | `html` | presentation | 1 | report, figures, record@run (their `.md` and `.svg` side outputs) | `report.html` (keep it last: it lists every stage before it) |
 //!
 //! **Adding a stage** is one new module implementing
 //! [`crate::stage::Stage`] and one line in [`STAGES`], after the stages it
@@ -29,6 +30,7 @@ pub mod extremes;
 pub mod figures;
 pub mod ga_quality;
 pub mod grid;
+pub mod html;
 pub mod invariance;
 pub mod pareto;
 pub mod record;
@@ -44,7 +46,7 @@ use crate::experiment::Experiment;
 use crate::stage::FieldError;
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 14] = [
+pub static STAGES: [StageEntry; 15] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -59,6 +61,7 @@ pub static STAGES: [StageEntry; 14] = [
     entry::<figures::Figures>(),
     entry::<record::Record>(),
     entry::<report::Report>(),
+    entry::<html::Html>(),
 ];
 
 /// The stage called `name`.
@@ -150,13 +153,14 @@ mod tests {
         for (x, y) in a.nodes.iter().zip(&b.nodes) {
             let downstream = matches!(
                 x.stage.name,
-                "road" | "evaluate" | "tables" | "controller" | "record" | "report"
+                "road" | "evaluate" | "tables" | "controller" | "record" | "report" | "html"
             );
             assert_eq!(x.key != y.key, downstream, "{}", x.label);
         }
     }
 
-    /// Changing which seeds are recorded changes only recording nodes.
+    /// Changing which seeds are recorded changes only recording nodes (and
+    /// the page that shows them).
     #[test]
     fn rrd_seeds_touch_only_recordings() {
         let a = dag("name: t\n");
@@ -164,7 +168,7 @@ mod tests {
         let keys = |d: &Dag, stage: &str| -> Vec<String> {
             d.nodes
                 .iter()
-                .filter(|n| n.stage.name != stage)
+                .filter(|n| n.stage.name != stage && n.stage.name != "html")
                 .map(|n| n.key.clone())
                 .collect()
         };

@@ -46,8 +46,8 @@ pub const COLUMNS: [(&str, &str); 13] = [
 
 impl Stage for Record {
     const NAME: &'static str = "record";
-    // 2: figures as SVG.
-    const VERSION: u32 = 2;
+    // 2: figures as SVG. 3: whole-number ticks on the state axis.
+    const VERSION: u32 = 3;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str = "time histories of the recorded seeds: Parquet, .rrd, figures";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
