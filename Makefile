@@ -12,7 +12,7 @@ PYTHON ?= python3
 
 .PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis \
         thesis-check check-timing golden test pydeps bench fmt clean \
-        slurm-up slurm-down
+        slurm-up slurm-down look browserdeps
 
 all: run
 
@@ -55,6 +55,25 @@ check-timing: build
 ## deliberate change of a stage's output (bump its VERSION first).
 golden: build
 	SUSPLAB_REFRESH_GOLDEN=1 $(CARGO) test $(CARGO_FLAGS) --test tests -- stage_outputs_match_their_versions
+
+## The thesis report as a person sees it: runs `thesis`, opens
+## data/experiments/thesis/report.html in headless Chromium, saves a
+## full-page screenshot to data/look/report.png, and prints the report's
+## size and load time (fails past 5 MB or 2 s, or on any console error).
+look: thesis browserdeps
+	@mkdir -p data/look
+	$(PYTHON) tests/browser/check_report.py data/experiments/thesis/report.html \
+	  data/look/report.png --max-bytes 5000000 --max-load-ms 2000
+
+## Debian's chromium and chromium-driver, and selenium, for `look` and the
+## browser test (root; apt-get only when they are missing).
+SELENIUM ?= selenium==4.51.0
+browserdeps:
+	@if [ ! -x /usr/bin/chromium ] || [ ! -x /usr/bin/chromedriver ]; then \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver >/dev/null; \
+	fi
+	@$(PYTHON) -c 'import selenium' 2>/dev/null || \
+	  $(PYTHON) -m pip install --quiet --disable-pip-version-check '$(SELENIUM)'
 
 ## Python readers used by the test suite.
 pydeps:

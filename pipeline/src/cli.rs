@@ -60,6 +60,18 @@ pub enum Command {
         #[command(flatten)]
         slurm: SlurmArgs,
     },
+    /// Run an experiment (only what is not cached) and print the path of its
+    /// report.html, the one-page report with every table and figure.
+    Report {
+        /// Experiment file (the embedded quick experiment when none is given).
+        experiment: Option<PathBuf>,
+        /// Open the report with xdg-open.
+        #[arg(long)]
+        open: bool,
+        /// Worker threads (default: all cores).
+        #[arg(long, short)]
+        jobs: Option<usize>,
+    },
     /// Point the stable names at the lake and write the final manifest (the
     /// last job of a Slurm submission runs it).
     Publish {
@@ -386,6 +398,11 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             }
             Ok(())
         }
+        Command::Report {
+            experiment,
+            open,
+            jobs,
+        } => report(&ws, &experiment, open, jobs, cli.quiet, cli.strict),
         Command::Publish { experiment } => {
             let (exp, dag, warnings) = load_checked(&experiment, cli.strict)?;
             crate::slurm::publish(&ws, &exp, &dag, &warnings).map_err(Failure::run)
@@ -590,6 +607,55 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             Ok(())
         }
     }
+}
+
+/// `susplab report`: runs the experiment, prints the report's path (as
+/// reached through the experiment folder, so its relative links hold) and
+/// opens it on request.
+fn report(
+    ws: &Workspace,
+    experiment: &Option<PathBuf>,
+    open: bool,
+    jobs: Option<usize>,
+    quiet: bool,
+    strict: bool,
+) -> Result<(), Failure> {
+    let (exp, dag, warnings) = load_checked(experiment, strict)?;
+    let obs = crate::progress::for_stderr(quiet);
+    let opts = RunOptions {
+        force: vec![],
+        only: None,
+        jobs: jobs.unwrap_or(0),
+        warnings,
+    };
+    let summary = exec::run(ws, &exp, &dag, &opts, obs.as_ref()).map_err(Failure::run)?;
+    if !quiet {
+        eprintln!(
+            "susplab: {} computed, {} cached",
+            summary.computed, summary.cached
+        );
+    }
+    let page = ws.experiment_dir(&exp.name).join(crate::nodes::html::PAGE);
+    if !page.exists() {
+        return Err(Failure::run(format!(
+            "{}: the run finished but wrote no report",
+            page.display()
+        )));
+    }
+    let page = std::path::absolute(&page).unwrap_or(page);
+    println!("{}", page.display());
+    if open {
+        match std::process::Command::new("xdg-open").arg(&page).status() {
+            Ok(s) if s.success() => {}
+            Ok(s) => {
+                eprintln!("susplab: xdg-open exited with {s}; open the file above in a browser")
+            }
+            Err(_) => {
+                eprintln!("susplab: xdg-open is not installed; open the file above in a browser")
+            }
+        }
+    }
+    Ok(())
 }
 
 fn metrics(a: &MetricsArgs) -> Result<(), Failure> {

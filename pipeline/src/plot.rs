@@ -246,7 +246,17 @@ fn tick_label(v: f64, span: f64, ticks: usize) -> String {
         .find(|s| *s >= raw * (1.0 - 1e-9))
         .unwrap_or(10.0 * mag);
     let decimals = (-step.log10().floor()).clamp(0.0, 6.0) as usize;
-    format!("{v:.decimals$}")
+    let text = format!("{v:.decimals$}");
+    // A tick at zero that arithmetic left at -1e-17 reads 0, not -0.0.
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        "0".into()
+    } else {
+        text
+    }
 }
 
 impl Figure {
@@ -531,6 +541,15 @@ mod svg_tests {
             "styled circle outside a group"
         );
         assert!(svg.len() < 60 * circles, "{} bytes", svg.len());
+    }
+
+    #[test]
+    fn tick_labels_follow_the_step() {
+        assert_eq!(tick_label(1.7, 0.9, 10), "1.7");
+        assert_eq!(tick_label(0.0095, 0.0012, 5), "0.0095");
+        assert_eq!(tick_label(-1e-17, 0.3, 5), "0");
+        assert_eq!(tick_label(150.0, 200.0, 10), "150");
+        assert_eq!(tick_label(2e-5, 5e-5, 5), "2.00e-5");
     }
 
     #[test]

@@ -2,6 +2,7 @@
 """Opens a susplab report.html in headless Chromium, as a person would.
 
     check_report.py REPORT.html SCREENSHOT.png [--width 1400] [--height 1000]
+                    [--max-bytes N] [--max-load-ms T]
 
 Uses Debian's chromium and chromium-driver (/usr/bin/chromium,
 /usr/bin/chromedriver) through selenium, with a fresh profile and nothing
@@ -9,7 +10,8 @@ that reaches the network. Fails (exit 1) on any console error (a SEVERE
 log entry), a broken image (naturalWidth 0), or an inline SVG that did not
 render (no size, or no drawn element). Prints the load time (the load event
 after navigation start, from performance.timing) and the page's size, and
-saves a screenshot of the whole page to SCREENSHOT.png. Exit 2: selenium,
+saves a screenshot of the whole page to SCREENSHOT.png; with --max-bytes or
+--max-load-ms, a larger page or a slower load fails too. Exit 2: selenium,
 chromium or chromedriver missing.
 """
 
@@ -70,6 +72,8 @@ def main():
     ap.add_argument("screenshot")
     ap.add_argument("--width", type=int, default=1400)
     ap.add_argument("--height", type=int, default=1000)
+    ap.add_argument("--max-bytes", type=int, default=None)
+    ap.add_argument("--max-load-ms", type=int, default=None)
     a = ap.parse_args()
 
     try:
@@ -130,8 +134,13 @@ def main():
             driver.quit()
         shutil.rmtree(profile, ignore_errors=True)
 
+    size = os.path.getsize(report)
+    if a.max_bytes is not None and size > a.max_bytes:
+        problems.append(f"the page has {size} bytes, more than --max-bytes {a.max_bytes}")
+    if a.max_load_ms is not None and timing["load"] > a.max_load_ms:
+        problems.append(f"the page loaded in {timing['load']} ms, over --max-load-ms {a.max_load_ms}")
     print(f"report: {report}")
-    print(f"size: {os.path.getsize(report)} bytes ({os.path.getsize(report) / 1e6:.2f} MB)")
+    print(f"size: {size} bytes ({size / 1e6:.2f} MB)")
     print(f"load time: {timing['load']} ms (DOMContentLoaded {timing['dom']} ms)")
     print(f"inline SVGs: {len(svgs)}")
     print(f"screenshot: {a.screenshot}")
