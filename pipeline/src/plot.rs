@@ -225,7 +225,7 @@ fn integral_range<'a>(vals: impl Iterator<Item = &'a f64>) -> Option<(f64, f64)>
         lo = lo.min(v);
         hi = hi.max(v);
     }
-    (lo.is_finite() && hi - lo <= 20.0).then(|| (lo - 0.5, hi + 0.5))
+    (lo.is_finite() && hi - lo <= 20.0).then_some((lo - 0.5, hi + 0.5))
 }
 
 /// Tick labels with as many decimals as the tick step needs, for an axis
