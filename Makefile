@@ -12,7 +12,7 @@ PYTHON ?= python3
 
 .PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis \
         thesis-check check-timing golden test pydeps bench fmt clean \
-        slurm-up slurm-down look browserdeps
+        slurm-up slurm-down look browserdeps viewerdeps
 
 all: run
 
@@ -56,14 +56,24 @@ check-timing: build
 golden: build
 	SUSPLAB_REFRESH_GOLDEN=1 $(CARGO) test $(CARGO_FLAGS) --test tests -- stage_outputs_match_their_versions
 
-## The thesis report as a person sees it: runs `thesis`, opens
+## The thesis as a person sees it: runs `thesis`, opens
 ## data/experiments/thesis/report.html in headless Chromium, saves a
 ## full-page screenshot to data/look/report.png, and prints the report's
-## size and load time (fails past 5 MB or 2 s, or on any console error).
-look: thesis browserdeps
+## size and load time (fails past 5 MB or 2 s, or on any console error);
+## then a screenshot of one recording in the rerun viewer,
+## data/look/recording.png (under Xvfb, Vulkan on Mesa's software driver).
+LOOK_RRD ?= data/experiments/thesis/rrd/504.5kg_course1_s0.rrd
+look: thesis browserdeps viewerdeps
 	@mkdir -p data/look
 	$(PYTHON) tests/browser/check_report.py data/experiments/thesis/report.html \
 	  data/look/report.png --max-bytes 5000000 --max-load-ms 2000
+	@rm -f data/look/recording.png
+	@rerun analytics disable >/dev/null 2>&1 || true
+	-WGPU_BACKEND=vulkan timeout 120 xvfb-run -a -s "-screen 0 1600x1000x24" \
+	  rerun --screenshot-to data/look/recording.png --window-size 1600x1000 $(LOOK_RRD) \
+	  >data/look/rerun.log 2>&1
+	@test -s data/look/recording.png && echo "viewer screenshot: data/look/recording.png" || \
+	  { echo "look: the viewer wrote no screenshot (data/look/rerun.log)"; exit 1; }
 
 ## Debian's chromium and chromium-driver, and selenium, for `look` and the
 ## browser test (root; apt-get only when they are missing).
@@ -74,6 +84,16 @@ browserdeps:
 	fi
 	@$(PYTHON) -c 'import selenium' 2>/dev/null || \
 	  $(PYTHON) -m pip install --quiet --disable-pip-version-check '$(SELENIUM)'
+
+## The rerun viewer of the SDK's version and a virtual display for `look`
+## (root; apt-get only when they are missing).
+RERUN_SDK ?= rerun-sdk==0.36.3
+viewerdeps:
+	@if ! command -v xvfb-run >/dev/null || ! dpkg -s mesa-vulkan-drivers >/dev/null 2>&1; then \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb xauth mesa-vulkan-drivers >/dev/null; \
+	fi
+	@command -v rerun >/dev/null || \
+	  $(PYTHON) -m pip install --quiet --disable-pip-version-check '$(RERUN_SDK)'
 
 ## Python readers used by the test suite.
 pydeps:
