@@ -264,9 +264,15 @@ fn cache_reuse_and_explained_invalidation() {
         .collect();
     let stages: Vec<&str> = stale.iter().map(|n| n["stage"].as_str().unwrap()).collect();
     assert!(
-        stages
-            .iter()
-            .all(|s| ["evaluate", "tables", "controller", "record", "report"].contains(s)),
+        stages.iter().all(|s| [
+            "evaluate",
+            "tables",
+            "controller",
+            "record",
+            "report",
+            "html"
+        ]
+        .contains(s)),
         "{stages:?}"
     );
     assert_eq!(stages.iter().filter(|s| **s == "evaluate").count(), 2);
@@ -706,7 +712,7 @@ fn show_status_and_gc() {
     );
     let o = run_in(dir.path(), &["status"]);
     assert!(
-        String::from_utf8_lossy(&o.stdout).contains("quick: complete: 16 nodes, 16 in the lake")
+        String::from_utf8_lossy(&o.stdout).contains("quick: complete: 17 nodes, 17 in the lake")
     );
     // An orphan is collected, referenced files are kept.
     let orphan = dir
