@@ -21,6 +21,7 @@
 //! | `report` | presentation | 1 | tables, controller, selection, thresholds, invariance, extremes@m, ga_quality@m | `tables.md` |
 //! | `controllers_report` | presentation | 1 | controllers | `controllers.md`, trade-off figures |
 //! | `control_record` | presentation | mass × course × recorded seed | road (selection, thresholds) | every controller's time histories: Parquet, `.rrd` |
+//! | `html` | presentation | 1 | report, figures, record@run (their `.md` and `.svg` side outputs) | `report.html` (keep it last: it lists every stage before it) |
 //!
 //! **Targets.** An experiment's `targets` (stage names) keep only the
 //! nodes of those stages, everything they read, and the presentation
@@ -42,6 +43,7 @@ pub mod extremes;
 pub mod figures;
 pub mod ga_quality;
 pub mod grid;
+pub mod html;
 pub mod invariance;
 pub mod pareto;
 pub mod record;
@@ -57,7 +59,7 @@ use crate::experiment::Experiment;
 use crate::stage::FieldError;
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 18] = [
+pub static STAGES: [StageEntry; 19] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -76,6 +78,7 @@ pub static STAGES: [StageEntry; 18] = [
     entry::<report::Report>(),
     entry::<controllers_report::ControllersReport>(),
     entry::<control_record::ControlRecord>(),
+    entry::<html::Html>(),
 ];
 
 /// The stage called `name`.
@@ -266,13 +269,14 @@ mod tests {
         for (x, y) in a.nodes.iter().zip(&b.nodes) {
             let downstream = matches!(
                 x.stage.name,
-                "road" | "evaluate" | "tables" | "controller" | "record" | "report"
+                "road" | "evaluate" | "tables" | "controller" | "record" | "report" | "html"
             );
             assert_eq!(x.key != y.key, downstream, "{}", x.label);
         }
     }
 
-    /// Changing which seeds are recorded changes only recording nodes.
+    /// Changing which seeds are recorded changes only recording nodes (and
+    /// the page that shows them).
     #[test]
     fn rrd_seeds_touch_only_recordings() {
         let a = dag("name: t\n");
@@ -280,7 +284,7 @@ mod tests {
         let keys = |d: &Dag, stage: &str| -> Vec<String> {
             d.nodes
                 .iter()
-                .filter(|n| n.stage.name != stage)
+                .filter(|n| n.stage.name != stage && n.stage.name != "html")
                 .map(|n| n.key.clone())
                 .collect()
         };
