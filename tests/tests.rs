@@ -860,7 +860,12 @@ fn iso_roads_and_targets() {
     stages.sort();
     assert_eq!(
         stages,
-        ["control_run", "controllers", "controllers_report", "road"]
+        ["control_run", "controllers", "controllers_report", "html", "road"]
+    );
+    let page = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        page.contains("id=\"controllers\"") && page.contains("<svg"),
+        "controllers section"
     );
     // The road's lines are the ISO spectrum on the DFT grid f_k = k/T:
     // A_k² / 2 = G(f_k) Δf with G(f) = Gd(f/V)/V, Gd(n) = Gd(n0)(n/n0)^-2,
@@ -1822,11 +1827,12 @@ fn slurm_job_cancelled_mid_run_is_reported_and_resubmission_finishes() {
         );
     }
     // The cancelled job's claim died with its process: the re-submission
-    // takes it over and runs only the 11 missing nodes.
+    // takes it over and runs only the 12 missing nodes (the victim and
+    // the 11 that read it, the report page among them).
     let o = run_in(dir.path(), &["run", "--executor", "slurm", e]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("11 of 11 node jobs succeeded"),
+        stderr(&o).contains("12 of 12 node jobs succeeded"),
         "{}",
         stderr(&o)
     );

@@ -347,6 +347,27 @@ impl DagBuilder {
         &self.nodes[i].variant
     }
 
+    /// Keeps the nodes where `keep` is true, renumbered in order
+    /// ([`Dag::retain`]); later stages then find only what is kept.
+    pub fn retain(&mut self, keep: &[bool]) {
+        let dag = Dag {
+            nodes: std::mem::take(&mut self.nodes),
+        }
+        .retain(keep);
+        self.nodes = dag.nodes;
+        self.index = self
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (n.label.clone(), i))
+            .collect();
+    }
+
+    /// The nodes added so far.
+    pub fn nodes(&self) -> &[Node] {
+        &self.nodes
+    }
+
     /// The finished DAG.
     pub fn finish(self) -> Dag {
         Dag { nodes: self.nodes }

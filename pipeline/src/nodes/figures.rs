@@ -42,6 +42,9 @@ impl Stage for Figures {
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
+        if dag.all("pareto").is_empty() {
+            return Ok(());
+        }
         let mut inputs = per_mass(dag, exp, "pareto");
         inputs.extend(per_mass(dag, exp, "grid"));
         inputs.extend(per_mass(dag, exp, "extremes"));

@@ -128,10 +128,18 @@ impl Stage for Html {
             about: Self::ABOUT.into(),
             nodes: 1,
         });
-        let mut inputs = vec![
-            ("report".to_string(), dag.get("report", "")),
-            ("figures".to_string(), dag.get("figures", "")),
-        ];
+        // Whatever of the thesis' presentation and of the controllers'
+        // the experiment has (targets may leave either out).
+        let mut inputs: Vec<(String, usize)> = ["report", "figures", "controllers_report"]
+            .iter()
+            .filter_map(|s| dag.find(s, "").map(|i| (s.to_string(), i)))
+            .collect();
+        if !inputs
+            .iter()
+            .any(|(r, _)| r == "report" || r == "controllers_report")
+        {
+            return Ok(());
+        }
         for i in dag.all(Record::NAME) {
             inputs.push((tagged("record", dag.variant(i)), i));
         }
@@ -419,7 +427,10 @@ const SCRIPT: &str = r#"
 /// Renders the page (module doc). The node's table lists its sections and
 /// figures.
 fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
-    let md = String::from_utf8_lossy(inputs.side("report", "tables.md")?).into_owned();
+    let md = match inputs.one("report") {
+        Ok(_) => String::from_utf8_lossy(inputs.side("report", "tables.md")?).into_owned(),
+        Err(_) => String::new(),
+    };
     let mut items: Vec<(String, String)> = vec![];
     let mut h = String::new();
     let name = escape(&p.experiment);
@@ -433,7 +444,7 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
     }
     let _ = writeln!(
         h,
-        "<nav><a href=\"#experiment\">Experiment</a><a href=\"#dag\">DAG</a><a href=\"#tables\">Tables</a><a href=\"#figures\">Figures</a><a href=\"#departures\">Departures</a><a href=\"#files\">Files and keys</a><a href=\"#provenance\">Provenance</a></nav>"
+        "<nav><a href=\"#experiment\">Experiment</a><a href=\"#dag\">DAG</a><a href=\"#tables\">Tables</a><a href=\"#controllers\">Controllers</a><a href=\"#figures\">Figures</a><a href=\"#departures\">Departures</a><a href=\"#files\">Files and keys</a><a href=\"#provenance\">Provenance</a></nav>"
     );
 
     // The experiment.
@@ -479,6 +490,21 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
     );
     h.push_str(&markdown_to_html(&body, 1));
     items.push(("tables".into(), "every table of tables.md".into()));
+    if inputs.one("controllers_report").is_ok() {
+        let md = String::from_utf8_lossy(inputs.side("controllers_report", "controllers.md")?)
+            .into_owned();
+        let body: String = md
+            .lines()
+            .skip_while(|l| l.starts_with("# ") || l.trim().is_empty())
+            .collect::<Vec<_>>()
+            .join("\n");
+        let _ = writeln!(
+            h,
+            "<h2 id=\"controllers\">Controllers</h2>\n<p>From <a href=\"controllers.md\">controllers.md</a> and <a href=\"controllers.parquet\">controllers.parquet</a>: every control law on the same roads as the baseline entry.</p>"
+        );
+        h.push_str(&markdown_to_html(&body, 1));
+        items.push(("controllers".into(), "the controllers' comparison".into()));
+    }
 
     // The figures: the design-space figures first, then each recorded run.
     let _ = writeln!(h, "<h2 id=\"figures\">Figures</h2>");
@@ -490,6 +516,18 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         .collect();
     // Pareto sets (Figs. 3-5..3-7) before their overlay (Fig. 3-8).
     figs.sort_by_key(|(n, _)| !n.contains("pareto"));
+    figs.extend(
+        inputs
+            .sides("controllers_report")
+            .into_iter()
+            .filter(|(n, _)| n.ends_with(".svg"))
+            .map(|(n, b)| {
+                (
+                    super::controllers_report::ControllersReport::side_name("", n),
+                    b,
+                )
+            }),
+    );
     for role in inputs.roles() {
         if let Some(variant) = role.strip_prefix("record@") {
             let mut sides = inputs.sides(role);

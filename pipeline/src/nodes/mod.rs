@@ -23,10 +23,10 @@
 //! | `control_record` | presentation | mass × course × recorded seed | road (selection, thresholds) | every controller's time histories: Parquet, `.rrd` |
 //! | `html` | presentation | 1 | report, figures, record@run (their `.md` and `.svg` side outputs) | `report.html` (keep it last: it lists every stage before it) |
 //!
-//! **Targets.** An experiment's `targets` (stage names) keep only the
-//! nodes of those stages, everything they read, and the presentation
-//! nodes all of whose inputs are kept ([`build`]); a controller study
-//! without lookup laws then runs no GA.
+//! **Targets.** An experiment's `targets` (compute stage names) keep only
+//! the nodes of those stages and everything they read; the presentation
+//! stages expand after that and draw what is kept ([`build`]). A
+//! controller study without lookup laws then runs no GA.
 //!
 //! **Adding a stage** is one new module implementing
 //! [`crate::stage::Stage`] and one line in [`STAGES`], after the stages it
@@ -56,7 +56,7 @@ pub mod thresholds;
 use crate::dag::{Dag, DagBuilder};
 use crate::dag::{StageEntry, entry};
 use crate::experiment::Experiment;
-use crate::stage::FieldError;
+use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
 pub static STAGES: [StageEntry; 19] = [
@@ -86,64 +86,86 @@ pub fn stage(name: &str) -> Option<&'static StageEntry> {
     STAGES.iter().find(|s| s.name == name)
 }
 
-/// Expands `exp` into its DAG: every stage's `expand`, in table order.
-/// Errors name the experiment field a stage refused.
+/// Expands `exp` into its DAG: every compute stage's `expand`, in table
+/// order; then, if the experiment names `targets`, only the target
+/// stages' nodes and what they read are kept; then every presentation
+/// stage expands over what is kept (each draws only what exists). Errors
+/// name the experiment field a stage refused.
 pub fn build(exp: &Experiment) -> Result<Dag, FieldError> {
     let mut b = DagBuilder::new(&STAGES);
-    for s in &STAGES {
+    let (compute, presentation): (Vec<&StageEntry>, Vec<&StageEntry>) =
+        STAGES.iter().partition(|s| s.kind == Kind::Compute);
+    for s in &compute {
         (s.expand)(exp, &mut b)?;
     }
-    let dag = b.finish();
-    if exp.targets.is_empty() {
-        return Ok(dag);
+    if !exp.targets.is_empty() {
+        let keep = targeted(exp, b.nodes())?;
+        b.retain(&keep);
     }
-    let mut keep = vec![false; dag.nodes.len()];
+    for s in &presentation {
+        (s.expand)(exp, &mut b)?;
+    }
+    Ok(b.finish())
+}
+
+/// Which nodes the experiment's `targets` keep: theirs and their
+/// ancestors (module doc).
+fn targeted(exp: &Experiment, nodes: &[crate::dag::Node]) -> Result<Vec<bool>, FieldError> {
+    let mut keep = vec![false; nodes.len()];
     for (i, t) in exp.targets.iter().enumerate() {
+        let field = format!("targets[{i}]");
         let Some(entry) = stage(t) else {
-            let names: Vec<&str> = STAGES.iter().map(|s| s.name).collect();
+            let names: Vec<&str> = STAGES
+                .iter()
+                .filter(|s| s.kind == Kind::Compute)
+                .map(|s| s.name)
+                .collect();
             return Err(FieldError::new(
-                format!("targets[{i}]"),
-                format!("unknown stage {t:?}: the stages are {}", names.join(", ")),
+                field,
+                format!(
+                    "unknown stage {t:?}: the compute stages are {}",
+                    names.join(", ")
+                ),
             ));
         };
-        let nodes: Vec<usize> = (0..dag.nodes.len())
-            .filter(|&j| dag.nodes[j].stage.name == entry.name)
-            .collect();
-        if nodes.is_empty() {
+        if entry.kind != Kind::Compute {
             return Err(FieldError::new(
-                format!("targets[{i}]"),
+                field,
+                format!(
+                    "{t:?} is a presentation stage: name the compute stages you want; their presentation follows"
+                ),
+            ));
+        }
+        let mut any = false;
+        for (j, n) in nodes.iter().enumerate() {
+            if n.stage.name == entry.name {
+                keep[j] = true;
+                any = true;
+            }
+        }
+        if !any {
+            return Err(FieldError::new(
+                field,
                 format!(
                     "stage {t:?} has no nodes in this experiment (e.g. `controllers` needs controllers.laws)"
                 ),
             ));
         }
-        for j in nodes {
-            keep[j] = true;
-        }
     }
     // Inputs precede their readers: one backward pass keeps every ancestor.
-    for i in (0..dag.nodes.len()).rev() {
+    for i in (0..nodes.len()).rev() {
         if keep[i] {
-            for &(_, j) in &dag.nodes[i].inputs {
+            for &(_, j) in &nodes[i].inputs {
                 keep[j] = true;
             }
         }
     }
-    for (i, n) in dag.nodes.iter().enumerate() {
-        if n.stage.kind == crate::stage::Kind::Presentation
-            && !n.inputs.is_empty()
-            && n.inputs.iter().all(|(_, j)| keep[*j])
-        {
-            keep[i] = true;
-        }
-    }
-    Ok(dag.retain(&keep))
+    Ok(keep)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stage::Kind;
     use std::path::Path;
 
     fn dag(text: &str) -> Dag {
@@ -194,7 +216,8 @@ mod tests {
     fn controllers_leave_the_thesis_keys_alone() {
         let a = dag("name: t\n");
         let b = dag(&format!("name: t\n{CONTROLLERS}"));
-        for n in &a.nodes {
+        // (The report page lists every node, so its key moves.)
+        for n in a.nodes.iter().filter(|n| n.stage.name != "html") {
             let j = b.by_label(&n.label).unwrap();
             assert_eq!(b.nodes[j].key, n.key, "{}", n.label);
         }
@@ -226,7 +249,14 @@ mod tests {
         stages.dedup();
         assert_eq!(
             stages,
-            ["road", "control_run", "controllers", "controllers_report"]
+            [
+                "road",
+                "control_run",
+                "controllers",
+                "controllers_report",
+                "control_record",
+                "html"
+            ]
         );
         for (i, n) in d.nodes.iter().enumerate() {
             assert!(n.inputs.iter().all(|(_, j)| *j < i), "{}", n.label);

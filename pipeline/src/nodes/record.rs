@@ -58,6 +58,9 @@ impl Stage for Record {
         for &m in &exp.sweep.mass_kg {
             for c in &exp.sweep.course {
                 for &s in exp.outputs.rrd_seeds.iter().filter(|s| seeds.contains(s)) {
+                    if dag.find("evaluate", &evaluate::variant(m, c, s)).is_none() {
+                        continue;
+                    }
                     let p = Params {
                         run: params_of(exp, m, c, s),
                         rate_hz: 100.0,

@@ -36,6 +36,9 @@ impl Stage for Report {
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
+        if dag.find("tables", "").is_none() {
+            return Ok(());
+        }
         let mut inputs: Vec<(String, usize)> = [
             "tables",
             "controller",
