@@ -97,7 +97,7 @@ look: thesis browserdeps viewerdeps
 SELENIUM ?= selenium==4.51.0
 browserdeps:
 	@if [ ! -x /usr/bin/chromium ] || [ ! -x /usr/bin/chromedriver ]; then \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver >/dev/null; \
+	  { [ -n "$${SUSPLAB_APT_UPDATED:-}" ] || apt-get update -qq; } && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver >/dev/null; \
 	fi
 	@$(PYTHON) -c 'import selenium' 2>/dev/null || \
 	  $(PYTHON) -m pip install --quiet --disable-pip-version-check '$(SELENIUM)'
@@ -107,7 +107,7 @@ browserdeps:
 RERUN_SDK ?= rerun-sdk==0.36.3
 viewerdeps:
 	@if ! command -v xvfb-run >/dev/null || ! dpkg -s mesa-vulkan-drivers >/dev/null 2>&1; then \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb xauth mesa-vulkan-drivers >/dev/null; \
+	  { [ -n "$${SUSPLAB_APT_UPDATED:-}" ] || apt-get update -qq; } && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq xvfb xauth mesa-vulkan-drivers >/dev/null; \
 	fi
 	@command -v rerun >/dev/null || \
 	  $(PYTHON) -m pip install --quiet --disable-pip-version-check '$(RERUN_SDK)'

@@ -15,7 +15,7 @@ if [ "$(id -u)" != 0 ]; then
 fi
 if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
   echo "slurm-up: installing slurm-wlm and munge from the Debian archive" >&2
-  apt-get update -qq
+  [ -n "${SUSPLAB_APT_UPDATED:-}" ] || apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm munge >/dev/null
 fi
 
