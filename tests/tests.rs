@@ -860,7 +860,13 @@ fn iso_roads_and_targets() {
     stages.sort();
     assert_eq!(
         stages,
-        ["control_run", "controllers", "controllers_report", "html", "road"]
+        [
+            "control_run",
+            "controllers",
+            "controllers_report",
+            "html",
+            "road"
+        ]
     );
     let page = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(
