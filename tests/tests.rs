@@ -802,6 +802,12 @@ fn controllers_run_on_the_same_roads() {
     assert!(part.iter().any(|p| p == "segment_1"));
     let md = std::fs::read_to_string(out.join("controllers.md")).unwrap();
     assert!(md.contains("| sky | skyhook_continuous | 2 |"), "{md}");
+    let tables = std::fs::read_to_string(out.join("tables.md")).unwrap();
+    assert!(
+        tables.contains("## Controllers against the baseline")
+            && tables.contains("| sky | skyhook_continuous | 2 |"),
+        "tables.md carries the controllers' section"
+    );
     let svg = std::fs::read_to_string(out.join("controllers/trade_off_short_504.5kg.svg")).unwrap();
     assert!(
         svg.contains("dynamic tire load ratio") && svg.contains("\nsky\n</text>"),

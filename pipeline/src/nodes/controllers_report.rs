@@ -287,10 +287,28 @@ fn trade_off(p: &Params, rows: &Rows, course: &str, mass: f64) -> String {
     .svg()
 }
 
+/// The `controllers` table as the Markdown section `tables.md` carries
+/// (the body of `controllers.md`, headed at level `##`).
+pub fn section(t: &Table) -> Result<String, NodeError> {
+    let rows = Rows::of(t)?;
+    let body = body(&rows);
+    Ok(format!(
+        "## Controllers against the baseline\n\n{}",
+        body.replace("\n## ", "\n### ")
+    ))
+}
+
 /// `controllers.md`: per (course, mass), one line per controller.
 fn markdown(p: &Params, rows: &Rows) -> String {
+    format!(
+        "# {}: controllers against the baseline\n\n{}",
+        p.experiment,
+        body(rows)
+    )
+}
+
+fn body(rows: &Rows) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "# {}: controllers against the baseline\n", p.experiment);
     let _ = writeln!(
         s,
         "Whole course after the settling time. Each cell: the mean over seeds [95 % interval], then the paired improvement over the baseline in % [95 % interval] (positive: better than the baseline; for `switches` and `power` higher is only different). Comfort band: ISO 2631-1 Annex C, indicative (vertical axis only).\n"

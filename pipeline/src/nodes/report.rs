@@ -49,6 +49,9 @@ impl Stage for Report {
         .iter()
         .map(|s| (s.to_string(), dag.get(s, "")))
         .collect();
+        if let Some(c) = dag.find("controllers", "") {
+            inputs.push(("controllers".into(), c));
+        }
         inputs.extend(per_mass(dag, exp, "extremes"));
         inputs.extend(per_mass(dag, exp, "ga_quality"));
         let p = Params {
@@ -405,6 +408,11 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         );
     }
     sections.push("controller");
+    if let Ok(t) = inputs.one("controllers") {
+        md.push('\n');
+        md.push_str(&super::controllers_report::section(t)?);
+        sections.push("controllers");
+    }
     let table = Table::builder().with_str("section", sections).build()?;
     Ok(Output::table(table).with("tables.md", Side::Text(md)))
 }
