@@ -446,6 +446,8 @@ fn failures_do_not_stop_independent_branches() {
         "evaluate/504.5kg_short_s0: skipped",
         "tables: skipped",
         "report: skipped",
+        // The Pareto figures mark the selected designs.
+        "figures: skipped",
     ] {
         assert!(e.contains(skipped), "{skipped} in {e}");
     }
@@ -460,7 +462,6 @@ fn failures_do_not_stop_independent_branches() {
         "pareto/504.5kg",
         "ga_quality/504.5kg",
         "invariance",
-        "figures",
     ] {
         assert!(
             plan.lines().any(|l| l.starts_with("  cached")

@@ -122,32 +122,60 @@ pub fn road_profile(title: &str, dt: f64, prof: &Profile, speeds: &[f64]) -> Str
 
 /// Figs. 3-5..3-7 as projections of the GA archive: suspension and tire
 /// deflection against ride comfort.
-pub fn pareto(title: &str, t: &Table) -> Result<String, NodeError> {
+///
+/// `picks` are the selected designs `(class, ks, cs)`: each is marked with
+/// its class letter at the archive design nearest to it in relative
+/// `(ks, cs)` (the selection picks archive designs, so the match is exact
+/// for a per-mass pick).
+pub fn pareto(title: &str, t: &Table, picks: &[(String, f64, f64)]) -> Result<String, NodeError> {
     let (c, r, h) = (
         t.f64s("comfort_m_s2")?,
         t.f64s("rattle_m")?,
         t.f64s("handling_m")?,
     );
-    let pts = |y: &[f64], label: &str, color| Series {
-        label: label.into(),
-        x: c.to_vec(),
-        y: y.to_vec(),
-        color,
-        style: Style::Points,
+    let (ks, cs) = (t.f64s("ks")?, t.f64s("cs")?);
+    let nearest = |k: f64, d: f64| {
+        (0..ks.len()).min_by(|&i, &j| {
+            let e = |i: usize| ((ks[i] - k) / k).abs() + ((cs[i] - d) / d).abs();
+            e(i).total_cmp(&e(j))
+        })
+    };
+    let marks: Vec<(String, usize)> = picks
+        .iter()
+        .filter_map(|(class, k, d)| nearest(*k, *d).map(|i| (class.clone(), i)))
+        .collect();
+    let pts = |y: &[f64], label: &str, color| {
+        let mut v = vec![Series {
+            label: label.into(),
+            x: c.to_vec(),
+            y: y.to_vec(),
+            color,
+            style: Style::Points,
+        }];
+        for (class, i) in &marks {
+            v.push(Series {
+                label: class.clone(),
+                x: vec![c[*i]],
+                y: vec![y[*i]],
+                color: [0, 0, 0],
+                style: Style::Annotated,
+            });
+        }
+        v
     };
     Ok(Figure {
         title: title.into(),
         xlabel: "Comfort: RMS weighted sprung acceleration (m/s²)".into(),
         panels: vec![
             Panel {
-                title: "Rattle against comfort".into(),
+                title: "Rattle against comfort (A–D: the designs selected at this mass)".into(),
                 ylabel: "RMS suspension deflection (m)".into(),
-                series: vec![pts(r, "archive", PALETTE[0])],
+                series: pts(r, "archive", PALETTE[0]),
             },
             Panel {
                 title: "Handling against comfort".into(),
                 ylabel: "RMS tire deflection (m)".into(),
-                series: vec![pts(h, "archive", PALETTE[1])],
+                series: pts(h, "archive", PALETTE[1]),
             },
         ],
         width: 900,

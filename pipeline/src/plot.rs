@@ -385,8 +385,8 @@ impl Figure {
                                         + Circle::new((0, 0), 6, color.filled())
                                         + Text::new(
                                             s.label.clone(),
-                                            (9, -5),
-                                            ("sans-serif", 11).into_font().color(&BLACK),
+                                            (8, -16),
+                                            ("sans-serif", 13).into_font().color(&BLACK),
                                         )
                                 }),
                         ),

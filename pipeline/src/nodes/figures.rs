@@ -34,8 +34,8 @@ pub const COLUMNS: [(&str, &str); 3] = [
 impl Stage for Figures {
     const NAME: &'static str = "figures";
     // 2: drawn from the lake by a stage of its own. 3: SVG with real text.
-    // 4: scatters thinned to a 3 px grid.
-    const VERSION: u32 = 4;
+    // 4: scatters thinned to a 3 px grid. 5: the selected A–D designs marked.
+    const VERSION: u32 = 5;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str = "Figs. 3-5..3-8: Pareto archives and the mass overlay";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
@@ -48,6 +48,9 @@ impl Stage for Figures {
         let mut inputs = per_mass(dag, exp, "pareto");
         inputs.extend(per_mass(dag, exp, "grid"));
         inputs.extend(per_mass(dag, exp, "extremes"));
+        if let Some(sel) = dag.find("selection", "") {
+            inputs.push(("selection".into(), sel));
+        }
         let p = Params {
             masses: exp.sweep.mass_kg.clone(),
             handling_below: 0.3,
@@ -61,9 +64,26 @@ impl Stage for Figures {
         let mut rows: (Vec<String>, Vec<String>, Vec<i64>) = (vec![], vec![], vec![]);
         for &m in &p.masses {
             let t = inputs.tagged("pareto", &mass_tag(m))?;
+            // The per-mass picks of Tables 3-3..3-5 at this mass.
+            let mut picks = vec![];
+            if let Ok(sel) = inputs.one("selection") {
+                let (scope, mass, class, ks, cs) = (
+                    sel.strs("scope")?,
+                    sel.f64s("mass_kg")?,
+                    sel.strs("class")?,
+                    sel.f64s("ks")?,
+                    sel.f64s("cs")?,
+                );
+                for i in 0..sel.num_rows() {
+                    if scope[i] == "per_mass" && mass[i] == m {
+                        picks.push((class[i].clone(), ks[i], cs[i]));
+                    }
+                }
+            }
             let svg = crate::figures::pareto(
                 &format!("Pareto set, {m} kg (GA archive, {} designs)", t.num_rows()),
                 t,
+                &picks,
             )?;
             let name = format!("pareto_{}.svg", mass_tag(m));
             rows.0.push(name.clone());

@@ -216,8 +216,12 @@ mod tests {
     fn controllers_leave_the_thesis_keys_alone() {
         let a = dag("name: t\n");
         let b = dag(&format!("name: t\n{CONTROLLERS}"));
-        // (The report page lists every node, so its key moves.)
-        for n in a.nodes.iter().filter(|n| n.stage.name != "html") {
+        // (The report and its page show the controllers too: their keys move.)
+        for n in a
+            .nodes
+            .iter()
+            .filter(|n| !matches!(n.stage.name, "html" | "report"))
+        {
             let j = b.by_label(&n.label).unwrap();
             assert_eq!(b.nodes[j].key, n.key, "{}", n.label);
         }
