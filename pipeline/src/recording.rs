@@ -100,6 +100,47 @@ pub struct WriteOptions {
     /// The viewer draws them as step lines, holding each value until the next sample, instead
     /// of drawing slopes between states. Each must name a series of the recording.
     pub stepped: Vec<String>,
+    /// The viewer layout: time-series panels stacked top to bottom in this order, their time
+    /// axes linked. Empty: no layout is written and the viewer arranges the series itself.
+    pub views: Vec<View>,
+}
+
+/// One panel of the viewer layout: a time-series plot of several series overlaid.
+///
+/// Each series is drawn in its own colour (by its place in the panel) and labelled in the
+/// legend by the parts of its entity path that the panel's series do not all share, so
+/// `passive/sprung_accel` and `semi_active/sprung_accel` read `passive` and `semi_active`.
+/// A series listed in several panels takes its colour and label from the first.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct View {
+    /// The panel's title, e.g. `sprung_accel`.
+    pub title: String,
+    /// Entity paths of the series shown; each must name a series of the recording.
+    pub series: Vec<String>,
+}
+
+impl View {
+    /// A panel titled `title` showing `series`.
+    pub fn new(
+        title: impl Into<String>,
+        series: impl IntoIterator<Item = impl Into<String>>,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            series: series.into_iter().map(Into::into).collect(),
+        }
+    }
+}
+
+/// The layout and name stored in an `.rrd` file, as read back by [`rrd_layout`].
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Layout {
+    /// The recording's display name (its recording id), if one was written.
+    pub recording_name: Option<String>,
+    /// The panels of the layout, top to bottom.
+    pub views: Vec<View>,
+    /// Whether the time axes of all panels are linked.
+    pub linked_time_axes: bool,
 }
 
 /// Everything that can go wrong writing or reading a recording.
@@ -138,6 +179,15 @@ pub enum RecordingError {
     #[error("stepped series `{entity_path}` is not one of the recording's series")]
     UnknownSteppedSeries {
         /// The entity path as given in the options.
+        entity_path: String,
+    },
+
+    /// A [`View`] of [`WriteOptions::views`] names an entity path that no series has.
+    #[error("view `{view}` shows `{entity_path}`, which is not one of the recording's series")]
+    UnknownViewSeries {
+        /// Title of the view.
+        view: String,
+        /// The entity path as given in the view.
         entity_path: String,
     },
 
@@ -381,11 +431,20 @@ fn validate(
         parsed.push(entity_path);
     }
 
+    let known =
+        |given: &str| parse_entity_path(given).is_ok_and(|p| seen.contains(&entity_key(&p)));
     for stepped in &options.stepped {
-        let known = parse_entity_path(stepped).is_ok_and(|p| seen.contains(&entity_key(&p)));
-        if !known {
+        if !known(stepped) {
             return Err(RecordingError::UnknownSteppedSeries {
                 entity_path: stepped.clone(),
+            });
+        }
+    }
+    for view in &options.views {
+        if let Some(missing) = view.series.iter().find(|s| !known(s)) {
+            return Err(RecordingError::UnknownViewSeries {
+                view: view.title.clone(),
+                entity_path: missing.clone(),
             });
         }
     }
@@ -446,13 +505,20 @@ fn encode(
         }
     }
 
-    let step = rerun::SeriesLines::new()
-        .with_interpolation_mode(rerun::components::InterpolationMode::StepAfter);
-    for stepped in &options.stepped {
-        let entity_path = parse_entity_path(stepped)?;
+    // The display name: without it the viewer lists the recording as `<unknown>`. Logged as a
+    // static property, so no start time comes with it.
+    stream
+        .send_recording_name(rec.recording_id.as_str())
+        .map_err(|e| RecordingError::rerun(path, "naming the recording of", e))?;
+
+    for (key, style) in series_styles(options) {
+        let entity_path = parse_entity_path(&key)?;
         stream
-            .log_static(entity_path, &step)
-            .map_err(|e| RecordingError::rerun(path, "logging the step style for", e))?;
+            .log_static(entity_path, &style)
+            .map_err(|e| RecordingError::rerun(path, "logging the line style for", e))?;
+    }
+    if !options.views.is_empty() {
+        send_layout(path, &stream, rec, &options.views)?;
     }
 
     stream
@@ -464,6 +530,285 @@ fn encode(
     drop(storage);
     drop(stream);
     Ok(bytes)
+}
+
+/// Line colours of the series of a view, by their place in it (Tableau 10: distinct on the
+/// viewer's dark background).
+const PALETTE: [(u8, u8, u8); 10] = [
+    (31, 119, 180),
+    (255, 127, 14),
+    (44, 160, 44),
+    (214, 39, 40),
+    (148, 103, 189),
+    (140, 86, 75),
+    (227, 119, 194),
+    (127, 127, 127),
+    (188, 189, 34),
+    (23, 190, 207),
+];
+
+/// The static line style of each styled series, by entity key: step lines for
+/// [`WriteOptions::stepped`]; colour and legend label from the first view listing it.
+fn series_styles(options: &WriteOptions) -> BTreeMap<String, rerun::SeriesLines> {
+    let key_of = |given: &str| given.strip_prefix('/').unwrap_or(given).to_owned();
+    let mut styles: BTreeMap<String, rerun::SeriesLines> = BTreeMap::new();
+    for stepped in &options.stepped {
+        let style = styles.entry(key_of(stepped)).or_default();
+        *style = std::mem::take(style)
+            .with_interpolation_mode(rerun::components::InterpolationMode::StepAfter);
+    }
+    let mut coloured = BTreeSet::new();
+    for view in &options.views {
+        let keys: Vec<String> = view.series.iter().map(|s| key_of(s)).collect();
+        let shared: BTreeSet<&str> = keys
+            .first()
+            .map(|first| {
+                first
+                    .split('/')
+                    .filter(|part| keys.iter().all(|k| k.split('/').any(|p| p == *part)))
+                    .collect()
+            })
+            .unwrap_or_default();
+        for (i, key) in keys.iter().enumerate() {
+            if !coloured.insert(key.clone()) {
+                continue;
+            }
+            let own: Vec<&str> = key.split('/').filter(|p| !shared.contains(p)).collect();
+            let label = if own.is_empty() {
+                key.clone()
+            } else {
+                own.join("/")
+            };
+            let (r, g, b) = PALETTE[i % PALETTE.len()];
+            let style = styles.entry(key.clone()).or_default();
+            *style = std::mem::take(style)
+                .with_colors([rerun::Color::from_rgb(r, g, b)])
+                .with_names([label]);
+        }
+    }
+    styles
+}
+
+/// A fixed id for the `index`-th element of a recording's layout, so that rewriting a
+/// recording writes the same layout: an FNV-1a hash of the recording id and the index.
+fn layout_id(recording_id: &str, index: usize) -> rerun::external::uuid::Uuid {
+    let hash = |seed: u64| {
+        let bytes = recording_id.bytes().chain(index.to_le_bytes());
+        bytes.fold(seed, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+        })
+    };
+    let (hi, lo) = (hash(0xcbf2_9ce4_8422_2325), hash(0x8422_2325_cbf2_9ce4));
+    rerun::external::uuid::Uuid::from_u64_pair(hi, lo)
+}
+
+/// Writes the viewer layout of `views` into a blueprint store sent along with the recording,
+/// and tells the viewer to use it for the application: one time-series view per [`View`],
+/// stacked in a vertical container, every view's time axis linked to the others'; the time
+/// panel on the `time` timeline and, like the selection panel, collapsed to leave the plots
+/// the room.
+///
+/// The Rust SDK's own blueprint builder (`rerun::blueprint`) cannot set a view's time axis, so
+/// the blueprint archetypes are logged directly, the way that builder logs them.
+fn send_layout(
+    path: &Path,
+    stream: &rerun::RecordingStream,
+    rec: &Recording,
+    views: &[View],
+) -> Result<(), RecordingError> {
+    use rerun::external::re_log_types::BlueprintActivationCommand;
+    use rerun::external::re_sdk_types::blueprint::archetypes as bp;
+    use rerun::external::re_sdk_types::blueprint::components as bpc;
+
+    let error =
+        |e: rerun::RecordingStreamError| RecordingError::rerun(path, "writing the layout of", e);
+    let application_id = rerun::ApplicationId::try_new(rec.application_id.as_str())
+        .map_err(|e| RecordingError::rerun(path, "accepting the application id for", e))?;
+    let (layout, storage) = rerun::RecordingStreamBuilder::new(application_id)
+        .recording_id(format!("{}_layout", rec.recording_id))
+        .blueprint()
+        .enabled(true)
+        .memory()
+        .map_err(error)?;
+    // The viewer reads blueprint data on this timeline.
+    layout.set_time_sequence("blueprint", 0);
+
+    let mut contents = Vec::with_capacity(views.len());
+    for (i, view) in views.iter().enumerate() {
+        let view_path = format!("view/{}", layout_id(&rec.recording_id, i + 1));
+        let queries = view.series.iter().map(|s| {
+            let key = s.strip_prefix('/').unwrap_or(s);
+            bpc::QueryExpression(format!("+ /{key}").into())
+        });
+        layout
+            .log(
+                format!("{view_path}/ViewContents"),
+                &bp::ViewContents::new(queries),
+            )
+            .map_err(error)?;
+        let blueprint = bp::ViewBlueprint::new(bpc::ViewClass("TimeSeries".into()))
+            .with_display_name(view.title.as_str())
+            .with_space_origin("/");
+        layout.log(view_path.as_str(), &blueprint).map_err(error)?;
+        let axis = bp::TimeAxis::new().with_link(bpc::LinkAxis::LinkToGlobal);
+        layout
+            .log(format!("{view_path}/TimeAxis"), &axis)
+            .map_err(error)?;
+        contents.push(bpc::IncludedContent(format!("/{view_path}").into()));
+    }
+    let root = layout_id(&rec.recording_id, 0);
+    let container =
+        bp::ContainerBlueprint::new(bpc::ContainerKind::Vertical).with_contents(contents);
+    layout
+        .log(format!("container/{root}"), &container)
+        .map_err(error)?;
+    let viewport = bp::ViewportBlueprint::new()
+        .with_root_container(bpc::RootContainer(root.into()))
+        .with_auto_layout(false)
+        .with_auto_views(false);
+    layout.log("viewport", &viewport).map_err(error)?;
+    let time_panel = bp::TimePanelBlueprint::new()
+        .with_state(bpc::PanelState::Collapsed)
+        .with_timeline(bpc::TimelineName(TIMELINE.into()));
+    layout.log("time_panel", &time_panel).map_err(error)?;
+    let selection_panel = bp::PanelBlueprint::new().with_state(bpc::PanelState::Collapsed);
+    layout
+        .log("selection_panel", &selection_panel)
+        .map_err(error)?;
+
+    let messages = storage.take();
+    let Some(info) = layout.store_info() else {
+        return Err(RecordingError::rerun(
+            path,
+            "writing the layout of",
+            "the blueprint stream has no store id",
+        ));
+    };
+    stream.send_blueprint(
+        messages,
+        BlueprintActivationCommand {
+            blueprint_id: info.store_id.clone(),
+            make_active: true,
+            make_default: true,
+        },
+    );
+    Ok(())
+}
+
+/// Reads back the layout and display name written with an `.rrd` file by
+/// [`write_rrd_with`]: the recording's name, and the views of the root container in order,
+/// each with its title and the entity paths its contents include. Used by the tests.
+///
+/// # Errors
+///
+/// [`RecordingError::Io`] if the file cannot be read and [`RecordingError::Rerun`] if it is
+/// not a decodable `.rrd` stream or its layout cannot be read.
+pub fn rrd_layout(path: &Path) -> Result<Layout, RecordingError> {
+    use rerun::external::re_sdk_types::archetypes::RecordingInfo;
+    use rerun::external::re_sdk_types::blueprint::archetypes as bp;
+    use rerun::external::re_sdk_types::blueprint::components as bpc;
+    use rerun::external::re_sdk_types::components::Name;
+
+    let file = File::open(path).map_err(|e| RecordingError::io(path, "opening", e))?;
+    let messages = DecoderApp::decode_eager(BufReader::new(file))
+        .map_err(|e| RecordingError::rerun(path, "opening the rrd stream of", e))?;
+
+    let mut layout = Layout::default();
+    let mut titles: BTreeMap<String, String> = BTreeMap::new();
+    let mut queries: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    let mut containers: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    let mut linked = BTreeSet::new();
+    let mut root = None;
+    for message in messages {
+        let message = message.map_err(|e| RecordingError::rerun(path, "decoding", e))?;
+        let LogMsg::ArrowMsg(store_id, arrow_msg) = message else {
+            continue;
+        };
+        let chunk = Chunk::from_arrow_msg(&arrow_msg)
+            .map_err(|e| RecordingError::rerun(path, "decoding a chunk of", e))?;
+        let entity = entity_key(chunk.entity_path());
+        let strings = |descriptor: rerun::ComponentDescriptor| -> Vec<String> {
+            chunk
+                .iter_component::<Name>(descriptor.component)
+                .flat_map(|row| {
+                    row.iter()
+                        .map(|n| n.as_str().to_owned())
+                        .collect::<Vec<_>>()
+                })
+                .collect()
+        };
+        if store_id.is_recording() {
+            if entity == "__properties" {
+                if let Some(name) = strings(RecordingInfo::descriptor_name()).pop() {
+                    layout.recording_name = Some(name);
+                }
+            }
+            continue;
+        }
+        if let Some(view) = entity.strip_suffix("/ViewContents") {
+            let found = chunk
+                .iter_component::<bpc::QueryExpression>(
+                    bp::ViewContents::descriptor_query().component,
+                )
+                .flat_map(|row| {
+                    row.iter()
+                        .map(|q| q.0.as_str().to_owned())
+                        .collect::<Vec<_>>()
+                });
+            queries.entry(view.to_owned()).or_default().extend(found);
+        } else if let Some(view) = entity.strip_suffix("/TimeAxis") {
+            let link = chunk
+                .iter_component::<bpc::LinkAxis>(bp::TimeAxis::descriptor_link().component)
+                .flat_map(|row| row.to_vec())
+                .last();
+            if link == Some(bpc::LinkAxis::LinkToGlobal) {
+                linked.insert(view.to_owned());
+            }
+        } else if entity.starts_with("view/") {
+            if let Some(title) = strings(bp::ViewBlueprint::descriptor_display_name()).pop() {
+                titles.insert(entity, title);
+            }
+        } else if entity.starts_with("container/") {
+            let children = chunk
+                .iter_component::<bpc::IncludedContent>(
+                    bp::ContainerBlueprint::descriptor_contents().component,
+                )
+                .flat_map(|row| {
+                    row.iter()
+                        .map(|c| c.0.as_str().trim_start_matches('/').to_owned())
+                        .collect::<Vec<_>>()
+                });
+            containers.entry(entity).or_default().extend(children);
+        } else if entity == "viewport" {
+            let found = chunk
+                .iter_component::<bpc::RootContainer>(
+                    bp::ViewportBlueprint::descriptor_root_container().component,
+                )
+                .flat_map(|row| row.to_vec())
+                .last();
+            if let Some(id) = found {
+                root = Some(format!(
+                    "container/{}",
+                    rerun::external::uuid::Uuid::from(id.0)
+                ));
+            }
+        }
+    }
+
+    let children = root.and_then(|r| containers.remove(&r)).unwrap_or_default();
+    for child in &children {
+        let series = queries
+            .get(child)
+            .into_iter()
+            .flatten()
+            .filter_map(|q| q.strip_prefix("+ ").or(Some(q.as_str())))
+            .map(|q| q.strip_prefix('/').unwrap_or(q).to_owned())
+            .collect();
+        let title = titles.get(child).cloned().unwrap_or_default();
+        layout.views.push(View { title, series });
+    }
+    layout.linked_time_axes = !children.is_empty() && children.iter().all(|c| linked.contains(c));
+    Ok(layout)
 }
 
 /// Distinguishes temporary files of concurrent writes from the same process.
@@ -603,6 +948,11 @@ mod tests {
             assert_eq!(store_id.recording_id().as_str(), "recording-test");
             assert_eq!(store_id.application_id().as_str(), "susplab_test");
             let chunk = Chunk::from_arrow_msg(&arrow_msg).unwrap();
+            if chunk.is_static() {
+                // The recording's name, a static property.
+                assert_eq!(entity_key(chunk.entity_path()), "__properties");
+                continue;
+            }
             let names: Vec<String> = chunk
                 .timelines()
                 .keys()
@@ -674,6 +1024,7 @@ mod tests {
         let rec = sample_recording(5, &["a/x"]);
         let options = WriteOptions {
             stepped: vec!["a/missing".to_owned()],
+            ..WriteOptions::default()
         };
         assert!(matches!(
             write_rrd_with(&path, &rec, &options),
@@ -752,6 +1103,7 @@ mod tests {
         assert_eq!(rec.series[1].values[4], 4.0);
         let options = WriteOptions {
             stepped: vec!["active/controller_state".to_owned()],
+            ..WriteOptions::default()
         };
         write_rrd_with(&path, &rec, &options).unwrap();
 
@@ -775,6 +1127,92 @@ mod tests {
             }
         }
         assert_eq!(styled, ["active/controller_state"]);
+    }
+
+    #[test]
+    fn layout_and_name_decode_back() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.rrd");
+        let mut rec = sample_recording(
+            20,
+            &[
+                "passive/sprung_accel",
+                "semi_active/sprung_accel",
+                "semi_active/controller_state",
+                "road/elevation",
+            ],
+        );
+        rec.recording_id = "504.5kg_course1_s0".to_owned();
+        let views = vec![
+            View::new(
+                "sprung_accel",
+                ["passive/sprung_accel", "semi_active/sprung_accel"],
+            ),
+            View::new("controller_state", ["semi_active/controller_state"]),
+            View::new("road", ["/road/elevation"]),
+        ];
+        let options = WriteOptions {
+            stepped: vec!["semi_active/controller_state".to_owned()],
+            views: views.clone(),
+        };
+        write_rrd_with(&path, &rec, &options).unwrap();
+
+        let layout = rrd_layout(&path).unwrap();
+        assert_eq!(layout.recording_name.as_deref(), Some("504.5kg_course1_s0"));
+        let mut expected = views;
+        expected[2].series = vec!["road/elevation".to_owned()];
+        assert_eq!(layout.views, expected);
+        assert!(layout.linked_time_axes);
+        // The layout is not data: the row counts are those of the series alone.
+        let counts = rrd_row_counts(&path).unwrap();
+        assert_eq!(counts.len(), 4);
+        assert!(counts.values().all(|&n| n == 20), "{counts:?}");
+
+        // Distinct colours within a view, labels without the shared signal name.
+        let styles = series_styles(&options);
+        let names = |key: &str| {
+            styles[key]
+                .names
+                .as_ref()
+                .map(|batch| format!("{:?}", batch.array))
+                .unwrap_or_default()
+        };
+        assert!(names("passive/sprung_accel").contains("\"passive\""));
+        assert!(names("semi_active/sprung_accel").contains("\"semi_active\""));
+        assert!(names("road/elevation").contains("\"road/elevation\""));
+        assert_ne!(
+            styles["passive/sprung_accel"].colors,
+            styles["semi_active/sprung_accel"].colors
+        );
+        assert!(
+            styles["semi_active/controller_state"]
+                .interpolation_mode
+                .is_some()
+        );
+
+        // Without views no layout is written; the name still is.
+        write_rrd(&path, &rec).unwrap();
+        let layout = rrd_layout(&path).unwrap();
+        assert!(layout.views.is_empty() && !layout.linked_time_axes);
+        assert_eq!(layout.recording_name.as_deref(), Some("504.5kg_course1_s0"));
+    }
+
+    #[test]
+    fn views_must_name_series_of_the_recording() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.rrd");
+        let rec = sample_recording(5, &["a/x"]);
+        let options = WriteOptions {
+            views: vec![View::new("x and y", ["a/x", "a/y"])],
+            ..WriteOptions::default()
+        };
+        let err = write_rrd_with(&path, &rec, &options).unwrap_err();
+        assert!(
+            matches!(&err, RecordingError::UnknownViewSeries { view, entity_path }
+                if view == "x and y" && entity_path == "a/y"),
+            "{err:?}"
+        );
+        assert!(dir_entries(dir.path()).is_empty());
     }
 
     #[test]

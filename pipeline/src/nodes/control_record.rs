@@ -11,7 +11,7 @@ use super::control_run::{self, inputs_of, params_of};
 use super::road::profile_from_table;
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
-use crate::recording::{Recording, Series, WriteOptions};
+use crate::recording::{Recording, Series, View, WriteOptions};
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
@@ -40,7 +40,8 @@ pub const SIGNALS: [(&str, &str); 5] = [
 
 impl Stage for ControlRecord {
     const NAME: &'static str = "control_record";
-    const VERSION: u32 = 1;
+    // 2: the recording's layout, name and own application id (the table is unchanged).
+    const VERSION: u32 = 2;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str =
         "every controller's time histories on a recorded road: Parquet, .rrd";
@@ -119,15 +120,24 @@ impl Stage for ControlRecord {
             first.mass_kg, first.course, first.seed
         );
         let rec = Recording {
-            application_id: "susplab".into(),
+            // Not `susplab`: the viewer keeps one layout per application, and this
+            // recording's entities differ from those of `record`'s.
+            application_id: "susplab_controllers".into(),
             recording_id: id,
             time_s: time,
             series,
         };
         let stepped = p.runs.iter().map(|(n, _)| format!("ks/{n}")).collect();
+        // One panel per signal with every controller overlaid (the stiffness last of them),
+        // the road beneath.
+        let mut views: Vec<View> = SIGNALS
+            .iter()
+            .map(|(sig, _)| View::new(*sig, p.runs.iter().map(|(n, _)| format!("{sig}/{n}"))))
+            .collect();
+        views.push(View::new("road", ["road/elevation"]));
         Ok(Output::table(b.build()?).with(
             "controllers.rrd",
-            Side::Recording(rec, WriteOptions { stepped }),
+            Side::Recording(rec, WriteOptions { stepped, views }),
         ))
     }
 

@@ -9,7 +9,7 @@
 use super::evaluate::{self, params_of};
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
-use crate::recording::{Recording, Series, WriteOptions};
+use crate::recording::{Recording, Series, View, WriteOptions};
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
@@ -46,8 +46,9 @@ pub const COLUMNS: [(&str, &str); 13] = [
 
 impl Stage for Record {
     const NAME: &'static str = "record";
-    // 2: figures as SVG. 3: whole-number ticks on the state axis.
-    const VERSION: u32 = 3;
+    // 2: figures as SVG. 3: whole-number ticks on the state axis. 4: the recording's
+    // layout and name (the table is unchanged).
+    const VERSION: u32 = 4;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str = "time histories of the recorded seeds: Parquet, .rrd, figures";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
@@ -150,8 +151,26 @@ impl Stage for Record {
             time_s: time,
             series,
         };
+        // One panel per signal with both cars overlaid, the controller beneath, the road last.
+        let mut views: Vec<View> = ["sprung_accel", "unsprung_accel", "suspension_deflection"]
+            .into_iter()
+            .chain(["tire_deflection"])
+            .map(|sig| {
+                View::new(
+                    sig,
+                    [format!("passive/{sig}"), format!("semi_active/{sig}")],
+                )
+            })
+            .collect();
+        views.push(View::new(
+            "controller_state",
+            ["semi_active/controller_state"],
+        ));
+        views.push(View::new("ks", ["semi_active/ks"]));
+        views.push(View::new("road", ["road/elevation"]));
         let opts = WriteOptions {
             stepped: vec!["semi_active/controller_state".into()],
+            views,
         };
         let title = format!("{}, {} kg, seed {}", v.course, v.mass_kg, v.seed);
         let th = crate::figures::time_history(&title, dt, hp, hs);
