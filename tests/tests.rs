@@ -754,6 +754,17 @@ fn recordings_decode_to_rows_logged() {
     ] {
         assert_eq!(counts.get(e).copied(), Some(6000), "{e}: {counts:?}");
     }
+    // Named after the run; one panel per signal with both cars, the road last.
+    let layout = susplab::recording::rrd_layout(&rrd).unwrap();
+    assert_eq!(layout.recording_name.as_deref(), Some("504.5kg_short_s0"));
+    let titles: Vec<&str> = layout.views.iter().map(|v| v.title.as_str()).collect();
+    assert_eq!(titles[0], "sprung_accel");
+    assert_eq!(
+        layout.views[0].series,
+        ["passive/sprung_accel", "semi_active/sprung_accel"]
+    );
+    assert_eq!(titles.last(), Some(&"road"));
+    assert!(layout.linked_time_axes);
 }
 
 // ------------------------------------------------------------- controllers
@@ -817,6 +828,20 @@ fn controllers_run_on_the_same_roads() {
     ] {
         assert_eq!(counts.get(e).copied(), Some(6000), "{e}: {counts:?}");
     }
+    let layout = susplab::recording::rrd_layout(&rrd).unwrap();
+    assert_eq!(
+        layout.recording_name.as_deref(),
+        Some("controllers_504.5kg_short_s0")
+    );
+    assert_eq!(
+        layout.views[0].series,
+        [
+            "sprung_accel/base",
+            "sprung_accel/same",
+            "sprung_accel/table",
+            "sprung_accel/sky"
+        ]
+    );
     // `same` is `base` under another name: its runs share base's keys.
     let o = run_in(dir.path(), &["plan", "--json", exp.to_str().unwrap()]);
     let plan: Value = serde_json::from_slice(&o.stdout).unwrap();
