@@ -107,7 +107,8 @@ pub struct WriteOptions {
 
 /// One panel of the viewer layout: a time-series plot of several series overlaid.
 ///
-/// Each series is drawn in its own colour (by its place in the panel) and labelled in the
+/// Each series is drawn in its own colour (by its place in the panel; translucent where several
+/// overlap) and labelled in the
 /// legend by the parts of its entity path that the panel's series do not all share, so
 /// `passive/sprung_accel` and `semi_active/sprung_accel` read `passive` and `semi_active`.
 /// A series listed in several panels takes its colour and label from the first.
@@ -580,9 +581,11 @@ fn series_styles(options: &WriteOptions) -> BTreeMap<String, rerun::SeriesLines>
                 own.join("/")
             };
             let (r, g, b) = PALETTE[i % PALETTE.len()];
+            // Overlaid lines are translucent, so one run does not hide another.
+            let alpha = if keys.len() > 1 { 170 } else { 255 };
             let style = styles.entry(key.clone()).or_default();
             *style = std::mem::take(style)
-                .with_colors([rerun::Color::from_rgb(r, g, b)])
+                .with_colors([rerun::Color::from_unmultiplied_rgba(r, g, b, alpha)])
                 .with_names([label]);
         }
     }
