@@ -29,7 +29,12 @@
 //! rerun path/to/FILE.rrd
 //! ```
 //!
-//! then pick the `time` timeline; it shows seconds since the start of the simulation.
+//! The `time` timeline shows seconds since the start of the simulation. A recording written
+//! with [`WriteOptions::views`] carries its layout (a blueprint, [`View`]): time-series panels
+//! stacked top to bottom, the runs of a signal overlaid in distinct colours, the panels' time
+//! axes linked. The viewer keeps one layout per application id, so recordings of different
+//! shapes use different application ids. The recording is listed under its recording id.
+//! [`rrd_layout`] reads the layout and name back.
 //!
 //! # Reproducibility
 //!
@@ -741,10 +746,10 @@ pub fn rrd_layout(path: &Path) -> Result<Layout, RecordingError> {
                 .collect()
         };
         if store_id.is_recording() {
-            if entity == "__properties" {
-                if let Some(name) = strings(RecordingInfo::descriptor_name()).pop() {
-                    layout.recording_name = Some(name);
-                }
+            if entity == "__properties"
+                && let Some(name) = strings(RecordingInfo::descriptor_name()).pop()
+            {
+                layout.recording_name = Some(name);
             }
             continue;
         }
