@@ -126,6 +126,49 @@ pub fn inputs_of(dag: &DagBuilder, law: &LawSpec, c: &str, s: u64) -> Vec<(Strin
     inputs
 }
 
+/// One run of the comparison: controller name, law, mass, course, seed.
+pub struct Run {
+    /// Entry name.
+    pub name: String,
+    /// Its law.
+    pub law: LawSpec,
+    /// Sprung mass \[kg\].
+    pub mass_kg: f64,
+    /// Course name.
+    pub course: String,
+    /// Road seed.
+    pub seed: u64,
+}
+
+/// Every run of the experiment's `controllers` section, in the order the
+/// stages add them: controller (file order), mass, course, seed. Empty
+/// without controllers.
+pub fn runs(exp: &Experiment) -> Result<Vec<Run>, FieldError> {
+    if exp.controllers.laws.is_empty() {
+        return Ok(vec![]);
+    }
+    let laws = exp
+        .controller_laws()
+        .map_err(|(f, m)| FieldError::new(f, m))?;
+    let mut out = vec![];
+    for (name, law) in &laws {
+        for m in exp.controller_masses() {
+            for c in &exp.sweep.course {
+                for seed in exp.sweep.seed.values() {
+                    out.push(Run {
+                        name: name.clone(),
+                        law: *law,
+                        mass_kg: m,
+                        course: c.clone(),
+                        seed,
+                    });
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
 impl Stage for ControlRun {
     const NAME: &'static str = "control_run";
     const VERSION: u32 = 1;
@@ -136,25 +179,10 @@ impl Stage for ControlRun {
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
-        if exp.controllers.laws.is_empty() {
-            return Ok(());
-        }
-        let laws = exp
-            .controller_laws()
-            .map_err(|(f, m)| FieldError::new(f, m))?;
-        for (name, law) in &laws {
-            for m in exp.controller_masses() {
-                for c in &exp.sweep.course {
-                    for s in exp.sweep.seed.values() {
-                        let p = params_of(exp, law, m, c, s)?;
-                        dag.add::<ControlRun>(
-                            variant(name, m, c, s),
-                            &p,
-                            inputs_of(dag, law, c, s),
-                        )?;
-                    }
-                }
-            }
+        for r in runs(exp)? {
+            let (m, c, s) = (r.mass_kg, r.course.as_str(), r.seed);
+            let p = params_of(exp, &r.law, m, c, s)?;
+            dag.add::<ControlRun>(variant(&r.name, m, c, s), &p, inputs_of(dag, &r.law, c, s))?;
         }
         Ok(())
     }

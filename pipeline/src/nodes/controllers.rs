@@ -73,17 +73,14 @@ impl Stage for Controllers {
             .controller_laws()
             .map_err(|(f, m)| FieldError::new(f, m))?;
         let mut inputs = vec![];
-        for (name, _) in &laws {
-            for m in exp.controller_masses() {
-                for c in &exp.sweep.course {
-                    for s in exp.sweep.seed.values() {
-                        let v = super::evaluate::variant(m, c, s);
-                        let node =
-                            dag.get("control_run", &super::control_run::variant(name, m, c, s));
-                        inputs.push((format!("run@{name}@{v}"), node));
-                    }
-                }
-            }
+        for r in super::control_run::runs(exp)? {
+            let (m, c, s) = (r.mass_kg, r.course.as_str(), r.seed);
+            let v = super::evaluate::variant(m, c, s);
+            let node = dag.get(
+                "control_run",
+                &super::control_run::variant(&r.name, m, c, s),
+            );
+            inputs.push((format!("run@{}@{v}", r.name), node));
         }
         let p = Params {
             entries: laws
