@@ -152,6 +152,19 @@ impl Node {
 pub struct Dag {
     /// Nodes in a topological order (inputs before users).
     pub nodes: Vec<Node>,
+    /// For a field sweep, each variant's own nodes (empty otherwise): the
+    /// variant's outputs are published below its folder under the names
+    /// they would have in an experiment of their own.
+    pub views: Vec<View>,
+}
+
+/// The nodes of one variant of a field sweep inside the merged DAG.
+#[derive(Debug, Clone, Default)]
+pub struct View {
+    /// Folder below the experiment's folder.
+    pub dir: String,
+    /// `(node index, the node's variant within its own experiment)`.
+    pub nodes: Vec<(usize, String)>,
 }
 
 impl Dag {
@@ -197,7 +210,20 @@ impl Dag {
             new_index[i] = nodes.len();
             nodes.push(n);
         }
-        Dag { nodes }
+        let views = self
+            .views
+            .into_iter()
+            .map(|v| View {
+                dir: v.dir,
+                nodes: v
+                    .nodes
+                    .into_iter()
+                    .filter(|(i, _)| keep[*i])
+                    .map(|(i, own)| (new_index[i], own))
+                    .collect(),
+            })
+            .collect();
+        Dag { nodes, views }
     }
 
     /// For each node, the nodes that read it.
@@ -227,6 +253,7 @@ impl Dag {
 /// `(stage, variant)`.
 pub struct DagBuilder {
     nodes: Vec<Node>,
+    views: Vec<View>,
     index: HashMap<String, usize>,
     entries: &'static [StageEntry],
     salt: String,
@@ -237,6 +264,7 @@ impl DagBuilder {
     pub fn new(entries: &'static [StageEntry]) -> Self {
         Self {
             nodes: vec![],
+            views: vec![],
             index: HashMap::new(),
             entries,
             salt: salt(),
@@ -352,8 +380,10 @@ impl DagBuilder {
     pub fn retain(&mut self, keep: &[bool]) {
         let dag = Dag {
             nodes: std::mem::take(&mut self.nodes),
+            views: std::mem::take(&mut self.views),
         }
         .retain(keep);
+        self.views = dag.views;
         self.nodes = dag.nodes;
         self.index = self
             .nodes
@@ -370,6 +400,66 @@ impl DagBuilder {
 
     /// The finished DAG.
     pub fn finish(self) -> Dag {
-        Dag { nodes: self.nodes }
+        Dag {
+            nodes: self.nodes,
+            views: self.views,
+        }
+    }
+
+    /// Merges `dag` (one variant of a field sweep, built on its own) into
+    /// this builder: a node whose key is already here is shared, any other
+    /// is added with its variant prefixed by `dir` when `own` is false
+    /// (a node only some variants have), keeping labels unique. Records
+    /// the variant's [`View`] and returns, per node of `dag`, its index here.
+    pub fn absorb(&mut self, dag: Dag, dir: &str, shared: &dyn Fn(&str) -> bool) -> Vec<usize> {
+        let mut by_key: HashMap<String, usize> = self
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (n.key.clone(), i))
+            .collect();
+        let mut map = Vec::with_capacity(dag.nodes.len());
+        let mut view = View {
+            dir: dir.to_string(),
+            nodes: vec![],
+        };
+        for n in dag.nodes {
+            let own = n.variant.clone();
+            let id = match by_key.get(&n.key) {
+                Some(&i) => i,
+                None => {
+                    let variant = if shared(&n.key) {
+                        n.variant
+                    } else if n.variant.is_empty() {
+                        dir.to_string()
+                    } else {
+                        format!("{dir}/{}", n.variant)
+                    };
+                    let label = if variant.is_empty() {
+                        n.stage.name.to_string()
+                    } else {
+                        format!("{}/{variant}", n.stage.name)
+                    };
+                    let inputs = n.inputs.iter().map(|(r, j)| (r.clone(), map[*j])).collect();
+                    let id = self.nodes.len();
+                    let previous = self.index.insert(label.clone(), id);
+                    assert!(previous.is_none(), "node {label} added twice");
+                    by_key.insert(n.key.clone(), id);
+                    self.nodes.push(Node {
+                        stage: n.stage,
+                        variant,
+                        label,
+                        params: n.params,
+                        inputs,
+                        key: n.key,
+                    });
+                    id
+                }
+            };
+            map.push(id);
+            view.nodes.push((id, own));
+        }
+        self.views.push(view);
+        map
     }
 }

@@ -1076,15 +1076,31 @@ pub fn publish(ws: &Workspace, exp: &Experiment, dag: &Dag) -> Result<(), ExecEr
             }
         }
     }
-    for n in &dag.nodes {
+    // A field sweep: each variant's nodes in its folder under their own
+    // names; the nodes of no variant (the stacked tables) at the top.
+    let mut targets: Vec<(usize, PathBuf, String)> = vec![];
+    let mut in_view = vec![false; dag.nodes.len()];
+    for v in &dag.views {
+        for (i, own) in &v.nodes {
+            in_view[*i] = true;
+            targets.push((*i, dir.join(&v.dir), own.clone()));
+        }
+    }
+    for (i, n) in dag.nodes.iter().enumerate() {
+        if !in_view[i] {
+            targets.push((i, dir.clone(), n.variant.clone()));
+        }
+    }
+    for (i, base, own) in targets {
+        let n = &dag.nodes[i];
         let path = ws.lake.path_of(n.stage.name, &n.key);
         if !path.exists() {
             continue;
         }
-        link_atomic(&path, &dir.join(n.stable_name())).map_err(io(&dir))?;
+        link_atomic(&path, &base.join((n.stage.stable_name)(&own))).map_err(io(&base))?;
         for suffix in side.get(&n.key).into_iter().flatten() {
             let aux = ws.side_path(n.stage.name, &n.key, suffix);
-            link_atomic(&aux, &dir.join(n.side_name(suffix))).map_err(io(&dir))?;
+            link_atomic(&aux, &base.join((n.stage.side_name)(&own, suffix))).map_err(io(&base))?;
         }
     }
     Ok(())

@@ -296,6 +296,21 @@ pub const FIELDS: &[Field] = &[
     f("sweep.seed.count", "count", "number of seeds"),
     f("sweep.seed.start", "seed", "first seed"),
     f(
+        "sweep.fields",
+        "map",
+        "any other field to vary: dotted path (as in this listing, `[i]` for a list item) → list of values; each combination is a variant with its own folder",
+    ),
+    f(
+        "sweep.mode",
+        "name",
+        "how the lists of sweep.fields combine: cartesian (every combination) or zip (the i-th values together)",
+    ),
+    f(
+        "sweep.names",
+        "names",
+        "folder names of the variants, in expansion order (default: derived from the values)",
+    ),
+    f(
         "targets",
         "stage names",
         "keep only these stages' nodes, what they read and their presentation (empty: every stage)",

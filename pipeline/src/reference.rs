@@ -282,6 +282,11 @@ mod tests {
             .collect();
         have.push("sweep.seed.count".into());
         have.push("sweep.seed.start".into());
+        // The field sweep is skipped when empty (every shipped experiment
+        // but the studies); its entries are user paths.
+        for p in ["sweep.fields", "sweep.mode", "sweep.names"] {
+            have.push(p.into());
+        }
         have.sort();
         have.dedup();
         for p in &have {

@@ -20,8 +20,10 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 pub mod controllers;
+pub mod variants;
 pub use controllers::{ControllerEntry, ControllersSpec, LawKind};
 use stages::laws::LawSpec;
+pub use variants::{SweepMode, Variant};
 
 /// A located problem with an experiment file.
 #[derive(Debug, Clone, PartialEq)]
@@ -127,6 +129,10 @@ pub struct Experiment {
     /// stage).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub targets: Vec<String>,
+    /// The variants of `sweep.fields`, expanded at load (empty without a
+    /// field sweep); see [`variants`].
+    #[serde(skip)]
+    pub variants: Vec<Variant>,
 }
 
 fn controllers_empty(c: &ControllersSpec) -> bool {
@@ -627,6 +633,21 @@ pub struct SweepSpec {
     pub course: Vec<String>,
     /// Road seeds.
     pub seed: Seeds,
+    /// Any other field to vary: dotted path → values, one variant per
+    /// combination ([`variants`]).
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub fields: BTreeMap<String, Vec<serde_json::Value>>,
+    /// How the lists of `fields` combine.
+    #[serde(skip_serializing_if = "is_cartesian")]
+    pub mode: SweepMode,
+    /// Folder names of the variants, in expansion order (default: derived
+    /// from the values).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub names: Vec<String>,
+}
+
+fn is_cartesian(m: &SweepMode) -> bool {
+    *m == SweepMode::Cartesian
 }
 
 impl Default for SweepSpec {
@@ -638,6 +659,9 @@ impl Default for SweepSpec {
                 count: 20,
                 start: 0,
             },
+            fields: BTreeMap::new(),
+            mode: SweepMode::Cartesian,
+            names: vec![],
         }
     }
 }
@@ -672,6 +696,7 @@ impl Experiment {
             .and_then(|()| exp.controller.resolve())
             .and_then(|()| exp.validate())
             .map_err(|(field, message)| ExperimentError::at(path, text, field, message))?;
+        exp.variants = variants::expand(&exp, text, path)?;
         Ok(exp)
     }
 

@@ -52,6 +52,7 @@ pub mod road;
 pub mod selection;
 pub mod tables;
 pub mod thresholds;
+pub mod variants;
 
 use crate::dag::{Dag, DagBuilder};
 use crate::dag::{StageEntry, entry};
@@ -59,7 +60,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 19] = [
+pub static STAGES: [StageEntry; 20] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -73,6 +74,7 @@ pub static STAGES: [StageEntry; 19] = [
     entry::<controller::Controller>(),
     entry::<control_run::ControlRun>(),
     entry::<controllers::Controllers>(),
+    entry::<variants::Variants>(),
     entry::<figures::Figures>(),
     entry::<record::Record>(),
     entry::<report::Report>(),
@@ -86,12 +88,90 @@ pub fn stage(name: &str) -> Option<&'static StageEntry> {
     STAGES.iter().find(|s| s.name == name)
 }
 
-/// Expands `exp` into its DAG: every compute stage's `expand`, in table
-/// order; then, if the experiment names `targets`, only the target
-/// stages' nodes and what they read are kept; then every presentation
-/// stage expands over what is kept (each draws only what exists). Errors
-/// name the experiment field a stage refused.
+/// Expands `exp` into its DAG. A field sweep (`sweep.fields`) expands
+/// every variant on its own ([`build_one`]) and merges them by node key:
+/// a node no swept value reaches is one node for all variants (its label
+/// unprefixed), any other is labelled with its variant's folder; each
+/// variant's nodes are recorded as a [`crate::dag::View`] and published in
+/// its folder. One `variants` node per single-node compute stage then
+/// stacks that stage's tables with the swept values as columns.
 pub fn build(exp: &Experiment) -> Result<Dag, FieldError> {
+    if exp.variants.is_empty() {
+        return build_one(exp);
+    }
+    let mut dags = vec![];
+    for v in &exp.variants {
+        dags.push(build_one(&v.exp).map_err(|e| {
+            FieldError::new(
+                "sweep.fields",
+                format!("variant `{}`: field `{}`: {}", v.label, e.field, e.message),
+            )
+        })?);
+    }
+    let mut count: std::collections::HashMap<String, usize> = Default::default();
+    for d in &dags {
+        let mut keys: Vec<&str> = d.nodes.iter().map(|n| n.key.as_str()).collect();
+        keys.sort_unstable();
+        keys.dedup();
+        for k in keys {
+            *count.entry(k.to_string()).or_default() += 1;
+        }
+    }
+    let everywhere = |k: &str| count.get(k) == Some(&dags.len());
+    let mut b = DagBuilder::new(&STAGES);
+    // Per variant: (stage, union index) of its single-node compute stages.
+    let mut singles: Vec<Vec<(&'static str, usize)>> = vec![];
+    for (v, d) in exp.variants.iter().zip(&dags) {
+        let own: Vec<(&'static str, usize)> = d
+            .nodes
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| n.variant.is_empty() && n.stage.kind == Kind::Compute)
+            .map(|(i, n)| (n.stage.name, i))
+            .collect();
+        let map = b.absorb(d.clone(), &v.dir, &everywhere);
+        singles.push(own.into_iter().map(|(s, i)| (s, map[i])).collect());
+    }
+    let fields: Vec<String> = exp.sweep.fields.keys().cloned().collect();
+    for &(stage, _) in &singles[0] {
+        let picks: Option<Vec<usize>> = singles
+            .iter()
+            .map(|own| own.iter().find(|(s, _)| *s == stage).map(|(_, i)| *i))
+            .collect();
+        let Some(picks) = picks else { continue };
+        let rows = exp
+            .variants
+            .iter()
+            .map(|v| {
+                (
+                    v.dir.clone(),
+                    v.label.clone(),
+                    v.values.iter().map(|(_, x)| x.clone()).collect(),
+                )
+            })
+            .collect();
+        let inputs = exp
+            .variants
+            .iter()
+            .zip(&picks)
+            .map(|(v, &i)| (crate::stage::tagged("variant", &v.dir), i))
+            .collect();
+        let p = variants::Params {
+            stage: stage.to_string(),
+            fields: fields.clone(),
+            rows,
+        };
+        b.add::<variants::Variants>(stage, &p, inputs)?;
+    }
+    Ok(b.finish())
+}
+
+/// Expands one experiment (no field sweep) into its DAG: every compute
+/// stage's `expand`, in table order; then, if the experiment names
+/// `targets`, only the target stages' nodes and what they read are kept;
+/// then every presentation stage expands over what is kept (each draws
+/// only what exists). Errors name the experiment field a stage refused.
+pub fn build_one(exp: &Experiment) -> Result<Dag, FieldError> {
     let mut b = DagBuilder::new(&STAGES);
     let (compute, presentation): (Vec<&StageEntry>, Vec<&StageEntry>) =
         STAGES.iter().partition(|s| s.kind == Kind::Compute);
@@ -194,7 +274,9 @@ mod tests {
     /// for the default experiment with the shipped controllers section.
     #[test]
     fn dispatch_table_is_complete() {
-        let d = dag(&format!("name: t\n{CONTROLLERS}"));
+        let d = dag(&format!(
+            "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000]\n{CONTROLLERS}"
+        ));
         for (i, s) in STAGES.iter().enumerate() {
             assert!(
                 STAGES[..i].iter().all(|o| o.name != s.name),
@@ -207,6 +289,58 @@ mod tests {
                 s.name
             );
         }
+    }
+
+    /// A field sweep over the tire shares every node the tire does not
+    /// reach (the roads) and publishes each variant's nodes under their own
+    /// names; the stacked tables are one node per single-node stage.
+    #[test]
+    fn a_field_sweep_shares_what_it_does_not_reach() {
+        let one = dag("name: t\n");
+        let d = dag(
+            "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000, 190000]\n",
+        );
+        let roads = |d: &Dag| d.nodes.iter().filter(|n| n.stage.name == "road").count();
+        assert_eq!(roads(&d), roads(&one));
+        assert!(d.nodes.iter().any(|n| n.label == "road/course1_s0"));
+        assert_eq!(d.views.len(), 3);
+        assert_eq!(d.views[1].dir, "tire_stiffness_n_per_m-170000");
+        for v in &d.views {
+            assert_eq!(v.nodes.len(), one.nodes.len());
+        }
+        let ev = d
+            .nodes
+            .iter()
+            .filter(|n| n.stage.name == "evaluate")
+            .count();
+        assert_eq!(
+            ev,
+            3 * one
+                .nodes
+                .iter()
+                .filter(|n| n.stage.name == "evaluate")
+                .count()
+        );
+        assert!(
+            d.by_label("evaluate/tire_stiffness_n_per_m-150000/504.5kg_course1_s0")
+                .is_some()
+        );
+        let stacked = d.by_label("variants/tables").unwrap();
+        assert_eq!(d.nodes[stacked].stable_name(), "tables.parquet");
+        assert_eq!(d.nodes[stacked].inputs.len(), 3);
+        // The variant of the file's own value is the unswept experiment.
+        let same =
+            dag("name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [170000]\n");
+        let mut a: Vec<&str> = one.nodes.iter().map(|n| n.key.as_str()).collect();
+        let mut b: Vec<&str> = same
+            .nodes
+            .iter()
+            .filter(|n| n.stage.name != "variants")
+            .map(|n| n.key.as_str())
+            .collect();
+        a.sort();
+        b.sort();
+        assert_eq!(a, b);
     }
 
     const CONTROLLERS: &str = "controllers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n    - {name: t, law: lookup_table}\n    - {name: s, law: skyhook_on_off}\n";
