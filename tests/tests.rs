@@ -452,9 +452,10 @@ fn failures_do_not_stop_independent_branches() {
         assert!(e.contains(skipped), "{skipped} in {e}");
     }
     // The branches that do not need the selection finished and are cached.
-    let plan =
-        String::from_utf8_lossy(&run_in(dir.path(), &["plan", exp.to_str().unwrap()]).stdout)
-            .into_owned();
+    let plan = String::from_utf8_lossy(
+        &run_in(dir.path(), &["plan", "--verbose", exp.to_str().unwrap()]).stdout,
+    )
+    .into_owned();
     for done in [
         "road/short_s0",
         "road/short_s1",
@@ -512,7 +513,7 @@ fn impossible_inputs_are_refused_before_anything_runs() {
     for (name, text, expect) in cases {
         let p = dir.path().join(name);
         std::fs::write(&p, text).unwrap();
-        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        let o = run_in(dir.path(), &["plan", "--verbose", p.to_str().unwrap()]);
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{name}: {e}");
         assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
@@ -604,7 +605,7 @@ fn controller_laws_refuse_bad_parameters() {
     for (name, entry, expect) in cases {
         let p = dir.path().join(name);
         std::fs::write(&p, format!("{head}{entry}")).unwrap();
-        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        let o = run_in(dir.path(), &["plan", "--verbose", p.to_str().unwrap()]);
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{name}: {e}");
         assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
@@ -631,7 +632,7 @@ fn impossible_inputs_are_refused_in_under_a_second() {
         let p = dir.path().join("x.yaml");
         std::fs::write(&p, text).unwrap();
         let t0 = std::time::Instant::now();
-        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        let o = run_in(dir.path(), &["plan", "--verbose", p.to_str().unwrap()]);
         let secs = t0.elapsed().as_secs_f64();
         assert_eq!(o.status.code(), Some(2));
         assert!(secs < 1.0, "{secs:.3} s for {text}");
@@ -1247,7 +1248,7 @@ fn corrupt_files_are_recomputed_and_single_nodes_run() {
         .join(format!("{}.parquet", road["key"].as_str().unwrap()));
     let bytes = std::fs::read(&path).unwrap();
     std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
-    let o = run_in(dir.path(), &["plan", exp.to_str().unwrap()]);
+    let o = run_in(dir.path(), &["plan", "--verbose", exp.to_str().unwrap()]);
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(s.contains("corrupt"), "{s}");
     let o = run_in(dir.path(), &["run", exp.to_str().unwrap()]);
@@ -1587,7 +1588,7 @@ fn plan_explains_against_another_experiment() {
     let b = write_quick_variant(dir.path(), "b.yaml", |t| {
         t.replace("name: quick", "name: other") + "vehicle:\n  tire_stiffness_n_per_m: 190000\n"
     });
-    let o = run_in(dir.path(), &["plan", b.to_str().unwrap()]);
+    let o = run_in(dir.path(), &["plan", "--verbose", b.to_str().unwrap()]);
     let s = String::from_utf8_lossy(&o.stdout).into_owned();
     assert!(
         s.contains("parameter vehicle.kt changed 170000.0 → 190000.0 (against its last computation, by experiment quick)"),
@@ -1727,7 +1728,8 @@ fn slurm_failure_is_reported_and_resubmission_finishes() {
         "{text}"
     );
     assert!(err.contains("thresholds: skipped"), "{err}");
-    let plan = String::from_utf8_lossy(&run_in(dir.path(), &["plan", e]).stdout).into_owned();
+    let plan =
+        String::from_utf8_lossy(&run_in(dir.path(), &["plan", "--verbose", e]).stdout).into_owned();
     for done in [
         "road/short_s0",
         "grid/504.5kg",
@@ -1850,7 +1852,8 @@ fn slurm_job_cancelled_mid_run_is_reported_and_resubmission_finishes() {
         )),
         "{err}"
     );
-    let plan = String::from_utf8_lossy(&run_in(dir.path(), &["plan", e]).stdout).into_owned();
+    let plan =
+        String::from_utf8_lossy(&run_in(dir.path(), &["plan", "--verbose", e]).stdout).into_owned();
     for done in [
         "road/short_s0",
         "road/short_s1",

@@ -85,6 +85,30 @@ pub enum Command {
         /// Machine-readable output.
         #[arg(long)]
         json: bool,
+        /// Every node with its key, inputs and reasons (default: one line
+        /// per stage).
+        #[arg(long, short)]
+        verbose: bool,
+        /// Another experiment file: say per node what differs from it
+        /// (parameters, inputs, or a node only one of them has).
+        #[arg(long, value_name = "OTHER")]
+        against: Option<PathBuf>,
+    },
+    /// Two experiments, or two variants of one field sweep, side by side:
+    /// improvements over passive with intervals, and their difference
+    /// (paired seed by seed where both ran the same roads).
+    Compare {
+        /// An experiment (file, shipped name or results folder), or
+        /// `<experiment>/<variant>` of a field sweep.
+        a: String,
+        /// The other one.
+        b: String,
+        /// Metric to compare (repeatable; default: the RMS metrics).
+        #[arg(long)]
+        metric: Vec<String>,
+        /// Part of the course (`whole` or `segment_<i>`).
+        #[arg(long, default_value = "whole")]
+        part: String,
     },
     /// Experiments with results, and lake totals.
     Status,
@@ -290,6 +314,41 @@ fn load_text(path: &Option<PathBuf>) -> Result<(Experiment, Dag, String, PathBuf
     Ok((exp, dag, text, file))
 }
 
+/// The results folder of `arg`: a folder holding published results, an
+/// experiment file or shipped name (its folder under the data folder), or
+/// `<experiment>/<variant>` of a field sweep.
+fn results_dir(ws: &Workspace, arg: &str) -> Result<PathBuf, Failure> {
+    let p = Path::new(arg);
+    if p.is_dir() {
+        return Ok(p.to_path_buf());
+    }
+    let named = ws.experiment_dir(arg);
+    if named.is_dir() {
+        return Ok(named);
+    }
+    let shipped = Path::new("experiments").join(arg).with_extension("yaml");
+    let file = if p.is_file() {
+        p.to_path_buf()
+    } else {
+        shipped
+    };
+    if file.is_file() {
+        let exp = Experiment::load(&file).map_err(Failure::from)?;
+        let dir = ws.experiment_dir(&exp.name);
+        if dir.is_dir() {
+            return Ok(dir);
+        }
+        return Err(Failure::input(format!(
+            "{arg}: no results in {} yet: run it first (`susplab run {arg}`)",
+            dir.display()
+        )));
+    }
+    Err(Failure::input(format!(
+        "{arg}: neither a results folder, an experiment file, nor an experiment under {} (a field sweep's variant is `<experiment>/<variant>`)",
+        ws.experiment_dir("").display()
+    )))
+}
+
 fn stages_of(names: &[String]) -> Result<Vec<String>, Failure> {
     names
         .iter()
@@ -407,9 +466,27 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             let (exp, dag, warnings) = load_checked(&experiment, cli.strict)?;
             crate::slurm::publish(&ws, &exp, &dag, &warnings).map_err(Failure::run)
         }
-        Command::Plan { experiment, json } => {
+        Command::Plan {
+            experiment,
+            json,
+            verbose,
+            against,
+        } => {
             let (exp, dag, _) = load_checked(&experiment, cli.strict)?;
             let plan = exec::plan(&ws, &exp, &dag, &[]);
+            if let Some(other) = against {
+                let (oexp, odag, _) = load_checked(&Some(other), cli.strict)?;
+                for l in crate::planview::against(&exp.name, &dag, &oexp.name, &odag) {
+                    println!("{l}");
+                }
+                return Ok(());
+            }
+            if !json && !verbose {
+                for l in crate::planview::summary(&exp.name, &dag, &plan.status) {
+                    println!("{l}");
+                }
+                return Ok(());
+            }
             if json {
                 let nodes: Vec<_> = dag
                     .nodes
@@ -476,6 +553,29 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                     }
                 }
             }
+            Ok(())
+        }
+        Command::Compare { a, b, metric, part } => {
+            let (da, db) = (results_dir(&ws, &a)?, results_dir(&ws, &b)?);
+            let sa = crate::compare::Side::load(&da).map_err(Failure::input)?;
+            let sb = crate::compare::Side::load(&db).map_err(Failure::input)?;
+            let metrics: Vec<String> = if metric.is_empty() {
+                crate::compare::DEFAULT_METRICS
+                    .iter()
+                    .map(|m| m.to_string())
+                    .collect()
+            } else {
+                metric
+            };
+            let rows = crate::compare::compare(&sa, &sb, &metrics, &part);
+            print!(
+                "{}",
+                crate::compare::markdown(
+                    &da.display().to_string(),
+                    &db.display().to_string(),
+                    &rows
+                )
+            );
             Ok(())
         }
         Command::Status => {

@@ -7,6 +7,7 @@
 
 pub mod claims;
 pub mod cli;
+pub mod compare;
 pub mod dag;
 pub mod exec;
 pub mod experiment;
@@ -17,6 +18,7 @@ pub mod fsutil;
 pub mod lake;
 pub mod montecarlo;
 pub mod nodes;
+pub mod planview;
 pub mod plot;
 pub mod progress;
 pub mod published;
