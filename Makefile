@@ -10,7 +10,7 @@ CARGO_FLAGS = --release --workspace --locked
 SUSPLAB = $(CARGO_TARGET_DIR)/release/susplab
 PYTHON ?= python3
 
-.PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis controllers controllers-reference controllers-readme \
+.PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis controllers controllers-reference controllers-readme range-study \
         thesis-check check-timing golden test pydeps bench fmt clean \
         slurm-up slurm-down look browserdeps viewerdeps
 
@@ -48,6 +48,13 @@ thesis-hysteresis: build
 controllers: build
 	$(SUSPLAB) run experiments/controllers.yaml
 	@cat data/experiments/controllers/controllers_headline.md
+
+## Wider damping range against wider stiffness range (experiments/range_study.yaml):
+## one field sweep, thresholds pinned, every difference paired by road seed.
+range-study: build
+	$(SUSPLAB) run experiments/range_study.yaml
+	$(SUSPLAB) compare range_study/thesis_box range_study/wide_cs --metric sprung_accel_weighted_rms --metric tire_deflection_rms
+	$(SUSPLAB) compare range_study/thesis_box range_study/wide_ks --metric sprung_accel_weighted_rms --metric tire_deflection_rms
 
 ## The fixed-spring reference case (experiments/controllers_reference.yaml).
 controllers-reference: build

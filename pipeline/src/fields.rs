@@ -210,8 +210,13 @@ pub const FIELDS: &[Field] = &[
     ),
     f(
         "thresholds.source",
-        "model | published",
-        "derived from the model, or Appendix C's printed values",
+        "model | published | given",
+        "derived from the model, Appendix C's printed values, or thresholds.values (pinned)",
+    ),
+    f(
+        "thresholds.values",
+        "m/s²",
+        "with source: given, per state 1 (D) .. 4 (A) the unsprung RMS at the boundaries [C↔D, B↔C, A↔B]",
     ),
     f(
         "thresholds.placement",

@@ -412,6 +412,9 @@ pub enum ThresholdSource {
     Model,
     /// Appendix C's published values, for a faithful replay.
     Published,
+    /// The values written in `thresholds.values`: pinned, so a study can
+    /// vary the design space without moving the thresholds.
+    Given,
 }
 
 /// Threshold settings.
@@ -426,6 +429,11 @@ pub struct ThresholdSpec {
     pub mass_kg: f64,
     /// Reference speed \[km/h\].
     pub speed_kmh: f64,
+    /// The thresholds for `source: given` \[m/s²\]: per controller state
+    /// 1 (D) .. 4 (A), the unsprung RMS at the boundaries `[C↔D, B↔C,
+    /// A↔B]` (Table 3-8's layout).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub values: Option<[[f64; 3]; 4]>,
 }
 
 impl Default for ThresholdSpec {
@@ -435,6 +443,7 @@ impl Default for ThresholdSpec {
             placement: Placement::ClassBound,
             mass_kg: 504.5,
             speed_kmh: 100.0,
+            values: None,
         }
     }
 }
@@ -953,6 +962,44 @@ impl Experiment {
             .map_err(|e| err("thresholds.mass_kg", e))?;
         stages::error::positive("threshold speed", "speed_kmh", t.speed_kmh, "km/h")
             .map_err(|e| err("thresholds.speed_kmh", e))?;
+        match (t.source, &t.values) {
+            (ThresholdSource::Given, None) => {
+                return Err((
+                    "thresholds.source".into(),
+                    "`given` needs thresholds.values: four rows (states 1 (D) .. 4 (A)) of three boundaries [C↔D, B↔C, A↔B] in m/s², e.g. the thresholds.parquet `used` column of an earlier run".into(),
+                ));
+            }
+            (ThresholdSource::Model | ThresholdSource::Published, Some(_)) => {
+                return Err((
+                    "thresholds.values".into(),
+                    "values are used only with `source: given`: set it, or remove the values"
+                        .into(),
+                ));
+            }
+            (_, Some(rows)) => {
+                for (i, r) in rows.iter().enumerate() {
+                    for (j, &x) in r.iter().enumerate() {
+                        if !(x.is_finite() && x > 0.0) {
+                            return Err((
+                                format!("thresholds.values[{i}][{j}]"),
+                                format!(
+                                    "{x} m/s²: a threshold is a positive unsprung RMS acceleration"
+                                ),
+                            ));
+                        }
+                    }
+                    if !(r[0] > r[1] && r[1] > r[2]) {
+                        return Err((
+                            format!("thresholds.values[{i}]"),
+                            format!(
+                                "{r:?}: the boundaries [C↔D, B↔C, A↔B] must decrease (a rougher road shakes the wheel more)"
+                            ),
+                        ));
+                    }
+                }
+            }
+            _ => {}
+        }
         if let Some(tau) = self.controller.stiffness_lag_s {
             stages::error::positive("stiffness lag", "stiffness_lag_s", tau, "s")
                 .map_err(|e| err("controller.stiffness_lag_s", e))?;

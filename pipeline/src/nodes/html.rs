@@ -182,6 +182,9 @@ pub fn departures(exp: &Experiment) -> Vec<String> {
         (ThresholdSource::Published, _) => {
             "Thresholds: Appendix C's printed values (a replay of the thesis' controller).".into()
         }
+        (ThresholdSource::Given, _) => {
+            "Thresholds: pinned in the experiment file (thresholds.values), not derived from this run's designs.".into()
+        }
         (ThresholdSource::Model, Placement::ClassBound) => "Thresholds (Table 3-8) derived from the model with the boundary road at the ISO class bound; the thesis' printed values are in the published column.".into(),
         (ThresholdSource::Model, Placement::ClassMean) => "Thresholds (Table 3-8) derived from the model at the class means (the thesis' definition); its printed values are in the published column.".into(),
     });

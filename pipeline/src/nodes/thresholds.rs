@@ -1,8 +1,9 @@
 //! `thresholds`: Tables 3-7 and 3-8 — the RMS unsprung acceleration of each
 //! state's design on roads at the class means (every mass), and the three
 //! thresholds per state the controller uses, derived from the model at the
-//! class means and at the class bounds (`stages::thresholds`), or Appendix
-//! C's published values for a faithful replay.
+//! class means and at the class bounds (`stages::thresholds`), Appendix
+//! C's published values for a faithful replay, or values pinned in the
+//! file (`source: given`).
 
 use super::common::{VehicleP, designs_from};
 use crate::dag::{DagBuilder, Stage};
@@ -27,6 +28,10 @@ pub struct SpecP {
     pub placement: Placement,
     /// Reference speed \[km/h\].
     pub speed_kmh: f64,
+    /// Pinned values for `given` (absent otherwise, so the keys of the
+    /// other sources do not move).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub given: Option<[[f64; 3]; 4]>,
 }
 
 /// Parameters.
@@ -71,6 +76,7 @@ impl Stage for Thresholds {
                 source: t.source,
                 placement: t.placement,
                 speed_kmh: t.speed_kmh,
+                given: t.values,
             },
             vehicle: VehicleP::of(exp, t.mass_kg),
             band_hz: exp.objectives.band_hz,
@@ -96,6 +102,9 @@ impl Stage for Thresholds {
         let used = match p.spec.source {
             ThresholdSource::Model => model,
             ThresholdSource::Published => published::APPENDIX_C_THRESHOLDS,
+            ThresholdSource::Given => p.spec.given.ok_or_else(|| {
+                NodeError::Other("source `given` without values (refused at load)".into())
+            })?,
         };
         let mut t = (
             vec![],
