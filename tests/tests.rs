@@ -2153,3 +2153,133 @@ fn report_html_renders_in_chromium() {
     let png = std::fs::read(&shot).unwrap();
     assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 10_000);
 }
+
+// ---- Field sweeps, comparison and the newcomer-mistake corpus ----
+
+/// A sweep over the tire with three values shares every node the tire
+/// does not reach (the roads), says so in `plan`, publishes each variant in
+/// its folder and one stacked `tables.parquet` with the swept column; two
+/// variants compare paired (same roads).
+#[test]
+fn a_field_sweep_shares_nodes_and_compares_paired() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "tiresweep.yaml", |t| {
+        t.replace("name: quick", "name: tiresweep").replace(
+            "  seed: [0, 1]\n",
+            "  seed: [0, 1, 2]\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000, 190000]\n",
+        )
+    });
+    let e = exp.to_str().unwrap();
+    let plan = run_in(dir.path(), &["plan", e]);
+    let text = String::from_utf8_lossy(&plan.stdout).into_owned();
+    assert!(plan.status.success(), "{}", stderr(&plan));
+    assert!(
+        text.contains("3 variants (sweep.fields)")
+            && text.contains("3 are shared by every variant"),
+        "{text}"
+    );
+    let run = run_in(dir.path(), &["run", e]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let out = dir.path().join("data/experiments/tiresweep");
+    for v in ["150000", "170000", "190000"] {
+        assert!(
+            out.join(format!("tire_stiffness_n_per_m-{v}/tables.md"))
+                .is_file(),
+            "{v}"
+        );
+    }
+    let (t, _, _) = Lake::read_path(&out.join("tables.parquet")).unwrap();
+    let mut tires: Vec<u64> = t
+        .f64s("vehicle.tire_stiffness_n_per_m")
+        .unwrap()
+        .iter()
+        .map(|x| x.to_bits())
+        .collect();
+    tires.sort();
+    tires.dedup();
+    assert_eq!(tires.len(), 3);
+    let cmp = run_in(
+        dir.path(),
+        &[
+            "compare",
+            "tiresweep/tire_stiffness_n_per_m-150000",
+            "tiresweep/tire_stiffness_n_per_m-190000",
+            "--metric",
+            "tire_deflection_rms",
+        ],
+    );
+    let text = String::from_utf8_lossy(&cmp.stdout).into_owned();
+    assert!(cmp.status.success(), "{}", stderr(&cmp));
+    assert!(
+        text.contains("| thesis controller | 504.5 | short | tire_deflection_rms |"),
+        "{text}"
+    );
+    assert!(text.contains("| paired |"), "{text}");
+    // A second run computes nothing.
+    let again = run_in(dir.path(), &["run", e]);
+    assert_eq!(counts(&again).0, 0);
+}
+
+/// Every file of `tests/mistakes/` is a mistake a newcomer makes, with the
+/// one-line message it must get (`# expect:`) and whether it is an error
+/// (exit 2 before any stage runs, with `file:line:col`) or a plausibility
+/// warning (printed; an error under `--strict`).
+#[test]
+fn newcomer_mistakes_get_their_one_line_message() {
+    let corpus = repo().join("tests/mistakes");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&corpus)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 15, "{}", files.len());
+    let dir = tempfile::tempdir().unwrap();
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        let header = |k: &str| {
+            text.lines()
+                .find_map(|l| l.strip_prefix(&format!("# {k}: ")))
+                .unwrap_or_else(|| panic!("{}: no `# {k}:` line", f.display()))
+                .to_string()
+        };
+        let (kind, expect) = (header("kind"), header("expect"));
+        let name = f.file_name().unwrap().to_string_lossy().into_owned();
+        let file = f.to_str().unwrap();
+        let o = run_in(dir.path(), &["plan", file]);
+        let err = stderr(&o);
+        match kind.as_str() {
+            "error" => {
+                assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+                let lines: Vec<&str> = err.lines().filter(|l| !l.starts_with("warning")).collect();
+                assert_eq!(lines.len(), 1, "{name}: one line: {err}");
+                assert!(
+                    lines[0].contains(&expect),
+                    "{name}: want {expect:?} in {err}"
+                );
+                let at = lines[0].split(&format!("{name}:")).nth(1).unwrap_or("");
+                let loc: Vec<&str> = at.splitn(3, ':').collect();
+                assert!(
+                    loc.len() == 3
+                        && loc[0].parse::<usize>().is_ok()
+                        && loc[1].parse::<usize>().is_ok(),
+                    "{name}: no file:line:col in {err}"
+                );
+            }
+            "warning" => {
+                assert!(o.status.success(), "{name}: {err}");
+                assert!(
+                    err.lines()
+                        .any(|l| l.starts_with("warning:") && l.contains(&expect)),
+                    "{name}: want warning {expect:?} in {err}"
+                );
+                let strict = run_in(dir.path(), &["--strict", "plan", file]);
+                assert_eq!(strict.status.code(), Some(2), "{name} --strict");
+            }
+            k => panic!("{name}: kind {k}"),
+        }
+    }
+    // None reached a stage.
+    assert!(lake_files(&dir.path().join("data")).is_empty());
+}

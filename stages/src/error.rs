@@ -24,11 +24,16 @@ pub struct ModelError {
 
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} {} = {} {} is out of range: it must be {}",
-            self.quantity, self.symbol, self.value, self.unit, self.allowed
-        )
+        // "controller hysteresis = 10", not "… hysteresis hysteresis = 10 ".
+        if self.quantity.ends_with(self.symbol) {
+            write!(f, "{} = {}", self.quantity, self.value)?;
+        } else {
+            write!(f, "{} {} = {}", self.quantity, self.symbol, self.value)?;
+        }
+        if !self.unit.is_empty() {
+            write!(f, " {}", self.unit)?;
+        }
+        write!(f, " is out of range: it must be {}", self.allowed)
     }
 }
 

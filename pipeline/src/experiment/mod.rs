@@ -1202,7 +1202,10 @@ fn explain_yaml_error(msg: &str) -> String {
             .map(|k| (strsim::damerau_levenshtein(bad, k), *k))
             .min()
             .filter(|(d, k)| *d <= 3.max(k.len() / 4));
-        let hint = if let Some((_, k)) = nearest {
+        let sprung = matches!(bad, "sprung_mass_kg" | "ms" | "mass_kg" | "sprung_mass");
+        let hint = if let (true, Some(home)) = (sprung, elsewhere(bad)) {
+            format!("; {home}")
+        } else if let Some((_, k)) = nearest {
             format!("; did you mean `{k}`?")
         } else if let Some(home) = elsewhere(bad) {
             format!("; {home}")

@@ -1,0 +1,6 @@
+# kind: error
+# expect: `given` needs thresholds.values
+name: m
+thresholds:
+  source: given
+

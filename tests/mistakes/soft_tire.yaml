@@ -1,0 +1,6 @@
+# kind: warning
+# expect: the tire (170 N/m) is softer than the stiffest spring
+name: m
+vehicle:
+  tire_stiffness_n_per_m: 170
+

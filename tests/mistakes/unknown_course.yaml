@@ -1,0 +1,6 @@
+# kind: error
+# expect: unknown course "course4"
+name: m
+sweep:
+  course: [course4]
+
