@@ -54,6 +54,24 @@ controllers-reference: build
 	$(SUSPLAB) run experiments/controllers_reference.yaml
 	@cat data/experiments/controllers_reference/controllers_headline.md
 
+## Half car (experiments/half_car.yaml): NSGA-II, one seed at 100 x 100, against
+## its scrambled-Sobol' twin; prints the hypervolume comparison.
+.PHONY: half-car full-car vehicles-compare
+half-car: build
+	$(SUSPLAB) run experiments/half_car.yaml
+	@cat data/experiments/half_car/half_car.md
+
+## Full car (experiments/full_car.yaml): the 6-variable problem, as half-car.
+full-car: build
+	$(SUSPLAB) run experiments/full_car.yaml
+	@cat data/experiments/full_car/full_car.md
+
+## NSGA-II against scrambled Sobol' over 10 seeds, half and full car.
+vehicles-compare: build
+	$(SUSPLAB) run experiments/half_car_compare.yaml
+	$(SUSPLAB) run experiments/full_car_compare.yaml
+	@cat data/experiments/half_car_compare/half_car.md data/experiments/full_car_compare/full_car.md
+
 ## Rewrites the README's controller headline from a run of `controllers`.
 controllers-readme: controllers
 	@awk -v f=data/experiments/controllers/controllers_headline.md \

@@ -2150,3 +2150,153 @@ fn report_html_renders_in_chromium() {
     let png = std::fs::read(&shot).unwrap();
     assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 10_000);
 }
+
+// ------------------------------------------------- half car and full car
+
+/// The shipped half- and full-car experiments load and validate (`plan`
+/// exits 0 and lists their search nodes, and no thesis stage).
+#[test]
+fn vehicle_model_experiments_validate() {
+    let dir = tempfile::tempdir().unwrap();
+    for (file, model, searches) in [
+        ("half_car.yaml", "half_car", 2),
+        ("full_car.yaml", "full_car", 2),
+        ("half_car_compare.yaml", "half_car", 20),
+        ("full_car_compare.yaml", "full_car", 20),
+    ] {
+        let p = repo().join("experiments").join(file);
+        let o = run_in(dir.path(), &["plan", p.to_str().unwrap(), "--json"]);
+        assert!(o.status.success(), "{file}: {}", stderr(&o));
+        let plan = String::from_utf8_lossy(&o.stdout);
+        assert_eq!(
+            plan.matches(&format!("mdof_search/{model}_")).count(),
+            searches,
+            "{file}"
+        );
+        assert!(plan.contains(&format!("mdof_quality/{model}")), "{file}");
+        assert!(
+            !plan.contains("\"evaluate/"),
+            "{file}: thesis stages pruned"
+        );
+    }
+    assert!(!dir.path().join("data/lake").exists(), "nothing ran");
+}
+
+/// Each bad vehicle_model value is one line naming file:line:column, the
+/// field and the fix, exit 2, before anything runs.
+#[test]
+fn vehicle_model_refuses_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let head = "name: x\ntargets: [mdof_quality]\nvehicle_model:\n  kind: full_car\n";
+    let cases: [(&str, &str, &[&str]); 5] = [
+        (
+            "inertia.yaml",
+            "  pitch_inertia_kg_m2: 0\n",
+            &[
+                "inertia.yaml:5:3",
+                "vehicle_model.pitch_inertia_kg_m2",
+                "pitch inertia",
+            ],
+        ),
+        (
+            "negative.yaml",
+            "  pitch_inertia_kg_m2: -10\n",
+            &["negative.yaml:5:3", "vehicle_model.pitch_inertia_kg_m2"],
+        ),
+        (
+            "axles.yaml",
+            "  front_axle_m: 1.2\n  rear_axle_m: 1.4\n  wheelbase_m: 2.8\n",
+            &["axles.yaml:7:3", "vehicle_model.wheelbase_m", "a + b = 2.6"],
+        ),
+        (
+            "gamma.yaml",
+            "  coherence: {model: constant, gamma: 1.5}\n",
+            &["gamma.yaml:5:", "vehicle_model.coherence.gamma", "[0, 1]"],
+        ),
+        (
+            "kind.yaml",
+            "  seat_x_m: 0.3\n  kindd: half_car\n",
+            &["kind.yaml:6:", "kindd"],
+        ),
+    ];
+    for (name, body, expect) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, format!("{head}{body}")).unwrap();
+        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
+        for x in expect {
+            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
+        }
+    }
+    assert!(!dir.path().join("data/lake").exists(), "nothing ran");
+}
+
+/// A reduced half-car run (NSGA-II 12 × 5 and Sobol' at the same 60
+/// evaluations, two seeds, a 256-design bounds sample) writes the
+/// archives, the bounds, the quality table and the report, every table
+/// with its `model` column; the Sobol' archive's evaluations equal the
+/// GA's; each hypervolume lies in the reference box with a positive Monte
+/// Carlo error; the paired differences average to the summary row.
+#[test]
+fn half_car_reduced_run_writes_archive_and_quality() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("hc.yaml");
+    std::fs::write(
+        &p,
+        "name: hc\ntargets: [mdof_quality]\nobjectives: {nodes: 400}\nvehicle_model:\n  kind: half_car\n  search: {seeds: [1, 2], population: 12, generations: 5}\n  quality: {bounds_samples: 256, hv_samples: 20000}\n",
+    )
+    .unwrap();
+    let o = run_in(dir.path(), &["-q", "run", p.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/hc");
+    let read = |rel: &str| {
+        let (t, _, _) = Lake::read_path(&out.join(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
+        assert!(
+            t.num_rows() > 0 && t.strs("model").unwrap().iter().all(|v| v == "half_car"),
+            "{rel}"
+        );
+        t
+    };
+    for method in ["nsga2", "sobol"] {
+        for seed in [1, 2] {
+            let a = read(&format!("mdof_search/half_car_{method}_s{seed}.parquet"));
+            let names = a.strs("name").unwrap();
+            for n in ["ks_front", "cs_rear", "comfort", "handling", "olley_ratio"] {
+                assert!(names.iter().any(|x| x == n), "{method}: {n}");
+            }
+            let ev = names.iter().position(|n| n == "evaluations").unwrap();
+            assert_eq!(a.f64s("value").unwrap()[ev], 60.0, "{method} s{seed}");
+        }
+    }
+    read("mdof_bounds/half_car.parquet");
+    let q = read("mdof_quality/half_car.parquet");
+    let (seed, metric, value, se) = (
+        q.i64s("seed").unwrap(),
+        q.strs("metric").unwrap(),
+        q.f64s("value").unwrap(),
+        q.f64s("mc_std_error").unwrap(),
+    );
+    let mut diffs = vec![];
+    let mut summary = None;
+    for i in 0..q.num_rows() {
+        let (s, k, v) = (seed[i], metric[i].as_str(), value[i]);
+        if k == "hypervolume" && s > 0 {
+            assert!(v > 0.0 && v <= 1.1f64.powi(3), "{s}: {v}");
+            assert!(se[i] > 0.0);
+        }
+        if k == "hv_difference" {
+            if s > 0 {
+                diffs.push(v);
+            } else {
+                summary = Some(v);
+            }
+        }
+    }
+    assert_eq!(diffs.len(), 2);
+    let mean = (diffs[0] + diffs[1]) / 2.0;
+    assert!((summary.unwrap() - mean).abs() < 1e-15);
+    let md = std::fs::read_to_string(out.join("half_car.md")).unwrap();
+    assert!(md.contains("HV(NSGA-II) − HV(Sobol')"), "{md}");
+}

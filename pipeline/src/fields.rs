@@ -412,6 +412,136 @@ pub const FIELDS: &[Field] = &[
         "section",
         "clipped-LQR weights {q_accel, q_tire, q_stroke or q: 3×3, r}: Q ⪰ 0 on (body accel, tire deflection, stroke), r > 0 on force",
     ),
+    f(
+        "vehicle_model",
+        "section",
+        "half or full car (whole-vehicle parameters; the half car is one side), its 4- or 6-variable design searches and their hypervolume scoring; absent by default",
+    ),
+    f("vehicle_model.kind", "name", "half_car or full_car"),
+    f(
+        "vehicle_model.sprung_mass_kg",
+        "kg",
+        "sprung mass of the whole vehicle",
+    ),
+    f(
+        "vehicle_model.pitch_inertia_kg_m2",
+        "kg·m²",
+        "pitch inertia of the whole vehicle about the CG (> 0)",
+    ),
+    f(
+        "vehicle_model.roll_inertia_kg_m2",
+        "kg·m²",
+        "roll inertia about the CG (full car, > 0)",
+    ),
+    f(
+        "vehicle_model.front_axle_m",
+        "m",
+        "front axle ahead of the CG",
+    ),
+    f("vehicle_model.rear_axle_m", "m", "rear axle behind the CG"),
+    f(
+        "vehicle_model.wheelbase_m",
+        "m",
+        "wheelbase; must equal front_axle_m + rear_axle_m",
+    ),
+    f("vehicle_model.track_m", "m", "track width (full car)"),
+    f(
+        "vehicle_model.unsprung_mass_kg",
+        "kg",
+        "unsprung mass per wheel",
+    ),
+    f(
+        "vehicle_model.tire_stiffness_n_per_m",
+        "N/m",
+        "tire stiffness per wheel",
+    ),
+    f("vehicle_model.seat_x_m", "m", "seat ahead of the CG"),
+    f(
+        "vehicle_model.seat_y_m",
+        "m",
+        "seat left of the centre line (full car)",
+    ),
+    f(
+        "vehicle_model.roll_arm_m",
+        "m",
+        "CG height above the roll axis (full car, roll gradient)",
+    ),
+    f(
+        "vehicle_model.anti_roll_n_m_per_rad",
+        "N·m/rad",
+        "[min, max] of each axle's anti-roll bar (full-car design variables)",
+    ),
+    f(
+        "vehicle_model.coherence",
+        "section",
+        "left-right track coherence of the full car",
+    ),
+    f(
+        "vehicle_model.coherence.model",
+        "name",
+        "full (identical tracks), independent, constant (gamma) or exponential (rho)",
+    ),
+    f(
+        "vehicle_model.coherence.gamma",
+        "dimensionless",
+        "coherence of the constant model, in [0, 1]",
+    ),
+    f(
+        "vehicle_model.coherence.rho",
+        "dimensionless",
+        "decay of the exponential model γ = exp(−ρ n B), >= 0",
+    ),
+    f("vehicle_model.search", "section", "the design searches"),
+    f(
+        "vehicle_model.search.methods",
+        "list",
+        "nsga2 and/or sobol (scrambled Sobol' at the same evaluations)",
+    ),
+    f(
+        "vehicle_model.search.seeds",
+        "list",
+        "GA seeds, also the Sobol' scramble seeds: a list or {count, start}",
+    ),
+    f(
+        "vehicle_model.search.population",
+        "count",
+        "NSGA-II population",
+    ),
+    f(
+        "vehicle_model.search.generations",
+        "count",
+        "NSGA-II generations (population × generations evaluations per search)",
+    ),
+    f(
+        "vehicle_model.quality",
+        "section",
+        "normalisation bounds and hypervolume",
+    ),
+    f(
+        "vehicle_model.quality.bounds_samples",
+        "count",
+        "scrambled Sobol' designs the normalisation bounds are taken over (plus the box corners)",
+    ),
+    f(
+        "vehicle_model.quality.bounds_seed",
+        "seed",
+        "scramble seed of the bounds sample",
+    ),
+    f(
+        "vehicle_model.quality.hv_samples",
+        "count",
+        "Monte Carlo samples of the hypervolume (shared by every archive)",
+    ),
+    f(
+        "vehicle_model.quality.hv_seed",
+        "seed",
+        "seed of the hypervolume samples",
+    ),
+    f(
+        "vehicle_model.quality.reference",
+        "dimensionless",
+        "reference point in every normalised objective (>= 1; 1 = worst value of the bounds sample)",
+    ),
 ];
 
 /// The entry of a concrete path (`courses.course1[0].s0` matches

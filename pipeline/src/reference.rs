@@ -261,7 +261,8 @@ mod tests {
              \x20   - {name: s, law: skyhook_continuous, damper_ns_per_m: [300, 3000], c_sky_ns_per_m: 2500}\n\
              \x20   - {name: h, law: hybrid, gain_ns_per_m: 2500, alpha: 0.5}\n\
              \x20   - {name: a, law: sh_add, crossover_hz: 1.5}\n\
-             \x20   - {name: q, law: clipped_lqr, lqr: {q_accel: 1, q_tire: 1, q_stroke: 0, r: 1.0e-6}}\n",
+             \x20   - {name: q, law: clipped_lqr, lqr: {q_accel: 1, q_tire: 1, q_stroke: 0, r: 1.0e-6}}\n\
+             vehicle_model: {kind: full_car}\n",
             std::path::Path::new("full.yaml"),
         )
         .unwrap();

@@ -195,7 +195,34 @@ fn sobol(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, half_car_fd, full_car_fd, time_domain, sobol);
+/// The 4-variable half-car problem, NSGA-II at 100 × 100 (10 000
+/// evaluations on the default 4000-node grid) with the population
+/// evaluated in parallel on rayon's pool (every core of the machine).
+fn half_car_ga(c: &mut Criterion) {
+    use stages::ga::{Nsga2Config, nsga2_parallel};
+    use stages::vehicles::problems::HalfCarProblem;
+    let p = HalfCarProblem::suv(RoadInput::new(256e-6, 100.0 / 3.6).unwrap()).unwrap();
+    let cfg = Nsga2Config {
+        seed: 1,
+        ..Nsga2Config::default()
+    };
+    let mut g = c.benchmark_group("half_car_ga");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(10_000));
+    g.bench_function("nsga2_parallel_100x100", |b| {
+        b.iter(|| black_box(nsga2_parallel(&p, &cfg, &mut |_| {}).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    half_car_fd,
+    full_car_fd,
+    time_domain,
+    sobol,
+    half_car_ga
+);
 criterion_group! {
     name = per_core;
     config = Criterion::default().with_measurement(ThreadCpuTime);

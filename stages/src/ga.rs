@@ -417,6 +417,30 @@ pub fn nsga2<P: Problem + ?Sized>(
     config: &Nsga2Config,
     observer: &mut dyn FnMut(&GenerationReport),
 ) -> Result<Nsga2Result, GaError> {
+    run_nsga2(problem, config, observer, false)
+}
+
+/// [`nsga2`] with each generation's designs evaluated in parallel (rayon's
+/// global pool). The random stream, the order of the evaluated batch and
+/// every later step are those of [`nsga2`], so for a deterministic problem
+/// the result is bit-identical to it whatever the number of threads
+/// (tested). Worth it when one evaluation costs far more than the
+/// scheduling (the half and full car's frequency-domain objectives, tens of
+/// microseconds each).
+pub fn nsga2_parallel<P: Problem + ?Sized>(
+    problem: &P,
+    config: &Nsga2Config,
+    observer: &mut dyn FnMut(&GenerationReport),
+) -> Result<Nsga2Result, GaError> {
+    run_nsga2(problem, config, observer, true)
+}
+
+fn run_nsga2<P: Problem + ?Sized>(
+    problem: &P,
+    config: &Nsga2Config,
+    observer: &mut dyn FnMut(&GenerationReport),
+    parallel: bool,
+) -> Result<Nsga2Result, GaError> {
     config.validate()?;
     let n_vars = problem.n_vars();
     if n_vars == 0 {
@@ -464,7 +488,7 @@ pub fn nsga2<P: Problem + ?Sized>(
                 .collect()
         })
         .collect();
-    let batch = evaluate_all(problem, initial, &mut evaluations);
+    let batch = evaluate_all(problem, initial, &mut evaluations, parallel);
     let mut archive = Archive::new(n_objs);
     archive.merge(&batch);
     let mut population = survive(batch, n);
@@ -477,7 +501,7 @@ pub fn nsga2<P: Problem + ?Sized>(
 
     for generation in 2..=config.generations {
         let children = ops.offspring(&population, n, &mut rng);
-        let batch = evaluate_all(problem, children, &mut evaluations);
+        let batch = evaluate_all(problem, children, &mut evaluations, parallel);
         archive.merge(&batch);
         let mut pool: Vec<(Individual, f64)> = population
             .into_iter()
@@ -507,29 +531,37 @@ fn evaluate_all<P: Problem + ?Sized>(
     problem: &P,
     xs: Vec<Vec<f64>>,
     evaluations: &mut usize,
+    parallel: bool,
 ) -> Vec<(Individual, f64)> {
-    let n_objs = problem.n_objs();
     *evaluations += xs.len();
-    xs.into_iter()
-        .map(|x| {
-            let mut f = vec![0.0; n_objs];
-            problem.evaluate(&x, &mut f);
-            for v in &mut f {
-                if v.is_nan() {
-                    *v = f64::INFINITY;
-                }
-            }
-            let cv = problem.constraint_violation(&x);
-            let cv = if cv.is_nan() {
-                f64::INFINITY
-            } else if cv > 0.0 {
-                cv
-            } else {
-                0.0
-            };
-            (Individual { x, f }, cv)
-        })
-        .collect()
+    if parallel {
+        use rayon::prelude::*;
+        return xs
+            .into_par_iter()
+            .map(|x| evaluate_one(problem, x))
+            .collect();
+    }
+    xs.into_iter().map(|x| evaluate_one(problem, x)).collect()
+}
+
+/// One design of [`evaluate_all`].
+fn evaluate_one<P: Problem + ?Sized>(problem: &P, x: Vec<f64>) -> (Individual, f64) {
+    let mut f = vec![0.0; problem.n_objs()];
+    problem.evaluate(&x, &mut f);
+    for v in &mut f {
+        if v.is_nan() {
+            *v = f64::INFINITY;
+        }
+    }
+    let cv = problem.constraint_violation(&x);
+    let cv = if cv.is_nan() {
+        f64::INFINITY
+    } else if cv > 0.0 {
+        cv
+    } else {
+        0.0
+    };
+    (Individual { x, f }, cv)
 }
 
 // ---------------------------------------------------------------------------
@@ -1242,6 +1274,29 @@ mod tests {
 
     fn objectives(inds: &[Individual]) -> Vec<Vec<f64>> {
         inds.iter().map(|i| i.f.clone()).collect()
+    }
+
+    /// The parallel evaluation changes nothing: archive, final population
+    /// and evaluation count equal the sequential run's bit for bit, on a
+    /// 4-thread pool and on one thread.
+    #[test]
+    fn parallel_evaluation_is_bit_identical() {
+        let problem = Zdt1 { n: 12 };
+        let cfg = Nsga2Config {
+            population: 40,
+            generations: 30,
+            seed: 7,
+            ..Nsga2Config::default()
+        };
+        let seq = nsga2(&problem, &cfg, &mut |_| {}).unwrap();
+        for threads in [4, 1] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let par = pool.install(|| nsga2_parallel(&problem, &cfg, &mut |_| {}).unwrap());
+            assert_eq!(par, seq, "{threads} threads");
+        }
     }
 
     #[test]

@@ -21,7 +21,9 @@ use std::path::{Path, PathBuf};
 
 pub mod controllers;
 pub use controllers::{ControllerEntry, ControllersSpec, LawKind};
+pub mod vehicle_model;
 use stages::laws::LawSpec;
+pub use vehicle_model::VehicleModelSpec;
 
 /// A located problem with an experiment file.
 #[derive(Debug, Clone, PartialEq)]
@@ -122,6 +124,10 @@ pub struct Experiment {
     /// Control laws compared on the sweep's roads (none by default).
     #[serde(default, skip_serializing_if = "controllers_empty")]
     pub controllers: ControllersSpec,
+    /// The half or full car, its design searches and their scoring (none
+    /// by default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle_model: Option<VehicleModelSpec>,
     /// Stages whose results are wanted; the DAG keeps only them, what they
     /// read, and the presentation nodes of what is kept (empty: every
     /// stage).
@@ -981,7 +987,20 @@ impl Experiment {
                 "the sweep is empty: give at least one seed, e.g. {count: 20}".into(),
             ));
         }
-        self.validate_controllers()
+        self.validate_controllers()?;
+        self.validate_vehicle_model()
+    }
+
+    /// Checks the `vehicle_model` section, if any
+    /// ([`VehicleModelSpec::validate`]).
+    fn validate_vehicle_model(&self) -> Result<(), (String, String)> {
+        let Some(vm) = &self.vehicle_model else {
+            return Ok(());
+        };
+        let v = &self.vehicle;
+        let passive = stages::vehicle::Suspension::new(v.passive_ks_n_per_m, v.passive_cs_ns_per_m)
+            .map_err(|e| ("vehicle.passive_ks_n_per_m".to_string(), e.to_string()))?;
+        vm.validate(passive)
     }
 
     /// Plausibility warnings: values that validate but that no real car of

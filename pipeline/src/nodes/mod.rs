@@ -21,6 +21,10 @@
 //! | `report` | presentation | 1 | tables, controller, selection, thresholds, invariance, extremes@m, ga_quality@m | `tables.md` |
 //! | `controllers_report` | presentation | 1 | controllers | `controllers.md`, trade-off figures |
 //! | `control_record` | presentation | mass × course × recorded seed | road (selection, thresholds) | every controller's time histories: Parquet, `.rrd` |
+//! | `mdof_search` | compute | model × method × seed | — | half/full-car archive of non-dominated designs (NSGA-II or scrambled Sobol') |
+//! | `mdof_bounds` | compute | model | — | objective bounds from a scrambled Sobol' sample and the box corners |
+//! | `mdof_quality` | compute | model | mdof_bounds, archive@search | hypervolume with Monte Carlo error, NSGA-II minus Sobol' over seeds |
+//! | `mdof_report` | presentation | model | mdof_bounds, mdof_quality | `<model>.md` |
 //! | `html` | presentation | 1 | report, figures, record@run (their `.md` and `.svg` side outputs) | `report.html` (keep it last: it lists every stage before it) |
 //!
 //! **Targets.** An experiment's `targets` (compute stage names) keep only
@@ -45,6 +49,10 @@ pub mod ga_quality;
 pub mod grid;
 pub mod html;
 pub mod invariance;
+pub mod mdof_bounds;
+pub mod mdof_quality;
+pub mod mdof_report;
+pub mod mdof_search;
 pub mod pareto;
 pub mod record;
 pub mod report;
@@ -59,7 +67,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 19] = [
+pub static STAGES: [StageEntry; 23] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -73,11 +81,15 @@ pub static STAGES: [StageEntry; 19] = [
     entry::<controller::Controller>(),
     entry::<control_run::ControlRun>(),
     entry::<controllers::Controllers>(),
+    entry::<mdof_search::MdofSearch>(),
+    entry::<mdof_bounds::MdofBounds>(),
+    entry::<mdof_quality::MdofQuality>(),
     entry::<figures::Figures>(),
     entry::<record::Record>(),
     entry::<report::Report>(),
     entry::<controllers_report::ControllersReport>(),
     entry::<control_record::ControlRecord>(),
+    entry::<mdof_report::MdofReport>(),
     entry::<html::Html>(),
 ];
 
@@ -194,7 +206,9 @@ mod tests {
     /// for the default experiment with the shipped controllers section.
     #[test]
     fn dispatch_table_is_complete() {
-        let d = dag(&format!("name: t\n{CONTROLLERS}"));
+        let d = dag(&format!(
+            "name: t\n{CONTROLLERS}vehicle_model: {{kind: half_car}}\n"
+        ));
         for (i, s) in STAGES.iter().enumerate() {
             assert!(
                 STAGES[..i].iter().all(|o| o.name != s.name),

@@ -1,0 +1,23 @@
+# The half car (bounce, pitch, front and rear wheel, the rear on the front's
+# path a wheelbase later): the 4-variable design problem (front and rear ks,
+# cs per wheel, the thesis' box per axle) searched by NSGA-II (10 seeds,
+# 100 × 100) and by its quasi-random twin (scrambled Sobol', the same seed,
+# 10 000 designs), both archives scored by hypervolume in objectives
+# normalised by a 16 384-design Sobol' sample plus the box corners.
+# Parameters: the documented SUV (stages::vehicles::fullcar::FullCar::suv,
+# 2018 kg sprung; the half car is one side of it). Objectives on road class
+# D (S0 = 256e-6 m³) at 100 km/h over 0.05-30 Hz.
+name: half_car_compare
+description: Half car, 4-variable design problem; NSGA-II against scrambled Sobol' at 10 000 evaluations, 10 seeds.
+targets: [mdof_quality]
+vehicle_model:
+  kind: half_car
+  search:
+    methods: [nsga2, sobol]
+    seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+    population: 100
+    generations: 100
+  quality:
+    bounds_samples: 16384
+    hv_samples: 200000
+    reference: 1.1
