@@ -2206,7 +2206,11 @@ fn vehicle_model_refuses_bad_input() {
         (
             "axles.yaml",
             "  front_axle_m: 1.2\n  rear_axle_m: 1.4\n  wheelbase_m: 2.8\n",
-            &["axles.yaml:7:3", "vehicle_model.wheelbase_m", "a + b = 2.6"],
+            &[
+                "axles.yaml:7:3",
+                "vehicle_model.wheelbase_m",
+                "1.2 + 1.4 = 2.6 m",
+            ],
         ),
         (
             "gamma.yaml",

@@ -329,6 +329,16 @@ impl VehicleModelSpec {
                 ),
             ));
         }
+        let (a, b, l) = (self.front_axle_m, self.rear_axle_m, self.wheelbase_m);
+        if a.is_finite() && b.is_finite() && l > 0.0 && ((a + b) / l - 1.0).abs() > 1e-9 {
+            let sum = ((a + b) * 1e9).round() / 1e9;
+            return Err((
+                format!("{AT}.wheelbase_m"),
+                format!(
+                    "wheelbase {l} m differs from front_axle_m + rear_axle_m = {a} + {b} = {sum} m: give axle distances that sum to the wheelbase (within 1e-9 relative)"
+                ),
+            ));
+        }
         self.full_car(passive, passive, (lo, lo)).map_err(err)?;
         self.coherence.coherence().validate().map_err(err)?;
         if !(0.0..=1.0).contains(&self.coherence.gamma) {

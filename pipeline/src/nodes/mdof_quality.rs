@@ -15,7 +15,10 @@
 //! common-random-numbers standard error. Over the `S` seeds: the mean
 //! difference with the Student-t 95 % half-width `t_{0.975,S−1} sd/√S`
 //! (the seed-to-seed spread already contains the Monte Carlo noise), and
-//! the Monte Carlo standard error of that mean `√(Σ se_s²)/S`. The same
+//! a bound on the Monte Carlo standard error of that mean, `Σ se_s / S`
+//! (every archive shares the samples, so their errors are correlated and
+//! `√(Σ se_s²)/S` would understate it; the standard deviation of a sum is
+//! at most the sum of the standard deviations). The same
 //! for each method's mean hypervolume. The reference point, the sample
 //! counts and the number of seeds are rows of the table (`method =
 //! settings`), so the statement of the comparison travels with it.
@@ -68,7 +71,7 @@ pub const COLUMNS: [(&str, &str); 8] = [
     ("value", "see unit (a mean over seeds where seed = -1)"),
     (
         "mc_std_error",
-        "Monte Carlo standard error of value (NaN where none)",
+        "Monte Carlo standard error of value (seed = -1: an upper bound; NaN where none)",
     ),
     (
         "ci95_half",
@@ -225,7 +228,7 @@ impl Stage for MdofQuality {
         }
         for (method, (v, se)) in &by_method {
             let (mean, sd, n) = mean_sd(v);
-            let mc = se.iter().map(|s| s * s).sum::<f64>().sqrt() / n as f64;
+            let mc = se.iter().sum::<f64>() / n as f64;
             rows.push(
                 method,
                 -1,
@@ -263,7 +266,7 @@ impl Stage for MdofQuality {
         }
         if !d.is_empty() {
             let (mean, sd, n) = mean_sd(&d);
-            let mc = dse.iter().map(|s| s * s).sum::<f64>().sqrt() / n as f64;
+            let mc = dse.iter().sum::<f64>() / n as f64;
             rows.push(
                 "nsga2-sobol",
                 -1,

@@ -92,7 +92,7 @@ pub fn markdown(model: &str, bounds: &Table, quality: &Table) -> Result<String, 
     }
     let _ = writeln!(
         s,
-        "\n| quantity | seeds | mean | 95 % half-width over seeds | MC s.e. of the mean |\n|---|---|---|---|---|"
+        "\n| quantity | seeds | mean | 95 % half-width over seeds | MC s.e. of the mean (bound) |\n|---|---|---|---|---|"
     );
     let seeds = setting("seeds");
     for i in 0..method.len() {
