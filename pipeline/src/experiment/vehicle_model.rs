@@ -454,21 +454,33 @@ mod tests {
     fn bad_values_name_their_field() {
         let p = Suspension::new(26400.0, 3000.0).unwrap();
         let field = |s: VehicleModelSpec| s.validate(p).unwrap_err().0;
-        let mut s = VehicleModelSpec::default();
-        s.pitch_inertia_kg_m2 = 0.0;
+        let d = VehicleModelSpec::default;
+        let s = VehicleModelSpec {
+            pitch_inertia_kg_m2: 0.0,
+            ..d()
+        };
         assert_eq!(field(s), "vehicle_model.pitch_inertia_kg_m2");
-        let mut s = VehicleModelSpec::default();
-        s.rear_axle_m = 1.5;
+        let s = VehicleModelSpec {
+            rear_axle_m: 1.5,
+            ..d()
+        };
         assert_eq!(field(s), "vehicle_model.wheelbase_m");
-        let mut s = VehicleModelSpec::default();
-        s.coherence = CoherenceSpec {
-            model: CoherenceModel::Constant,
-            gamma: 1.2,
-            rho: 0.0,
+        let s = VehicleModelSpec {
+            coherence: CoherenceSpec {
+                model: CoherenceModel::Constant,
+                gamma: 1.2,
+                rho: 0.0,
+            },
+            ..d()
         };
         assert_eq!(field(s), "vehicle_model.coherence.gamma");
-        let mut s = VehicleModelSpec::default();
-        s.quality.reference = 0.5;
+        let s = VehicleModelSpec {
+            quality: QualitySpec {
+                reference: 0.5,
+                ..QualitySpec::default()
+            },
+            ..d()
+        };
         assert_eq!(field(s), "vehicle_model.quality.reference");
     }
 }

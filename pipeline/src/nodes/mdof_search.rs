@@ -311,6 +311,9 @@ pub fn archive_variables(t: &Table) -> Result<Vec<Vec<f64>>, NodeError> {
     Ok(out)
 }
 
+/// Designs `(x, f)` of an archive.
+pub type Designs = Vec<(Vec<f64>, Vec<f64>)>;
+
 /// Runs one search (module doc): the archive's designs and the number of
 /// evaluations.
 pub fn search(
@@ -318,7 +321,7 @@ pub fn search(
     method: SearchMethod,
     ga: &Nsga2Config,
     progress: Progress,
-) -> Result<(Vec<(Vec<f64>, Vec<f64>)>, usize), NodeError> {
+) -> Result<(Designs, usize), NodeError> {
     match method {
         SearchMethod::Nsga2 => {
             let r = stages::ga::nsga2_parallel(p, ga, &mut |g| {
