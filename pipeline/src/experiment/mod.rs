@@ -21,6 +21,7 @@ use std::path::{Path, PathBuf};
 
 pub mod controllers;
 pub use controllers::{ControllerEntry, ControllersSpec, LawKind};
+pub mod pneumatic;
 use stages::laws::LawSpec;
 
 /// A located problem with an experiment file.
@@ -122,6 +123,9 @@ pub struct Experiment {
     /// Control laws compared on the sweep's roads (none by default).
     #[serde(default, skip_serializing_if = "controllers_empty")]
     pub controllers: ControllersSpec,
+    /// The dual-chamber pneumatic spring and its studies (none by default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pneumatic: Option<pneumatic::PneumaticSpec>,
     /// Stages whose results are wanted; the DAG keeps only them, what they
     /// read, and the presentation nodes of what is kept (empty: every
     /// stage).
@@ -981,7 +985,11 @@ impl Experiment {
                 "the sweep is empty: give at least one seed, e.g. {count: 20}".into(),
             ));
         }
-        self.validate_controllers()
+        self.validate_controllers()?;
+        if let Some(p) = &self.pneumatic {
+            p.validate(&s.mass_kg, v.passive_ks_n_per_m)?;
+        }
+        Ok(())
     }
 
     /// Plausibility warnings: values that validate but that no real car of
@@ -1089,6 +1097,9 @@ impl Experiment {
                 "sweep.seed".into(),
                 format!("{} road seed(s): a Monte Carlo interval from fewer than 3 seeds says little (this is a smoke test)", self.sweep.seed.count()),
             ));
+        }
+        if let Some(p) = &self.pneumatic {
+            w.extend(p.warnings(&self.sweep.mass_kg, self.design_space.ks_n_per_m));
         }
         w
     }

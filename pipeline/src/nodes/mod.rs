@@ -16,11 +16,16 @@
 //! | `controller` | compute | 1 | evaluate@run | switches and time to the class state |
 //! | `control_run` | compute | controller × mass × course × seed | road (selection, thresholds for the lookup laws) | one law's metrics per part |
 //! | `controllers` | compute | 1 | run@controller@run | every law against the baseline: means, intervals, paired improvements |
+//! | `pneumatic_schedule` | compute | 1 | selection | chamber pressures, ride height, stiffness check per design × mass × volume factor |
+//! | `pneumatic_transitions` | compute | 1 | selection | flow-limited switch between every pair of designs, best-fit lag |
+//! | `pneumatic_run` | compute | volume factor × mass × course × seed | road, selection, thresholds | passive and semi-active on the pneumatic spring: metrics per part, switch records |
+//! | `pneumatic_deviation` | compute | 1 | evaluate@run, run@factor@run | deviation of each Tables 4-x cell from the linear spring, with intervals |
 //! | `figures` | presentation | 1 | pareto@m, grid@m, extremes@m | Figs. 3-5..3-8 |
 //! | `record` | presentation | mass × course × recorded seed | road, selection, thresholds | time histories: Parquet, `.rrd`, figures |
 //! | `report` | presentation | 1 | tables, controller, selection, thresholds, invariance, extremes@m, ga_quality@m | `tables.md` |
 //! | `controllers_report` | presentation | 1 | controllers | `controllers.md`, trade-off figures |
 //! | `control_record` | presentation | mass × course × recorded seed | road (selection, thresholds) | every controller's time histories: Parquet, `.rrd` |
+//! | `pneumatic_report` | presentation | 1 | pneumatic_schedule, pneumatic_transitions, pneumatic_deviation | `pneumatic.md` |
 //! | `html` | presentation | 1 | report, figures, record@run (their `.md` and `.svg` side outputs) | `report.html` (keep it last: it lists every stage before it) |
 //!
 //! **Targets.** An experiment's `targets` (compute stage names) keep only
@@ -46,6 +51,11 @@ pub mod grid;
 pub mod html;
 pub mod invariance;
 pub mod pareto;
+pub mod pneumatic_deviation;
+pub mod pneumatic_report;
+pub mod pneumatic_run;
+pub mod pneumatic_schedule;
+pub mod pneumatic_transitions;
 pub mod record;
 pub mod report;
 pub mod road;
@@ -59,7 +69,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 19] = [
+pub static STAGES: [StageEntry; 24] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -73,11 +83,16 @@ pub static STAGES: [StageEntry; 19] = [
     entry::<controller::Controller>(),
     entry::<control_run::ControlRun>(),
     entry::<controllers::Controllers>(),
+    entry::<pneumatic_schedule::PneumaticSchedule>(),
+    entry::<pneumatic_transitions::PneumaticTransitions>(),
+    entry::<pneumatic_run::PneumaticRunStage>(),
+    entry::<pneumatic_deviation::PneumaticDeviation>(),
     entry::<figures::Figures>(),
     entry::<record::Record>(),
     entry::<report::Report>(),
     entry::<controllers_report::ControllersReport>(),
     entry::<control_record::ControlRecord>(),
+    entry::<pneumatic_report::PneumaticReport>(),
     entry::<html::Html>(),
 ];
 
@@ -194,7 +209,7 @@ mod tests {
     /// for the default experiment with the shipped controllers section.
     #[test]
     fn dispatch_table_is_complete() {
-        let d = dag(&format!("name: t\n{CONTROLLERS}"));
+        let d = dag(&format!("name: t\n{CONTROLLERS}pneumatic: {{}}\n"));
         for (i, s) in STAGES.iter().enumerate() {
             assert!(
                 STAGES[..i].iter().all(|o| o.name != s.name),
