@@ -10,7 +10,7 @@ CARGO_FLAGS = --release --workspace --locked
 SUSPLAB = $(CARGO_TARGET_DIR)/release/susplab
 PYTHON ?= python3
 
-.PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis controllers controllers-reference controllers-readme \
+.PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis controllers controllers-reference controllers-readme pneumatic heavy-vehicle \
         thesis-check check-timing golden test pydeps bench fmt clean \
         slurm-up slurm-down look browserdeps viewerdeps
 
@@ -59,6 +59,17 @@ controllers-readme: controllers
 	@awk -v f=data/experiments/controllers/controllers_headline.md \
 	  '/<!-- controllers-headline:begin -->/ {print; while ((getline l < f) > 0) print l; skip=1; next} \
 	   /<!-- controllers-headline:end -->/ {skip=0} !skip' README.md > README.md.tmp && mv README.md.tmp README.md
+
+## The pneumatic spring (experiments/pneumatic.yaml): pressure schedule,
+## transitions, nonlinear Tables 4-x against the linear spring, volume sweep;
+## prints pneumatic.md. heavy-vehicle: the truck corner (experiments/heavy_vehicle.yaml).
+pneumatic: build
+	$(SUSPLAB) run experiments/pneumatic.yaml
+	@cat data/experiments/pneumatic/pneumatic/pneumatic.md
+
+heavy-vehicle: build
+	$(SUSPLAB) run experiments/heavy_vehicle.yaml
+	@cat data/experiments/heavy_vehicle/pneumatic/pneumatic.md
 
 ## The reading notes' §7 criteria on the full reproduction's outputs.
 thesis-check: thesis

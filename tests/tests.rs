@@ -2150,3 +2150,172 @@ fn report_html_renders_in_chromium() {
     let png = std::fs::read(&shot).unwrap();
     assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 10_000);
 }
+
+// ------------------------------------------------------------- the pneumatic spring
+
+/// `quick` with 10 s segments and a `pneumatic:` section (`extra` is the
+/// section's body, indented by two spaces).
+fn pneumatic_variant(dir: &Path, name: &str, extra: &str) -> PathBuf {
+    write_quick_variant(dir, name, |t| {
+        format!(
+            "{}pneumatic:\n{extra}",
+            t.replace("duration_s: 30", "duration_s: 10").replace(
+                "name: quick",
+                &format!("name: {}", name.trim_end_matches(".yaml"))
+            )
+        )
+    })
+}
+
+/// The shipped pneumatic experiments validate and expand.
+#[test]
+fn pneumatic_experiments_validate() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["pneumatic.yaml", "heavy_vehicle.yaml"] {
+        let p = repo().join("experiments").join(name);
+        if name == "heavy_vehicle.yaml" && !p.exists() {
+            continue;
+        }
+        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", stderr(&o));
+        let plan = String::from_utf8_lossy(&o.stdout).into_owned();
+        assert!(plan.contains("pneumatic_schedule"), "{name}");
+    }
+}
+
+/// Each bad value of the section is refused before anything runs, in one
+/// line naming the file, line and column and the field: a volume <= 0, `n`
+/// outside [1, 1.4], a supply below the ambient, a volume factor <= 0, and
+/// a design the spring cannot reach (the passive one, known at load).
+#[test]
+fn pneumatic_bad_inputs_are_located() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &str, &[&str]); 5] = [
+        (
+            "vol.yaml",
+            "  v1_dead_m3: 0\n",
+            &[":2", "pneumatic.v1_dead_m3", "m^3"],
+        ),
+        ("n.yaml", "  n: 1.5\n", &["pneumatic.n", "[1, 1.4]"]),
+        (
+            "supply.yaml",
+            "  p_supply_pa: 90000\n",
+            &["pneumatic.p_supply_pa", "above the ambient"],
+        ),
+        (
+            "factor.yaml",
+            "  volume_factors: [1.25, -1]\n",
+            &["pneumatic.volume_factors[1]", "> 0"],
+        ),
+        (
+            "reach.yaml",
+            "  p_supply_pa: 800000\n",
+            &[
+                "field `pneumatic`",
+                "out of the spring's reach",
+                "reaches ks in",
+            ],
+        ),
+    ];
+    for (name, body, expect) in cases {
+        let p = pneumatic_variant(dir.path(), name, body);
+        let text = std::fs::read_to_string(&p).unwrap();
+        let line = text.lines().count();
+        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
+        // The section is the file's last two lines: the error points into it.
+        let at_value = format!("{name}:{line}:");
+        let at_section = format!("{name}:{}:1", line - 1);
+        assert!(
+            e.contains(&at_value) || e.contains(&at_section),
+            "{name}: expected {at_value} or {at_section} in {e}"
+        );
+        for x in expect.iter().filter(|x| !x.starts_with(':')) {
+            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
+        }
+        let o = run_in(dir.path(), &["-q", "run", p.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        assert!(
+            !dir.path().join("data/lake").exists(),
+            "{name}: nothing ran"
+        );
+    }
+}
+
+/// A reduced pneumatic run at pipeline level (20 s course, two seeds):
+/// the documented spring's schedule holds every selected design at ride
+/// height with its stiffness (eq. 3 and the central difference within
+/// 0.5 %) and the report is written; a spring with volumes so large that it
+/// is nearly linear, with instantaneous charge changes, reproduces the
+/// linear `evaluate` numbers within 1 % on every Tables 4-x metric, part
+/// and suspension (found: below 1e-4 %).
+#[test]
+fn pneumatic_reduced_run_checks_schedule_and_linear_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = pneumatic_variant(dir.path(), "pn_doc.yaml", "  volume_factors: [1.25]\n");
+    let o = run_in(dir.path(), &["-q", "run", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/pn_doc");
+    let (t, _, _) = Lake::read_path(&out.join("pneumatic_schedule.parquet")).unwrap();
+    let ok = t.bools("feasible").unwrap();
+    let design = t.strs("design").unwrap();
+    let factor = t.f64s("volume_factor").unwrap();
+    assert_eq!(t.num_rows(), 2 * 5);
+    for i in 0..t.num_rows() {
+        assert!(
+            ok[i],
+            "{} × {}: {}",
+            design[i],
+            factor[i],
+            t.strs("reason").unwrap()[i]
+        );
+        for col in ["stiffness_error_pct", "stiffness_fd_error_pct"] {
+            let e = t.opt_f64s(col).unwrap()[i].unwrap();
+            assert!(e.abs() < 0.5, "{col} {} × {}: {e} %", design[i], factor[i]);
+        }
+    }
+    let md = std::fs::read_to_string(out.join("pneumatic/pneumatic.md")).unwrap();
+    for s in [
+        "Pressure schedule",
+        "Transitions",
+        "Deviation",
+        "Switch records",
+        "Volume sweep",
+    ] {
+        assert!(md.contains(s), "{s} missing from pneumatic.md");
+    }
+    let (tr, _, _) = Lake::read_path(&out.join("pneumatic_transitions.parquet")).unwrap();
+    assert_eq!(tr.num_rows(), 12);
+    assert!(
+        tr.opt_f64s("tau_fit_s")
+            .unwrap()
+            .iter()
+            .all(|x| x.is_some_and(|t| t > 0.0))
+    );
+
+    let p = pneumatic_variant(
+        dir.path(),
+        "pn_lin.yaml",
+        "  a1_m2: 0.2\n  a2_m2: 0.198\n  v1_dead_m3: 20\n  v2_dead_m3: 20\n  stroke_m: 0.5\n  p_supply_pa: 2.0e7\n  valving: instant\n",
+    );
+    let o = run_in(dir.path(), &["-q", "run", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/pn_lin");
+    let (d, _, _) = Lake::read_path(&out.join("pneumatic_deviation.parquet")).unwrap();
+    let metric = d.strs("metric").unwrap();
+    let dev = d.f64s("deviation_pct").unwrap();
+    let mut checked = 0;
+    for i in 0..d.num_rows() {
+        if stages::evaluation::METRICS
+            .iter()
+            .any(|(m, _)| *m == metric[i])
+        {
+            assert!(dev[i].abs() < 1.0, "{}: {} %", metric[i], dev[i]);
+            checked += 1;
+        }
+    }
+    // 5 metrics × 3 parts × 2 suspensions.
+    assert_eq!(checked, 30);
+}

@@ -412,6 +412,103 @@ pub const FIELDS: &[Field] = &[
         "section",
         "clipped-LQR weights {q_accel, q_tire, q_stroke or q: 3×3, r}: Q ⪰ 0 on (body accel, tire deflection, stroke), r > 0 on force",
     ),
+    f(
+        "pneumatic",
+        "section",
+        "the dual-chamber pneumatic spring in place of the linear ks (absent: none; {} is the documented passenger-car spring): pressure schedule, transitions, nonlinear Tables 4-x, volume sweep",
+    ),
+    f("pneumatic.a1_m2", "m²", "bore-side piston area A1"),
+    f(
+        "pneumatic.a2_m2",
+        "m²",
+        "rod-side (annulus) piston area A2, 0 < A2 <= A1 (rod area A1 - A2)",
+    ),
+    f(
+        "pneumatic.v1_dead_m3",
+        "m³",
+        "bore-side dead volume (reservoir included), > 0",
+    ),
+    f("pneumatic.v2_dead_m3", "m³", "rod-side dead volume, > 0"),
+    f(
+        "pneumatic.stroke_m",
+        "m",
+        "stroke; ride height is mid-stroke",
+    ),
+    f(
+        "pneumatic.n",
+        "dimensionless",
+        "polytropic index of p V^n = const, in [1, 1.4] (isothermal .. adiabatic)",
+    ),
+    f(
+        "pneumatic.p_ambient_pa",
+        "Pa",
+        "ambient pressure (absolute)",
+    ),
+    f(
+        "pneumatic.p_supply_pa",
+        "Pa",
+        "supply pressure (absolute), above the ambient",
+    ),
+    f(
+        "pneumatic.valving",
+        "name",
+        "flow (ISO 6358 valves, the air's own lag) or instant (charges jump at the decision)",
+    ),
+    f(
+        "pneumatic.supply_conductance_m3_per_s_pa",
+        "m³/(s·Pa)",
+        "sonic conductance C of each supply valve (1 dm³/(s·bar) = 1e-8)",
+    ),
+    f(
+        "pneumatic.exhaust_conductance_m3_per_s_pa",
+        "m³/(s·Pa)",
+        "sonic conductance C of each exhaust valve",
+    ),
+    f(
+        "pneumatic.critical_ratio",
+        "dimensionless",
+        "critical pressure ratio b of the valves, in [0, 1)",
+    ),
+    f(
+        "pneumatic.air_temperature_k",
+        "K",
+        "temperature of the air flowing",
+    ),
+    f(
+        "pneumatic.valve_band",
+        "dimensionless",
+        "relative charge error at which a valve is fully open, in (0, 1]",
+    ),
+    f(
+        "pneumatic.load_holding",
+        "bool",
+        "drive both chambers along the line of load-carrying charges",
+    ),
+    f(
+        "pneumatic.substeps",
+        "count",
+        "integration steps per road sample (1 .. 1000)",
+    ),
+    f(
+        "pneumatic.transition_duration_s",
+        "s",
+        "length of each rig transition record",
+    ),
+    f(
+        "pneumatic.transition_dt_s",
+        "s",
+        "sample period of the rig transitions",
+    ),
+    f(
+        "pneumatic.pressure_sensor_sd_pa",
+        "Pa",
+        "standard deviation of each pressure sensor, for the error of the load estimate",
+    ),
+    f(
+        "pneumatic.volume_factors",
+        "dimensionless",
+        "both dead volumes × each factor, run beside × 1 (the volume sweep)",
+    ),
 ];
 
 /// The entry of a concrete path (`courses.course1[0].s0` matches

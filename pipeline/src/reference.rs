@@ -254,6 +254,7 @@ mod tests {
              courses: {iso: [{gd_n0: 256.0e-6, waviness: 2, band_cycles_per_m: [0.011, 2.83], speed_kmh: 72}]}\n\
              sweep: {course: [iso]}\n\
              targets: [controllers]\n\
+             pneumatic: {volume_factors: [1.25]}\n\
              controllers:\n  baseline: p\n  damper_ns_per_m: [300, 3000]\n  ks_n_per_m: 20000\n  mass_kg: [504.5]\n\
              \x20 hardware: {control_rate_hz: 500, damper_bandwidth_hz: 20}\n\
              \x20 laws:\n\
