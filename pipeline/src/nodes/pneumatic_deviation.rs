@@ -15,7 +15,9 @@
 //! (`Table::group_stats`). On switch rows `damper_energy_j` is the mean
 //! energy the damper dissipated over the semi-active pneumatic run, the
 //! quantity the switch energy sums stand beside. Cells with `l_i = 0` are
-//! left out.
+//! left out. The linear runs' `dynamic_load_coefficient` is
+//! `kt RMS(tire deflection) / ((ms + mus) g)` of the `evaluate` node's tire
+//! deflection RMS, the formula the pneumatic runs use.
 
 use super::pneumatic_run;
 use crate::dag::{DagBuilder, Stage};
@@ -35,6 +37,9 @@ pub struct PneumaticDeviation;
 pub struct Params {
     /// Volume factors, 1 first.
     pub volume_factors: Vec<f64>,
+    /// Unsprung mass \[kg\] and tire stiffness \[N/m\] (for the linear
+    /// runs' dynamic load coefficient).
+    pub unsprung_tire: [f64; 2],
 }
 
 /// Output columns and units.
@@ -92,17 +97,22 @@ impl Stage for PneumaticDeviation {
         }
         let p = Params {
             volume_factors: factors,
+            unsprung_tire: [
+                exp.vehicle.unsprung_mass_kg,
+                exp.vehicle.tire_stiffness_n_per_m,
+            ],
         };
         dag.add::<PneumaticDeviation>("", &p, inputs)?;
         Ok(())
     }
 
-    fn run(_p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
-        Ok(Output::table(deviations(inputs)?))
+    fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
+        Ok(Output::table(deviations(inputs, p.unsprung_tire)?))
     }
 }
 
-fn deviations(inputs: &Inputs) -> Result<Table, NodeError> {
+fn deviations(inputs: &Inputs, unsprung_tire: [f64; 2]) -> Result<Table, NodeError> {
+    let [mus, kt] = unsprung_tire;
     let mut units: BTreeMap<String, String> = BTreeMap::new();
     // Linear values of the thesis cells: (mass, course, seed, part, susp, metric).
     let mut lin: BTreeMap<(u64, String, i64, String, String, String), f64> = BTreeMap::new();
@@ -125,6 +135,12 @@ fn deviations(inputs: &Inputs) -> Result<Table, NodeError> {
                 su[i].clone(),
                 me[i].clone(),
             );
+            if me[i] == "tire_deflection_rms" {
+                let dlc = kt * v[i] / ((m[i] + mus) * stages::pneumatic::G);
+                let mut k = key.clone();
+                k.5 = "dynamic_load_coefficient".into();
+                lin.insert(k, dlc);
+            }
             lin.insert(key, v[i]);
         }
     }
@@ -312,7 +328,7 @@ mod tests {
             ("run@a".to_string(), run(0, 1.1)),
             ("run@b".to_string(), run(1, 2.4)),
         ];
-        let t = deviations(&Inputs::new(&items)).unwrap();
+        let t = deviations(&Inputs::new(&items), [50.0, 2e5]).unwrap();
         assert_eq!(t.num_rows(), 1);
         let d = t.f64s("deviation_pct").unwrap()[0];
         assert!((d - 15.0).abs() < 1e-9, "{d}");

@@ -24,11 +24,12 @@ pub struct Params {
 }
 
 /// The Tables 4-x metrics shown, with their headers.
-const SHOWN: [(&str, &str); 4] = [
+const SHOWN: [(&str, &str); 5] = [
     ("sprung_accel_weighted_rms", "a_w"),
     ("sprung_accel_rms", "a RMS"),
     ("suspension_deflection_rms", "stroke RMS"),
     ("tire_deflection_rms", "tire defl. RMS"),
+    ("dynamic_load_coefficient", "DLC"),
 ];
 
 impl Stage for PneumaticReport {
@@ -118,14 +119,19 @@ fn schedule(md: &mut String, t: &Table) -> Result<(), NodeError> {
         t.opt_f64s("load_estimate_sd_kg")?,
         t.strs("reason")?,
     );
+    let (bf, bz, rf) = (
+        t.f64s("body_frequency_hz")?,
+        t.f64s("body_damping_ratio")?,
+        t.bools("road_friendly")?,
+    );
     let _ = writeln!(
         md,
-        "## Pressure schedule\n\nChamber pressures (absolute) that hold each design at ride height with its stiffness; the stiffness of eq. (3) at the equilibrium and its central-difference check, as deviation from the design's `ks`; the sprung mass read back from the pressures at rest (± one standard deviation from the pressure sensors).\n\n| volumes × | design | ks [N/m] | mass [kg] | p1 [kPa] | p2 [kPa] | ride height [µm] | k eq. 3 [%] | k central diff. [%] | load estimate [kg] | reachable |\n|---|---|---|---|---|---|---|---|---|---|---|"
+        "## Pressure schedule\n\nChamber pressures (absolute) that hold each design at ride height with its stiffness; the stiffness of eq. (3) at the equilibrium and its central-difference check, as deviation from the design's `ks`; the sprung mass read back from the pressures at rest (± one standard deviation from the pressure sensors); the body mode of the design (damped frequency, damping ratio; EU 96/53/EC Annex II road-friendly: ≤ 2.0 Hz and ≥ 0.2, required at maximum load).\n\n| volumes × | design | ks [N/m] | mass [kg] | p1 [kPa] | p2 [kPa] | ride height [µm] | k eq. 3 [%] | k central diff. [%] | load estimate [kg] | body mode [Hz, ζ] | road-friendly | reachable |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for i in 0..t.num_rows() {
         let _ = writeln!(
             md,
-            "| {} | {} | {:.0} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {:.0} | {} | {} | {} | {} | {} | {} | {} | {:.2} Hz, {:.3} | {} | {} |",
             f[i],
             d[i],
             ks[i],
@@ -139,6 +145,9 @@ fn schedule(md: &mut String, t: &Table) -> Result<(), NodeError> {
                 (Some(l), Some(s)) => format!("{l:.1} ± {s:.1}"),
                 _ => "—".into(),
             },
+            bf[i],
+            bz[i],
+            if rf[i] { "yes" } else { "no" },
             if ok[i] {
                 "yes".to_string()
             } else {

@@ -12,6 +12,11 @@
 //! `pneumatic.substeps`). The controller is the thesis' lookup table with
 //! no added stiffness lag: with valves, the lag is the air's.
 //!
+//! Every part also has the dynamic load coefficient
+//! `dynamic_load_coefficient = kt RMS(tire deflection) / ((ms + mus) g)`
+//! (`stages::pneumatic::dynamic_load_coefficient`), road holding as trucks
+//! measure it.
+//!
 //! Whole-course rows of the semi-active car also record the switches
 //! (`SwitchEvent`): per change of commanded `ks`, the spring-force step
 //! and the stored-energy step of switching the air content at once at that
@@ -141,7 +146,7 @@ impl Stage for PneumaticRunStage {
         progress(0.0, "passive");
         let passive = simulate_pneumatic(&car, &prof, &mut Passive(e.passive.suspension()?))
             .map_err(node_error)?;
-        rows.metrics("passive", &passive, &parts);
+        rows.metrics("passive", &passive, &parts, &v);
         rows.push(
             "whole",
             "passive",
@@ -186,7 +191,7 @@ impl Stage for PneumaticRunStage {
             let lut = LookupTable::new(e.controller.lookup, thresholds)?;
             let mut pol = Switched::new(lut, designs, prof.dt, None)?;
             let semi = simulate_pneumatic(&car, &prof, &mut pol).map_err(node_error)?;
-            rows.metrics("semi_active", &semi, &parts);
+            rows.metrics("semi_active", &semi, &parts, &v);
             let ev = &semi.switches;
             let sum = |f: &dyn Fn(&stages::pneumatic::SwitchEvent) -> f64| ev.iter().map(f).sum();
             for (model, fs, es, ea) in [
@@ -313,12 +318,28 @@ impl Rows {
         self.model.push(model.into());
     }
 
-    fn metrics(&mut self, susp: &str, run: &PneumaticRun, parts: &[evaluation::Part]) {
+    fn metrics(
+        &mut self,
+        susp: &str,
+        run: &PneumaticRun,
+        parts: &[evaluation::Part],
+        v: &stages::vehicle::Vehicle,
+    ) {
         let m = evaluation::part_metrics(&run.history, parts);
         for (part, vals) in parts.iter().zip(m) {
             for ((name, unit), val) in METRICS.iter().zip(vals) {
                 self.push(&part.name, susp, name, val, unit, "pneumatic");
             }
+            let y = &run.history.tire_deflection[part.start..part.end];
+            let dlc = stages::pneumatic::dynamic_load_coefficient(v, y);
+            self.push(
+                &part.name,
+                susp,
+                "dynamic_load_coefficient",
+                dlc,
+                "-",
+                "pneumatic",
+            );
         }
     }
 }

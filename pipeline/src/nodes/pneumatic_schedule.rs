@@ -19,6 +19,11 @@
 //!   rest, `(p1 A1 - p2 A2 - pa Ar)/g`, and `load_estimate_sd_kg`, its
 //!   standard deviation for independent sensor errors of
 //!   `pneumatic.pressure_sensor_sd_pa` on `p1`, `p2` and `pa`;
+//! * `body_frequency_hz`, `body_damping_ratio`, `road_friendly`: the body
+//!   mode of the linear quarter car with that design from its 2-DOF
+//!   eigenvalues (`stages::pneumatic::heavy::body_mode`) and the EU
+//!   Directive 96/53/EC Annex II check (damped body frequency <= 2.0 Hz,
+//!   damping ratio >= 0.2; the directive asks it at maximum load);
 //! * `feasible`, `reason`: a design out of reach (a pressure below the
 //!   ambient or above the supply) is a row with `feasible = false`, the
 //!   pressure it would need and the stiffness range reachable at that mass
@@ -30,7 +35,10 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
-use stages::pneumatic::{DualChamberSpring, PneumaticError, SpringParams};
+use stages::pneumatic::{
+    DualChamberSpring, PneumaticError, SpringParams, body_mode, road_friendly,
+};
+use stages::vehicle::{QuarterCar, Suspension, Vehicle};
 
 /// The stage.
 pub struct PneumaticSchedule;
@@ -52,10 +60,12 @@ pub struct Params {
     pub passive: DesignP,
     /// Pressure sensor standard deviation \[Pa\].
     pub sensor_sd_pa: f64,
+    /// Unsprung mass \[kg\] and tire stiffness \[N/m\] (for the body mode).
+    pub unsprung_tire: [f64; 2],
 }
 
 /// Output columns and units.
-pub const COLUMNS: [(&str, &str); 19] = [
+pub const COLUMNS: [(&str, &str); 22] = [
     ("volume_factor", "dead volumes × factor"),
     ("design", "passive or class D, C, B, A"),
     ("ks_n_per_m", "N/m"),
@@ -76,6 +86,15 @@ pub const COLUMNS: [(&str, &str); 19] = [
     ("load_estimate_sd_kg", "kg"),
     ("reachable_min_n_per_m", "N/m"),
     ("reachable_max_n_per_m", "N/m"),
+    (
+        "body_frequency_hz",
+        "Hz (damped body mode, 2-DOF eigenvalues)",
+    ),
+    ("body_damping_ratio", "dimensionless"),
+    (
+        "road_friendly",
+        "bool (EU 96/53/EC Annex II: <= 2.0 Hz and >= 0.2)",
+    ),
     ("reason", "text (empty when feasible)"),
     ("model", "dual_chamber_polytropic"),
 ];
@@ -132,6 +151,7 @@ impl Stage for PneumaticSchedule {
                 cs: v.passive_cs_ns_per_m,
             },
             sensor_sd_pa: pn.pressure_sensor_sd_pa,
+            unsprung_tire: [v.unsprung_mass_kg, v.tire_stiffness_n_per_m],
         };
         let sel = dag.get("selection", "");
         dag.add::<PneumaticSchedule>("", &p, vec![("selection".into(), sel)])?;
@@ -146,6 +166,14 @@ impl Stage for PneumaticSchedule {
             for (name, ks, cs) in &designs {
                 for &m in &p.masses {
                     r.row(&spring, f, name, *ks, *cs, m, p.sensor_sd_pa)?;
+                    let car = QuarterCar::new(
+                        Vehicle::new(m, p.unsprung_tire[0], p.unsprung_tire[1])?,
+                        Suspension::new(*ks, *cs)?,
+                    );
+                    let mode = body_mode(&car);
+                    r.freq.push(mode.damped_hz);
+                    r.zeta.push(mode.damping_ratio);
+                    r.friendly.push(road_friendly(&mode).passes());
                 }
             }
         }
@@ -169,6 +197,9 @@ impl Stage for PneumaticSchedule {
                 .with_opt_f64("load_estimate_sd_kg", r.load_sd)
                 .with_opt_f64("reachable_min_n_per_m", r.lo)
                 .with_opt_f64("reachable_max_n_per_m", r.hi)
+                .with_f64("body_frequency_hz", r.freq)
+                .with_f64("body_damping_ratio", r.zeta)
+                .with_bool("road_friendly", r.friendly)
                 .with_str("reason", r.reason)
                 .with_str("model", vec!["dual_chamber_polytropic".to_string(); n])
                 .build()?,
@@ -195,6 +226,9 @@ struct Rows {
     load_sd: Vec<Option<f64>>,
     lo: Vec<Option<f64>>,
     hi: Vec<Option<f64>>,
+    freq: Vec<f64>,
+    zeta: Vec<f64>,
+    friendly: Vec<bool>,
     reason: Vec<String>,
 }
 
