@@ -73,14 +73,12 @@ impl Stage for PneumaticReport {
         if let Ok(t) = inputs.one("pneumatic_deviation") {
             deviation(&mut md, t)?;
         }
-        let mut out = Output::default();
-        out.table = Table::builder()
+        let table = Table::builder()
             .with_str("file", vec!["pneumatic.md".to_string()])
             .with_str("what", vec!["the pneumatic spring's tables".to_string()])
             .with_i64("bytes", vec![md.len() as i64])
             .build()?;
-        out.sides.push(("pneumatic.md".into(), Side::Text(md)));
-        Ok(out)
+        Ok(Output::table(table).with("pneumatic.md", Side::Text(md)))
     }
 
     fn stable_name(_variant: &str) -> String {
