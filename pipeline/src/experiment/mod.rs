@@ -22,6 +22,7 @@ use std::path::{Path, PathBuf};
 pub mod controllers;
 pub mod variants;
 pub use controllers::{ControllerEntry, ControllersSpec, LawKind};
+pub mod pneumatic;
 pub mod vehicle_model;
 use stages::laws::LawSpec;
 pub use variants::{SweepMode, Variant};
@@ -130,6 +131,9 @@ pub struct Experiment {
     /// by default).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vehicle_model: Option<VehicleModelSpec>,
+    /// The dual-chamber pneumatic spring and its studies (none by default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pneumatic: Option<pneumatic::PneumaticSpec>,
     /// Stages whose results are wanted; the DAG keeps only them, what they
     /// read, and the presentation nodes of what is kept (empty: every
     /// stage).
@@ -1060,6 +1064,9 @@ impl Experiment {
             ));
         }
         self.validate_controllers()?;
+        if let Some(p) = &self.pneumatic {
+            p.validate(&s.mass_kg, v.passive_ks_n_per_m)?;
+        }
         self.validate_vehicle_model()
     }
 
@@ -1180,6 +1187,9 @@ impl Experiment {
                 "sweep.seed".into(),
                 format!("{} road seed(s): a Monte Carlo interval from fewer than 3 seeds says little (this is a smoke test)", self.sweep.seed.count()),
             ));
+        }
+        if let Some(p) = &self.pneumatic {
+            w.extend(p.warnings(&self.sweep.mass_kg, self.design_space.ks_n_per_m));
         }
         w
     }
