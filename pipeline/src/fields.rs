@@ -129,6 +129,80 @@ pub const FIELDS: &[Field] = &[
         "s",
         "duration of the segment (100 by default)",
     ),
+    // Event segments (experiment::events).
+    f(
+        "courses.<name>[].event",
+        "name",
+        "an event segment instead of random road: bump, pothole, step, ramp, chirp or measured; lead-in, shape, then flat road until duration_s",
+    ),
+    f(
+        "courses.<name>[].height_m",
+        "m",
+        "bump height (> 0) or step height (negative: a step down)",
+    ),
+    f("courses.<name>[].depth_m", "m", "pothole depth (0 .. 1]"),
+    f(
+        "courses.<name>[].length_m",
+        "m",
+        "bump, pothole (edges included) or ramp length",
+    ),
+    f(
+        "courses.<name>[].edge",
+        "name",
+        "pothole edge: sharp, ramp or rounded (default)",
+    ),
+    f(
+        "courses.<name>[].edge_length_m",
+        "m",
+        "pothole edge length (ramp or rounded; at most half the length)",
+    ),
+    f(
+        "courses.<name>[].ramp_m",
+        "m",
+        "horizontal length over which a step rises (keeps the input finite)",
+    ),
+    f(
+        "courses.<name>[].grade",
+        "dimensionless",
+        "ramp grade, rise over run (|g| <= 0.3)",
+    ),
+    f(
+        "courses.<name>[].amplitude_m",
+        "m",
+        "chirp amplitude (0 .. 0.5]",
+    ),
+    f("courses.<name>[].f_start_hz", "Hz", "chirp start frequency"),
+    f(
+        "courses.<name>[].f_end_hz",
+        "Hz",
+        "chirp end frequency (above f_start_hz, below 1/(2 dt_s))",
+    ),
+    f("courses.<name>[].sweep_s", "s", "chirp sweep duration"),
+    f(
+        "courses.<name>[].sweep",
+        "name",
+        "chirp sweep law: linear or exponential (default)",
+    ),
+    f(
+        "courses.<name>[].taper_s",
+        "s",
+        "chirp sin² taper at each end (0 by default)",
+    ),
+    f(
+        "courses.<name>[].file",
+        "path",
+        "measured profile CSV (distance_m, elevation_m[, right_elevation_m]), relative to the experiment file; its content hash is in the key",
+    ),
+    f(
+        "courses.<name>[].track",
+        "name",
+        "measured profile column: left (default) or right",
+    ),
+    f(
+        "courses.<name>[].lead_in_s",
+        "s",
+        "flat road before the event (0.5 by default)",
+    ),
     f("ga", "section", "NSGA-II (pymoo's defaults)"),
     f("ga.population", "count", "population size"),
     f("ga.generations", "count", "generations"),

@@ -259,6 +259,63 @@ impl EventResponse {
     }
 }
 
+/// The shock metrics of one part of a run, in the order of
+/// [`part_shock`], with units: VDV and MTVV of the weighted sprung
+/// acceleration `a_w`, their ratios to its RMS, the §6.3.3 decision
+/// (`1` when `MTVV/a_w > 1.5` or `VDV/(a_w T^¼) > 1.75`: the RMS alone
+/// underestimates the severity), peak |sprung acceleration| (unweighted),
+/// peak |stroke| and the minimum tyre load `(ms + mus) g − kt max y`
+/// (negative: lift-off in the linear model).
+pub const PART_SHOCK_METRICS: [(&str, &str); 8] = [
+    ("vdv", "m/s^1.75"),
+    ("mtvv", "m/s²"),
+    ("mtvv_ratio", "1"),
+    ("vdv_ratio", "1"),
+    ("rms_insufficient", "flag"),
+    ("peak_sprung_accel", "m/s²"),
+    ("peak_stroke", "m"),
+    ("min_tire_load", "N"),
+];
+
+/// The settling metric of an event part, with its unit: the
+/// [`settling_time`] of the sprung acceleration after the event's end,
+/// band [`SETTLING_FRACTION`] of its peak in the part; NaN when it has not
+/// settled by the part's end.
+pub const SETTLING_METRIC: (&str, &str) = ("settling_time_s", "s");
+
+/// The settling band of [`SETTLING_METRIC`]: 5 % of the peak.
+pub const SETTLING_FRACTION: f64 = 0.05;
+
+/// The [`PART_SHOCK_METRICS`] of one part: `a_w` its weighted sprung
+/// acceleration \[m/s²\], `accel`, `stroke`, `tire_deflection` its sprung
+/// acceleration \[m/s²\], suspension and tyre deflections \[m\] (equal
+/// lengths, at least one sample), step `dt` \[s\].
+pub fn part_shock(
+    vehicle: &Vehicle,
+    a_w: &[f64],
+    accel: &[f64],
+    stroke: &[f64],
+    tire_deflection: &[f64],
+    dt: f64,
+) -> Result<[f64; 8], ModelError> {
+    let m = ShockMetrics::new(a_w, dt)?;
+    let peak = |x: &[f64]| x.iter().fold(0.0, |p: f64, v| p.max(v.abs()));
+    let min_load = tire_deflection
+        .iter()
+        .map(|&y| tire_load(vehicle, y))
+        .fold(f64::INFINITY, f64::min);
+    Ok([
+        m.vdv,
+        m.mtvv,
+        m.mtvv_ratio(),
+        m.vdv_ratio(),
+        if m.rms_is_sufficient() { 0.0 } else { 1.0 },
+        peak(accel),
+        peak(stroke),
+        min_load,
+    ])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -425,5 +482,31 @@ mod tests {
                 .symbol,
             "settling_fraction"
         );
+    }
+
+    /// `part_shock` against its parts, evaluated separately: a sine of
+    /// amplitude 2 m/s² over 4 whole periods gives VDV = A (3T/8)^¼ and
+    /// MTVV = A/√2 exactly (rectangle sums over whole periods), ratios 1
+    /// and √2 (3/8)^¼, so the RMS suffices (flag 0); one spike in a quiet
+    /// record sets the flag.
+    #[test]
+    fn part_shock_of_a_sine_and_a_spike() {
+        let v = Vehicle::new(500.0, 50.0, 200e3).unwrap();
+        let dt = 1e-3;
+        let n = 4000;
+        let a: Vec<f64> = (0..n).map(|i| 2.0 * (TAU * i as f64 * dt).sin()).collect();
+        let y: Vec<f64> = (0..n).map(|i| 1e-3 * (i as f64 / n as f64)).collect();
+        let m = part_shock(&v, &a, &a, &y, &y, dt).unwrap();
+        assert!((m[0] - 2.0 * (3.0 * 4.0 / 8.0f64).powf(0.25)).abs() < 1e-9);
+        assert!((m[1] - 2.0 / 2f64.sqrt()).abs() < 1e-9);
+        assert!((m[2] - 1.0).abs() < 1e-9);
+        assert!((m[3] - 2f64.sqrt() * 0.375f64.powf(0.25)).abs() < 1e-9);
+        assert_eq!(m[4], 0.0);
+        assert!((m[5] - 2.0).abs() < 1e-9);
+        assert_eq!(m[6], y[n - 1]);
+        assert_eq!(m[7], static_tire_load(&v) - 200e3 * y[n - 1]);
+        let mut spike = vec![0.01; n];
+        spike[2000] = 10.0;
+        assert_eq!(part_shock(&v, &spike, &spike, &y, &y, dt).unwrap()[4], 1.0);
     }
 }

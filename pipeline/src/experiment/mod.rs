@@ -20,6 +20,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 pub mod controllers;
+pub mod events;
 pub use controllers::{ControllerEntry, ControllersSpec, LawKind};
 use stages::laws::LawSpec;
 
@@ -244,6 +245,63 @@ pub struct SegmentSpec {
     /// Duration \[s\] (100 by default, reading notes §2).
     #[serde(default = "default_duration")]
     pub duration_s: f64,
+    // Event segments (`events`): every field below is absent on a random
+    // segment and skipped when absent, so random courses serialise as
+    // before.
+    /// Event kind: bump, pothole, step, ramp, chirp or measured.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub event: Option<events::EventKind>,
+    /// Bump or step height \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height_m: Option<f64>,
+    /// Pothole depth \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub depth_m: Option<f64>,
+    /// Bump, pothole or ramp length \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_m: Option<f64>,
+    /// Pothole edge: sharp, ramp or rounded (default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge: Option<events::EdgeKind>,
+    /// Pothole edge length \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge_length_m: Option<f64>,
+    /// Step ramp length \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ramp_m: Option<f64>,
+    /// Ramp grade (rise over run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grade: Option<f64>,
+    /// Chirp amplitude \[m\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude_m: Option<f64>,
+    /// Chirp start frequency \[Hz\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub f_start_hz: Option<f64>,
+    /// Chirp end frequency \[Hz\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub f_end_hz: Option<f64>,
+    /// Chirp sweep duration \[s\].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep_s: Option<f64>,
+    /// Chirp sweep law: linear or exponential (default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<events::SweepKind>,
+    /// Chirp taper at each end \[s\] (0 by default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub taper_s: Option<f64>,
+    /// Measured profile file, relative to the experiment file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// Measured profile track: left (default) or right.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track: Option<events::TrackKind>,
+    /// Flat lead-in before the event \[s\] (0.5 by default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lead_in_s: Option<f64>,
+    /// The measured profile, read at load time (never serialised).
+    #[serde(skip)]
+    pub profile: Option<events::LoadedProfile>,
 }
 
 fn default_duration() -> f64 {
@@ -306,14 +364,7 @@ impl SegmentSpec {
 
 /// The thesis' three courses (Tables 4-1..4-3).
 pub fn default_courses() -> BTreeMap<String, Vec<SegmentSpec>> {
-    let seg = |s0: f64, v: f64| SegmentSpec {
-        s0,
-        gd_n0: None,
-        waviness: None,
-        band_cycles_per_m: None,
-        speed_kmh: v,
-        duration_s: 100.0,
-    };
+    let seg = |s0: f64, v: f64| events::random_segment(s0, v, 100.0);
     BTreeMap::from([
         (
             "course1".to_string(),
@@ -668,17 +719,37 @@ impl Experiment {
                 message: explain_yaml_error(&e.to_string()),
             }
         })?;
-        exp.resolve_segments()
+        exp.load_profiles(path)
+            .and_then(|()| exp.resolve_segments())
             .and_then(|()| exp.controller.resolve())
             .and_then(|()| exp.validate())
             .map_err(|(field, message)| ExperimentError::at(path, text, field, message))?;
         Ok(exp)
     }
 
-    /// Resolves the course segments (ISO 8608 form to a class roughness).
+    /// Reads the measured profiles of event segments, relative to the
+    /// folder of the experiment file `path`.
+    fn load_profiles(&mut self, path: &Path) -> Result<(), (String, String)> {
+        let base = path.parent().unwrap_or(Path::new(""));
+        for (name, segs) in self.courses.iter_mut() {
+            for (i, s) in segs.iter_mut().enumerate() {
+                s.profile = events::load_profile(s, base)
+                    .map_err(|m| (format!("courses.{name}[{i}].file"), m))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Resolves the course segments (ISO 8608 form to a class roughness;
+    /// event segments checked for their fields).
     fn resolve_segments(&mut self) -> Result<(), (String, String)> {
         for (name, segs) in self.courses.iter_mut() {
             for (i, s) in segs.iter_mut().enumerate() {
+                events::check_fields(s)
+                    .map_err(|(f, m)| (format!("courses.{name}[{i}].{f}"), m))?;
+                if s.event.is_some() {
+                    continue;
+                }
                 s.resolve().map_err(|m| {
                     let f = if s.gd_n0.is_some() { "gd_n0" } else { "s0" };
                     (format!("courses.{name}[{i}].{f}"), m)
@@ -873,6 +944,11 @@ impl Experiment {
                 ));
             }
             for (i, s) in segs.iter().enumerate() {
+                if s.event.is_some() {
+                    events::check(s, self.simulation.dt_s)
+                        .map_err(|(f, m)| (format!("courses.{name}[{i}].{f}"), m))?;
+                    continue;
+                }
                 Segment::new(s.class_s0(), s.speed_kmh, s.duration_s)
                     .map_err(|e| err(&format!("courses.{name}[{i}].{}", field_of(&e)), e))?;
             }
@@ -1046,7 +1122,10 @@ impl Experiment {
         }
         for (name, segs) in &self.courses {
             for (i, seg) in segs.iter().enumerate() {
-                if seg.gd_n0.is_none() && !(1e-7..=1e-2).contains(&seg.s0) {
+                for m in seg.profile.iter().flat_map(|p| &p.warnings) {
+                    w.push((format!("courses.{name}[{i}].file"), m.clone()));
+                }
+                if seg.event.is_none() && seg.gd_n0.is_none() && !(1e-7..=1e-2).contains(&seg.s0) {
                     w.push((
                         format!("courses.{name}[{i}].s0"),
                         format!("s0 = {} m³ is outside 1e-7 .. 1e-2 m³ (class A's mean is 4e-6, H's 65536e-6)", seg.s0),

@@ -109,8 +109,10 @@ impl ObjectivesP {
     }
 }
 
-/// One course segment: roughness \[m³\], speed \[km/h\], duration \[s\].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// One course segment: roughness \[m³\], speed \[km/h\], duration \[s\];
+/// or an event (`event`, see `crate::experiment::events`) at that speed
+/// for that duration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SegmentP {
     /// Roughness S0 \[m³\] (thesis convention; for an ISO 8608 segment
@@ -125,6 +127,10 @@ pub struct SegmentP {
     pub speed_kmh: f64,
     /// Duration \[s\].
     pub duration_s: f64,
+    /// The event of an event segment (`s0` is then 0); absent on a random
+    /// segment, so the keys of random courses do not move.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub event: Option<crate::experiment::events::EventP>,
 }
 
 /// The segments of course `name` of the experiment.
@@ -133,18 +139,24 @@ pub fn segments_of(exp: &Experiment, name: &str) -> Vec<SegmentP> {
         .get(name)
         .map(|segs| {
             segs.iter()
-                .map(|s| SegmentP {
-                    s0: s.class_s0(),
-                    iso: s.iso(),
-                    speed_kmh: s.speed_kmh,
-                    duration_s: s.duration_s,
+                .map(|s| {
+                    // Validated at load: an event segment resolves.
+                    let event = crate::experiment::events::event_p(s).ok().flatten();
+                    SegmentP {
+                        s0: if event.is_some() { 0.0 } else { s.class_s0() },
+                        iso: s.iso(),
+                        speed_kmh: s.speed_kmh,
+                        duration_s: s.duration_s,
+                        event,
+                    }
                 })
                 .collect()
         })
         .unwrap_or_default()
 }
 
-/// The validated course.
+/// The validated course of random segments (an event course is composed
+/// by `super::events`).
 pub fn course(segs: &[SegmentP]) -> Result<Course, NodeError> {
     Ok(Course {
         segments: segs

@@ -8,7 +8,6 @@
 //! controllers of a signal. A presentation stage.
 
 use super::control_run::{self, inputs_of, params_of};
-use super::road::profile_from_table;
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
 use crate::recording::{Recording, Series, View, WriteOptions};
@@ -85,7 +84,10 @@ impl Stage for ControlRecord {
     }
 
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
-        let prof = profile_from_table(inputs.one("road")?)?;
+        let Some((_, first)) = p.runs.first() else {
+            return Err(NodeError::Other("control_record: no controller".into()));
+        };
+        let (prof, _) = super::events::course_profile(inputs.one("road")?, &first.segments)?;
         let dt = prof.dt;
         let step = ((1.0 / (p.rate_hz * dt)).round() as usize).max(1);
         let idx: Vec<usize> = (0..prof.steps()).step_by(step).collect();
@@ -95,9 +97,6 @@ impl Stage for ControlRecord {
             .with_f64("time_s", time.clone())
             .with_f64("road_m", pick(&prof.elevation));
         let mut series = vec![Series::new("road/elevation", pick(&prof.elevation))];
-        let Some((_, first)) = p.runs.first() else {
-            return Err(NodeError::Other("control_record: no controller".into()));
-        };
         for (name, run) in &p.runs {
             let v = run.vehicle.vehicle()?;
             let (h, _) = control_run::simulate(run, &v, &prof, inputs)?;

@@ -1,25 +1,26 @@
 //! `control_run`: one run of one control law of `controllers.laws` over
 //! one road realisation (`stages::closed_loop` through the experiment's
 //! hardware), with the metrics of `stages::comparison` per part in the
-//! long schema. One node per (controller, mass, course, seed), on the same
+//! long schema, then per part the shock metrics of `stages::shock`
+//! ([`metric_list`]). One node per (controller, mass, course, seed), on the same
 //! `road` nodes as `evaluate`, so every law is paired seed by seed with
 //! every other. The key holds the resolved law, not its name: renaming an
 //! entry recomputes nothing.
 
 use super::common::{SegmentP, VehicleP, designs_from, segments_of, thresholds_from};
-use super::road::profile_from_table;
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
 use stages::closed_loop::{LawHistory, simulate_any_history};
+use stages::comfort::wk_weighted_stationary;
 use stages::comparison::{LAW_METRICS, MetricOptions, law_metrics, settled_parts};
 use stages::controller::LookupSettings;
 use stages::evaluation;
 use stages::hardware::Hardware;
 use stages::laws::{LawSpec, LookupParts};
-use stages::vehicle::Suspension;
+use stages::vehicle::{QuarterCar, Suspension};
 
 /// The stage.
 pub struct ControlRun;
@@ -59,6 +60,21 @@ pub const COLUMNS: [(&str, &str); 8] = [
     ("model", "quarter_car"),
     ("unit", "unit of value"),
 ];
+
+/// Every metric of the table, with its unit, in row order within a part:
+/// `stages::comparison::LAW_METRICS`, then `stages::shock::PART_SHOCK_METRICS`
+/// (VDV \[m/s^1.75\], MTVV \[m/s²\], MTVV/a_w, VDV/(a_w T^¼), the ISO 2631-1
+/// §6.3.3 flag for ratios above 1.5 or 1.75, peak sprung acceleration
+/// \[m/s²\], peak stroke \[m\], minimum tyre load \[N\]), then on the
+/// segment part of an event `stages::shock::SETTLING_METRIC` \[s\].
+pub fn metric_list() -> Vec<(&'static str, &'static str)> {
+    LAW_METRICS
+        .iter()
+        .chain(&stages::shock::PART_SHOCK_METRICS)
+        .chain(std::iter::once(&stages::shock::SETTLING_METRIC))
+        .copied()
+        .collect()
+}
 
 /// The variant of controller `name` on mass `m`, course `c`, seed `s`.
 pub fn variant(name: &str, m: f64, course: &str, seed: u64) -> String {
@@ -171,7 +187,9 @@ pub fn runs(exp: &Experiment) -> Result<Vec<Run>, FieldError> {
 
 impl Stage for ControlRun {
     const NAME: &'static str = "control_run";
-    const VERSION: u32 = 1;
+    // 2: the shock metrics of `stages::shock` per part (and the settling
+    // time of event parts) after the law metrics.
+    const VERSION: u32 = 2;
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str =
         "one control law over one road: comfort, road holding, damper activity per part";
@@ -189,17 +207,27 @@ impl Stage for ControlRun {
 
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
         let v = p.vehicle.vehicle()?;
-        let prof = profile_from_table(inputs.one("road")?)?;
+        let (prof, spans) = super::events::course_profile(inputs.one("road")?, &p.segments)?;
         let (h, start) = simulate(&p, &v, &prof, inputs)?;
         let parts = settled_parts(evaluation::parts(&prof), prof.dt, p.metrics.settle_s);
         let values = law_metrics(&v, start, &prof, &h, &parts, &p.metrics);
+        let a_w = wk_weighted_stationary(&QuarterCar::new(v, start), &prof, &h.sprung_accel);
+        let mut shock = super::events::shock_rows(&v, &a_w, &h, &parts, &spans)?.into_iter();
         let (mut part, mut metric, mut value, mut unit) = (vec![], vec![], vec![], vec![]);
-        for (pt, row) in parts.iter().zip(&values) {
-            for ((name, u), x) in LAW_METRICS.iter().zip(row) {
-                part.push(pt.name.clone());
-                metric.push(name.to_string());
-                value.push(*x);
-                unit.push(u.to_string());
+        let mut row = |pt: &str, name: &str, x: f64, u: &str| {
+            part.push(pt.to_string());
+            metric.push(name.to_string());
+            value.push(x);
+            unit.push(u.to_string());
+        };
+        let mut pending = shock.next();
+        for (pt, vals) in parts.iter().zip(&values) {
+            for ((name, u), x) in LAW_METRICS.iter().zip(vals) {
+                row(&pt.name, name, *x, u);
+            }
+            while let Some((sp, name, x, u)) = pending.take_if(|r| r.0 == pt.name) {
+                row(&sp, name, x, u);
+                pending = shock.next();
             }
         }
         let n = part.len();

@@ -9,7 +9,9 @@
 //! group; `improvement_pct` is the mean over seeds of the per-seed paired
 //! `100 (b_i - x_i) / b_i` (`b_i` the baseline on the same road), with its
 //! own 95 % interval — null where the baseline value is 0 (counts of a
-//! passive damper). The group-by runs in polars (`Table::group_stats`), as
+//! passive damper). For the metrics of [`HIGHER_IS_BETTER`] (the minimum
+//! tyre load) it is `100 (x_i - b_i) / |b_i|`, so a positive improvement
+//! is better than the baseline for every metric. The group-by runs in polars (`Table::group_stats`), as
 //! for the thesis tables (`crate::montecarlo`). `comfort` is the
 //! ISO 2631-1 Annex C band of the mean weighted RMS (indicative, vertical
 //! axis only), on `sprung_accel_weighted_rms` rows.
@@ -58,7 +60,9 @@ pub const COLUMNS: [(&str, &str); 17] = [
 
 impl Stage for Controllers {
     const NAME: &'static str = "controllers";
-    const VERSION: u32 = 1;
+    // 2: improvements of higher-is-better metrics (minimum tyre load) have
+    // the sign of "better".
+    const VERSION: u32 = 2;
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str =
         "every control law against the baseline: means, intervals, paired improvements";
@@ -97,6 +101,10 @@ impl Stage for Controllers {
         Ok(Output::table(summarise(&p, inputs)?))
     }
 }
+
+/// Metrics where a larger value is better: their improvement is
+/// `100 (x - b) / |b|`.
+pub const HIGHER_IS_BETTER: [&str; 1] = ["min_tire_load"];
 
 /// Group key: (controller, course, mass bits, part, metric).
 type Key = (String, String, u64, String, String);
@@ -162,7 +170,11 @@ fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError> {
             imass.push(f64::from_bits(*m));
             ipart.push(pt.clone());
             imetric.push(me.clone());
-            ival.push(100.0 * (b - v) / b);
+            ival.push(if HIGHER_IS_BETTER.contains(&me.as_str()) {
+                100.0 * (v - b) / b.abs()
+            } else {
+                100.0 * (b - v) / b
+            });
         }
     }
     let keys = ["controller", "course", "mass_kg", "part", "metric"];

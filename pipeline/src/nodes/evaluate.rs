@@ -8,7 +8,6 @@
 use super::common::{
     DesignP, SegmentP, VehicleP, designs_from, mass_tag, segments_of, thresholds_from,
 };
-use super::road::profile_from_table;
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
@@ -131,7 +130,7 @@ pub fn simulate(
     progress: Progress,
 ) -> Result<(stages::road::Profile, PairRun), NodeError> {
     let v = p.vehicle.vehicle()?;
-    let prof = profile_from_table(inputs.one("road")?)?;
+    let (prof, _) = super::events::course_profile(inputs.one("road")?, &p.segments)?;
     let semi = SemiActive {
         lookup: p.controller.lookup,
         thresholds: thresholds_from(inputs.one("thresholds")?)?,

@@ -39,6 +39,7 @@ pub mod controller;
 pub mod controllers;
 pub mod controllers_report;
 pub mod evaluate;
+pub mod events;
 pub mod extremes;
 pub mod figures;
 pub mod ga_quality;

@@ -2,7 +2,9 @@
 //! per segment, each harmonic's index `k`, frequency, amplitude and phase,
 //! with the segment's sample range. One node per (course, seed); the
 //! profile itself is rebuilt from these lines by whoever needs it
-//! ([`profile_from_table`]), which costs one inverse FFT.
+//! ([`profile_from_table`]), which costs one inverse FFT. A course with
+//! event segments stores the harmonics of its random parts; the events are
+//! laid on by the runs (`super::events`).
 
 use super::common::{SegmentP, course, segments_of};
 use crate::dag::{DagBuilder, Stage};
@@ -72,13 +74,16 @@ impl Stage for Road {
     }
 
     fn run(p: Params, _inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
-        let c = course(&p.course)?;
         let dt = p.dt_s;
         let band = Band::new(p.band_hz[0], p.band_hz[1])?;
-        // A course with an ISO 8608 segment takes the synthesis of both
-        // conventions; a thesis-only course the thesis' own (bit-identical
-        // where both apply, stages::iso8608).
-        let prof = if p.course.iter().any(|s| s.iso.is_some()) {
+        // A course with an event is composed (`super::events`); one with an
+        // ISO 8608 segment takes the synthesis of both conventions; a
+        // thesis-only course the thesis' own (bit-identical where both
+        // apply, stages::iso8608).
+        let prof = if super::events::has_events(&p.course) {
+            super::events::road_profile(&p.course, dt, band, p.seed)?
+        } else if p.course.iter().any(|s| s.iso.is_some()) {
+            let c = course(&p.course)?;
             let segs = p
                 .course
                 .iter()
@@ -94,7 +99,7 @@ impl Stage for Road {
                 .collect::<Result<Vec<_>, stages::ModelError>>()?;
             iso8608::synthesize(&segs, dt, p.seed)?
         } else {
-            road::synthesize(&c, dt, band, p.seed)?
+            road::synthesize(&course(&p.course)?, dt, band, p.seed)?
         };
         let h = &prof.harmonics;
         let (mut seg, mut k, mut f, mut a, mut th, mut start, mut end) =

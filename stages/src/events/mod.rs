@@ -255,7 +255,7 @@ pub fn compose(parts: &[Part], dt: f64, seed: u64) -> Result<ComposedCourse, Mod
         })
         .collect();
     let h = course_harmonics(&spectra, n, dt, seed);
-    let mut profile = if spectra.iter().any(Option::is_some) {
+    let profile = if spectra.iter().any(Option::is_some) {
         road::render(h, dt, starts.clone())
     } else {
         Profile {
@@ -265,15 +265,60 @@ pub fn compose(parts: &[Part], dt: f64, seed: u64) -> Result<ComposedCourse, Mod
             harmonics: h,
         }
     };
+    let events: Vec<Option<&EventSegment>> = parts
+        .iter()
+        .map(|p| match p {
+            Part::Random(_) => None,
+            Part::Event(e) => Some(e),
+        })
+        .collect();
+    add_events(profile, &events)
+}
+
+/// Lays the events on a rendered random profile: `events[i]` is `None`
+/// for a random part (its samples keep their elevation, raised by the
+/// level the events before it carried on) and the event of an event part,
+/// whose samples (zero in `random`) get the shape on top of that level
+/// (module doc, "Composition"). `random` is the rendering of the course's
+/// harmonics ([`road::render`]), with one segment per part whose sample
+/// counts are those of [`Part::samples`] (checked: an error names
+/// `segment_starts` otherwise). [`compose`] is this on the profile it
+/// renders, so a caller that stores the harmonics and renders them again
+/// gets the same course bit for bit.
+pub fn add_events(
+    random: Profile,
+    events: &[Option<&EventSegment>],
+) -> Result<ComposedCourse, ModelError> {
+    let mut profile = random;
+    let dt = profile.dt;
+    let starts = profile.segment_starts.clone();
+    let bad = |i: usize| ModelError {
+        quantity: "samples of a course part",
+        symbol: "segment_starts",
+        value: i as f64,
+        unit: "",
+        allowed: "one segment per part, an event part as long as its samples at dt".into(),
+    };
+    if starts.len() != events.len() + 1 || profile.elevation.len() != starts[events.len()] + 1 {
+        return Err(bad(events.len()));
+    }
+    for (i, e) in events.iter().enumerate() {
+        if let Some(e) = e {
+            e.check(dt)?;
+            if starts[i + 1] - starts[i] != e.samples(dt) {
+                return Err(bad(i));
+            }
+        }
+    }
     let mut level = 0.0;
-    let mut spans = Vec::with_capacity(parts.len());
-    for (i, p) in parts.iter().enumerate() {
+    let mut spans = Vec::with_capacity(events.len());
+    for (i, p) in events.iter().enumerate() {
         let (a, b) = (starts[i], starts[i + 1]);
         // The last part also writes the closing sample N.
-        let stop = if i + 1 == parts.len() { b + 1 } else { b };
+        let stop = if i + 1 == events.len() { b + 1 } else { b };
         profile.harmonics.offsets[i] += level;
         match p {
-            Part::Random(_) => {
+            None => {
                 profile.elevation[a..stop]
                     .iter_mut()
                     .for_each(|e| *e += level);
@@ -283,7 +328,7 @@ pub fn compose(parts: &[Part], dt: f64, seed: u64) -> Result<ComposedCourse, Mod
                     event: None,
                 });
             }
-            Part::Event(ev) => {
+            Some(ev) => {
                 let (values, end_level, (first, end)) = ev.render(stop - a, dt);
                 for (e, v) in profile.elevation[a..stop].iter_mut().zip(&values) {
                     *e += level + v;
@@ -420,6 +465,42 @@ mod tests {
                 assert!((d - rn).abs() <= 1e-9 * rms, "seg {seg} n {n}");
             }
         }
+    }
+
+    /// `add_events` on the course's harmonics rendered again (offsets
+    /// cleared, as a reader of stored harmonics has them) gives the
+    /// composed course bit for bit, and refuses parts whose sample counts
+    /// do not match the profile's segments.
+    #[test]
+    fn add_events_on_rerendered_harmonics_is_compose() {
+        let step = Shape::Step(Step::new(0.1, 0.3).unwrap());
+        let bump = Shape::Bump(Bump::new(0.07, 3.0).unwrap());
+        let parts = [
+            thesis(64e-6, 100.0, 2.0),
+            event(step, 30.0, 0.2, 0.5),
+            thesis(16e-6, 60.0, 1.5),
+            event(bump, 30.0, 0.1, 0.4),
+        ];
+        let c = compose(&parts, 1e-3, 5).unwrap();
+        let mut h = c.profile.harmonics.clone();
+        h.offsets.iter_mut().for_each(|o| *o = 0.0);
+        let random = road::render(h, 1e-3, c.profile.segment_starts.clone());
+        let events: Vec<Option<&EventSegment>> = parts
+            .iter()
+            .map(|p| match p {
+                Part::Event(e) => Some(e),
+                Part::Random(_) => None,
+            })
+            .collect();
+        let again = add_events(random.clone(), &events).unwrap();
+        assert_eq!(fnv(&again.profile.elevation), fnv(&c.profile.elevation));
+        assert_eq!(again.profile.harmonics.offsets, c.profile.harmonics.offsets);
+        assert_eq!(again.spans, c.spans);
+        let wrong = [events[0], events[3], events[2], events[1]];
+        assert_eq!(
+            add_events(random, &wrong).unwrap_err().symbol,
+            "segment_starts"
+        );
     }
 
     /// Event-first course: the start state is rest (all zero), so every
