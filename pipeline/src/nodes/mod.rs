@@ -40,6 +40,7 @@ pub mod controllers;
 pub mod controllers_report;
 pub mod evaluate;
 pub mod events;
+pub mod events_report;
 pub mod extremes;
 pub mod figures;
 pub mod ga_quality;
@@ -60,7 +61,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 19] = [
+pub static STAGES: [StageEntry; 20] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -79,6 +80,7 @@ pub static STAGES: [StageEntry; 19] = [
     entry::<report::Report>(),
     entry::<controllers_report::ControllersReport>(),
     entry::<control_record::ControlRecord>(),
+    entry::<events_report::EventsReport>(),
     entry::<html::Html>(),
 ];
 
