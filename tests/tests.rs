@@ -2150,3 +2150,267 @@ fn report_html_renders_in_chromium() {
     let png = std::fs::read(&shot).unwrap();
     assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 10_000);
 }
+
+// ------------------------------------------------------------- road events
+
+/// The shipped events experiment loads and plans: every law on every event
+/// course, its measured profile read relative to the experiment file.
+#[test]
+fn events_experiment_validates() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = repo().join("experiments/events.yaml");
+    let o = run_in(dir.path(), &["plan", "--json", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let plan: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let labels: Vec<&str> = plan["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|n| n["label"].as_str())
+        .collect();
+    for c in [
+        "speed_bump",
+        "pothole",
+        "kerb_step",
+        "chirp",
+        "measured",
+        "mixed",
+    ] {
+        for law in ["passive", "lookup_table", "clipped_lqr", "wide_sh_add"] {
+            let l = format!("control_run/{law}_504.5kg_{c}_s0");
+            assert!(labels.contains(&l.as_str()), "no {l}");
+        }
+        let rec = format!("control_record/504.5kg_{c}_s0");
+        assert!(labels.contains(&rec.as_str()), "no {rec}");
+    }
+    assert!(labels.contains(&"events_report"));
+}
+
+/// Bad event segments and bad profile files are refused before anything
+/// runs, in one line naming file:line:col, the field and the fix; a bad
+/// profile file's message carries the file's own line number.
+#[test]
+fn bad_events_are_refused_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("bad.csv"),
+        "distance_m,elevation_m\n0,0\n1,0.01\n0.5,0\n2,0\n",
+    )
+    .unwrap();
+    let seg = |s: &str| format!("name: x\ncourses:\n  c:\n    - {s}\nsweep:\n  course: [c]\n");
+    let cases: [(&str, String, &[&str]); 6] = [
+        (
+            "neg.yaml",
+            seg("{event: bump, height_m: 0.08, length_m: -3, speed_kmh: 30, duration_s: 6}"),
+            &["neg.yaml:4:37", "courses.c[0].length_m", "-3", "> 0"],
+        ),
+        (
+            "kind.yaml",
+            seg("{event: bumpp, height_m: 0.08, speed_kmh: 30}"),
+            &[
+                "kind.yaml:4:",
+                "bumpp",
+                "`bump`",
+                "`pothole`",
+                "`chirp`",
+                "`measured`",
+            ],
+        ),
+        (
+            "chirp.yaml",
+            seg(
+                "{event: chirp, amplitude_m: 0.01, f_start_hz: 5, f_end_hz: 2, sweep_s: 10, speed_kmh: 30, duration_s: 12}",
+            ),
+            &[
+                "chirp.yaml:4:",
+                "courses.c[0].f_end_hz",
+                "must exceed f_start_hz",
+            ],
+        ),
+        (
+            "csv.yaml",
+            seg("{event: measured, file: bad.csv, speed_kmh: 30, duration_s: 6}"),
+            &[
+                "csv.yaml:4:25",
+                "courses.c[0].file",
+                "bad.csv: line 4",
+                "increase strictly",
+            ],
+        ),
+        (
+            "short.yaml",
+            seg("{event: bump, height_m: 0.08, length_m: 3.7, speed_kmh: 30, duration_s: 0.5}"),
+            &["short.yaml:4:", "courses.c[0].duration_s", "0.9440 s"],
+        ),
+        (
+            "stray.yaml",
+            seg("{s0: 1.0e-5, depth_m: 0.1, speed_kmh: 30, duration_s: 6}"),
+            &["stray.yaml:4:", "courses.c[0].depth_m", "add `event:`"],
+        ),
+    ];
+    for (name, text, expect) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        let o = run_in(dir.path(), &["-q", "run", p.to_str().unwrap()]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
+        for x in expect {
+            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
+        }
+        assert!(
+            !dir.path().join("data/lake").exists(),
+            "{name}: nothing ran"
+        );
+    }
+}
+
+/// A reduced events experiment (no lookup law, so no GA): the shock
+/// metrics are in the controllers table for every law and event course,
+/// the settling time only on event segments; `events.md` and its headline
+/// are written. Pipeline-level physics: a bump at 1 km/h is quasi-static
+/// (`|x_s − r| = |z + y| <= 1 %` of the height in the recorded 100 Hz
+/// histories, the check of `stages::events::tests::slow_bump_is_quasi_static`
+/// through the whole pipeline); the superposition of two bumps is checked
+/// at stage level only (`stages::events::tests::two_bumps_superpose`).
+/// The measured profile's bytes are in the key: a changed comment line
+/// makes its runs stale and no other.
+#[test]
+fn reduced_events_run_has_shock_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv: String = std::iter::once("distance_m,elevation_m\n".to_string())
+        .chain((0..=100).map(|i| {
+            let x = i as f64 * 0.05;
+            format!(
+                "{x:.2},{:.6}\n",
+                0.01 * (std::f64::consts::TAU * x / 2.5).sin()
+            )
+        }))
+        .collect();
+    std::fs::create_dir(dir.path().join("profiles")).unwrap();
+    std::fs::write(dir.path().join("profiles/p.csv"), &csv).unwrap();
+    let exp = dir.path().join("ev.yaml");
+    std::fs::write(
+        &exp,
+        "name: ev\ncourses:\n\
+         \x20 bump: [{event: bump, height_m: 0.08, length_m: 3.7, speed_kmh: 30, lead_in_s: 0.2, duration_s: 3}]\n\
+         \x20 slow: [{event: bump, height_m: 0.08, length_m: 3.0, speed_kmh: 1, lead_in_s: 0.2, duration_s: 13}]\n\
+         \x20 step: [{event: step, height_m: 0.1, ramp_m: 0.05, speed_kmh: 10, duration_s: 3}]\n\
+         \x20 meas: [{event: measured, file: profiles/p.csv, speed_kmh: 36, duration_s: 2}]\n\
+         \x20 mixed:\n\
+         \x20   - {s0: 64.0e-6, speed_kmh: 50, duration_s: 3}\n\
+         \x20   - {event: pothole, depth_m: 0.05, length_m: 0.6, edge_length_m: 0.1, speed_kmh: 50, duration_s: 2}\n\
+         sweep: {mass_kg: [504.5], course: [bump, slow, step, meas, mixed], seed: [0]}\n\
+         outputs: {rrd_seeds: [0]}\ntargets: [controllers]\n\
+         controllers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n\
+         \x20   - {name: sky, law: skyhook_continuous, c_sky_ns_per_m: 4000}\n",
+    )
+    .unwrap();
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/ev");
+    let (t, _, _) = Lake::read_path(&out.join("controllers.parquet")).unwrap();
+    let (ctl, course, part, metric, unit, mean) = (
+        t.strs("controller").unwrap(),
+        t.strs("course").unwrap(),
+        t.strs("part").unwrap(),
+        t.strs("metric").unwrap(),
+        t.strs("unit").unwrap(),
+        t.f64s("mean").unwrap(),
+    );
+    let get = |c: &str, co: &str, pt: &str, m: &str| {
+        (0..t.num_rows())
+            .find(|&i| ctl[i] == c && course[i] == co && part[i] == pt && metric[i] == m)
+            .map(|i| (mean[i], unit[i].as_str()))
+    };
+    let shock = [
+        ("vdv", "m/s^1.75"),
+        ("mtvv", "m/s²"),
+        ("mtvv_ratio", "1"),
+        ("vdv_ratio", "1"),
+        ("rms_insufficient", "flag"),
+        ("peak_sprung_accel", "m/s²"),
+        ("peak_stroke", "m"),
+        ("min_tire_load", "N"),
+    ];
+    for c in ["p", "sky"] {
+        for (co, pt) in [
+            ("bump", "segment_1"),
+            ("step", "segment_1"),
+            ("meas", "segment_1"),
+            ("mixed", "segment_2"),
+        ] {
+            for (m, u) in shock {
+                let (v, got) = get(c, co, pt, m).unwrap_or_else(|| panic!("{c} {co} {pt} {m}"));
+                assert_eq!(got, u, "{m}");
+                assert!(v.is_finite(), "{c} {co} {m} = {v}");
+            }
+            let (ts, _) = get(c, co, pt, "settling_time_s").unwrap();
+            assert!(ts.is_finite() && ts >= 0.0, "{c} {co} settling {ts}");
+            assert!(get(c, co, "whole", "vdv").is_some());
+        }
+        // a random segment has the ISO metrics but no settling time
+        assert!(get(c, "mixed", "segment_1", "vdv").is_some());
+        assert!(get(c, "mixed", "segment_1", "settling_time_s").is_none());
+        // a shock in a quiet record: the RMS is not enough (§6.3.3)
+        assert_eq!(
+            get(c, "bump", "segment_1", "rms_insufficient").unwrap().0,
+            1.0
+        );
+    }
+    // The flag is the §6.3.3 rule on the two ratios (one seed: the mean
+    // is the value).
+    for c in ["p", "sky"] {
+        for co in ["bump", "step", "meas", "mixed"] {
+            let v = |m: &str| get(c, co, "whole", m).unwrap().0;
+            let rule = v("mtvv_ratio") > 1.5 || v("vdv_ratio") > 1.75;
+            assert_eq!(
+                v("rms_insufficient"),
+                if rule { 1.0 } else { 0.0 },
+                "{c} {co}"
+            );
+        }
+    }
+    let md = std::fs::read_to_string(out.join("events.md")).unwrap();
+    assert!(md.contains("## bump, 504.5 kg (segment_1)") && md.contains("| sky |"));
+    let head = std::fs::read_to_string(out.join("events_headline.md")).unwrap();
+    assert!(head.contains("| sky |"), "{head}");
+    // Quasi-static at 1 km/h, on the recorded histories.
+    let (h, _, _) =
+        Lake::read_path(&out.join("controllers/timehistory/504.5kg_slow_s0.parquet")).unwrap();
+    let (z, load) = (
+        h.f64s("p__suspension_deflection").unwrap(),
+        h.f64s("p__dynamic_tire_load").unwrap(),
+    );
+    let worst = z
+        .iter()
+        .zip(load)
+        .map(|(z, f)| (z - f / 170e3).abs())
+        .fold(0.0, f64::max);
+    assert!(worst <= 0.01 * 0.08, "max |xs - r| = {worst:e} m");
+    // The profile's bytes are in the key; its path is not.
+    let keys = || {
+        let o = run_in(dir.path(), &["plan", "--json", exp.to_str().unwrap()]);
+        let plan: Value = serde_json::from_slice(&o.stdout).unwrap();
+        plan["nodes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| (n["label"].as_str().unwrap().to_string(), n["key"].clone()))
+            .collect::<std::collections::BTreeMap<_, _>>()
+    };
+    let before = keys();
+    std::fs::write(
+        dir.path().join("profiles/p.csv"),
+        format!("# edited\n{csv}"),
+    )
+    .unwrap();
+    let after = keys();
+    for (label, k) in &before {
+        let moved = after[label] != *k;
+        let measured = label.contains("meas_s0")
+            || ["controllers", "controllers_report", "events_report", "html"]
+                .contains(&label.as_str());
+        assert_eq!(moved, measured, "{label}");
+    }
+}
