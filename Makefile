@@ -60,6 +60,24 @@ controllers-readme: controllers
 	  '/<!-- controllers-headline:begin -->/ {print; while ((getline l < f) > 0) print l; skip=1; next} \
 	   /<!-- controllers-headline:end -->/ {skip=0} !skip' README.md > README.md.tmp && mv README.md.tmp README.md
 
+## Road events and shock metrics (experiments/events.yaml): every law over a
+## bump, a pothole, a kerb step, a chirp and a measured profile; prints the
+## headline (VDV and minimum tyre load against the passive car).
+.PHONY: events events-profile events-readme
+events: build
+	$(SUSPLAB) run experiments/events.yaml
+	@cat data/experiments/events/events_headline.md
+
+## Rewrites experiments/profiles/generated.csv from its generator (a test).
+events-profile:
+	SUSPLAB_WRITE_PROFILE=1 $(CARGO) test $(CARGO_FLAGS) --lib -- shipped_profile_is_generated
+
+## Rewrites the README's events result from a run of `events`.
+events-readme: events
+	@awk -v f=data/experiments/events/events_headline.md \
+	  '/<!-- events-headline:begin -->/ {print; while ((getline l < f) > 0) print l; skip=1; next} \
+	   /<!-- events-headline:end -->/ {skip=0} !skip' README.md > README.md.tmp && mv README.md.tmp README.md
+
 ## The reading notes' §7 criteria on the full reproduction's outputs.
 thesis-check: thesis
 	$(CARGO) test $(CARGO_FLAGS) --test tests -- --ignored thesis_check_full_run

@@ -251,7 +251,13 @@ mod tests {
         // The optional sections and forms, every field given once.
         let full = Experiment::parse(
             "name: full\n\
-             courses: {iso: [{gd_n0: 256.0e-6, waviness: 2, band_cycles_per_m: [0.011, 2.83], speed_kmh: 72}]}\n\
+             courses: {iso: [{gd_n0: 256.0e-6, waviness: 2, band_cycles_per_m: [0.011, 2.83], speed_kmh: 72}],\n\
+             \x20 ev: [{event: bump, height_m: 0.05, length_m: 2, lead_in_s: 0.2, speed_kmh: 30, duration_s: 3},\n\
+             \x20   {event: pothole, depth_m: 0.05, length_m: 1, edge: ramp, edge_length_m: 0.1, speed_kmh: 30, duration_s: 3},\n\
+             \x20   {event: step, height_m: 0.1, ramp_m: 0.1, speed_kmh: 10, duration_s: 3},\n\
+             \x20   {event: ramp, grade: 0.05, length_m: 2, speed_kmh: 30, duration_s: 3},\n\
+             \x20   {event: chirp, amplitude_m: 0.01, f_start_hz: 1, f_end_hz: 2, sweep_s: 1, sweep: linear, taper_s: 0.1, speed_kmh: 30, duration_s: 3},\n\
+             \x20   {event: measured, file: ../experiments/profiles/generated.csv, track: left, speed_kmh: 72, duration_s: 3}]}\n\
              sweep: {course: [iso]}\n\
              targets: [controllers]\n\
              controllers:\n  baseline: p\n  damper_ns_per_m: [300, 3000]\n  ks_n_per_m: 20000\n  mass_kg: [504.5]\n\

@@ -55,7 +55,10 @@ pub const COLUMNS: [(&str, &str); 8] = [
     ("course", "name"),
     ("seed", "road seed"),
     ("part", "segment_<i> or whole, after the settling time"),
-    ("metric", "name"),
+    (
+        "metric",
+        "name: control_run::metric_list (law, shock, settling)",
+    ),
     ("value", "see unit"),
     ("model", "quarter_car"),
     ("unit", "unit of value"),
@@ -192,7 +195,7 @@ impl Stage for ControlRun {
     const VERSION: u32 = 2;
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str =
-        "one control law over one road: comfort, road holding, damper activity per part";
+        "one control law over one road: comfort, road holding, damper activity, shocks per part";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
     type Params = Params;
 

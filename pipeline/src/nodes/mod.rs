@@ -198,6 +198,10 @@ mod tests {
     #[test]
     fn dispatch_table_is_complete() {
         let d = dag(&format!("name: t\n{CONTROLLERS}"));
+        // `events_report` expands only over a course with an event.
+        let e = dag(&format!(
+            "name: t\ncourses: {{b: [{{event: bump, height_m: 0.05, length_m: 2, speed_kmh: 30, duration_s: 3}}]}}\nsweep: {{course: [b]}}\n{CONTROLLERS}"
+        ));
         for (i, s) in STAGES.iter().enumerate() {
             assert!(
                 STAGES[..i].iter().all(|o| o.name != s.name),
@@ -205,7 +209,10 @@ mod tests {
                 s.name
             );
             assert!(
-                d.nodes.iter().any(|n| n.stage.name == s.name),
+                d.nodes
+                    .iter()
+                    .chain(&e.nodes)
+                    .any(|n| n.stage.name == s.name),
                 "{} expands nothing",
                 s.name
             );
