@@ -2414,3 +2414,39 @@ fn reduced_events_run_has_shock_metrics() {
         assert_eq!(moved, measured, "{label}");
     }
 }
+
+/// A profile in millimetres by mistake is a warning naming its file and
+/// line; `--strict` makes it an error before anything runs.
+#[test]
+fn millimetre_profiles_are_flagged() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv: String = (0..=200)
+        .map(|i| {
+            let x = i as f64 * 0.05;
+            format!(
+                "{x:.2},{:.3}\n",
+                10.0 * (std::f64::consts::TAU * x / 2.5).sin()
+            )
+        })
+        .collect();
+    std::fs::write(dir.path().join("mm.csv"), csv).unwrap();
+    let exp = dir.path().join("mm.yaml");
+    std::fs::write(
+        &exp,
+        "name: mm\ncourses:\n  c:\n    - {event: measured, file: mm.csv, speed_kmh: 36, duration_s: 2}\nsweep:\n  course: [c]\n",
+    )
+    .unwrap();
+    let o = run_in(dir.path(), &["plan", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("courses.c[0].file") && e.contains("mm.csv: line ") && e.contains("millimetres"),
+        "{e}"
+    );
+    let o = run_in(
+        dir.path(),
+        &["--strict", "-q", "run", exp.to_str().unwrap()],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!dir.path().join("data/lake").exists());
+}
