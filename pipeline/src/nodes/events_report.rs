@@ -81,8 +81,7 @@ impl Stage for EventsReport {
         let rows = Rows::of(t)?;
         let md = markdown(&p, &rows);
         let head = headline(&p, &rows);
-        let mut out = Output::default();
-        out.table = Table::builder()
+        let table = Table::builder()
             .with_str(
                 "file",
                 vec!["events.md".to_string(), "headline.md".to_string()],
@@ -97,9 +96,13 @@ impl Stage for EventsReport {
             )
             .with_i64("bytes", vec![md.len() as i64, head.len() as i64])
             .build()?;
-        out.sides.push(("events.md".into(), Side::Text(md)));
-        out.sides.push(("headline.md".into(), Side::Text(head)));
-        Ok(out)
+        Ok(Output {
+            table,
+            sides: vec![
+                ("events.md".into(), Side::Text(md)),
+                ("headline.md".into(), Side::Text(head)),
+            ],
+        })
     }
 
     fn stable_name(_variant: &str) -> String {
