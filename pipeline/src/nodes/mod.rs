@@ -48,6 +48,8 @@ pub mod controller;
 pub mod controllers;
 pub mod controllers_report;
 pub mod evaluate;
+pub mod events;
+pub mod events_report;
 pub mod extremes;
 pub mod figures;
 pub mod ga_quality;
@@ -78,7 +80,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 29] = [
+pub static STAGES: [StageEntry; 30] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -107,6 +109,7 @@ pub static STAGES: [StageEntry; 29] = [
     entry::<control_record::ControlRecord>(),
     entry::<mdof_report::MdofReport>(),
     entry::<pneumatic_report::PneumaticReport>(),
+    entry::<events_report::EventsReport>(),
     entry::<html::Html>(),
 ];
 
@@ -304,6 +307,10 @@ mod tests {
         let d = dag(&format!(
             "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000]\n{CONTROLLERS}vehicle_model: {{kind: half_car}}\npneumatic: {{}}\n"
         ));
+        // `events_report` expands only over a course with an event.
+        let e = dag(&format!(
+            "name: t\ncourses: {{b: [{{event: bump, height_m: 0.05, length_m: 2, speed_kmh: 30, duration_s: 3}}]}}\nsweep: {{course: [b]}}\n{CONTROLLERS}"
+        ));
         for (i, s) in STAGES.iter().enumerate() {
             assert!(
                 STAGES[..i].iter().all(|o| o.name != s.name),
@@ -311,7 +318,10 @@ mod tests {
                 s.name
             );
             assert!(
-                d.nodes.iter().any(|n| n.stage.name == s.name),
+                d.nodes
+                    .iter()
+                    .chain(&e.nodes)
+                    .any(|n| n.stage.name == s.name),
                 "{} expands nothing",
                 s.name
             );
