@@ -2150,3 +2150,158 @@ fn report_html_renders_in_chromium() {
     let png = std::fs::read(&shot).unwrap();
     assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 10_000);
 }
+
+// ------------------------------------------------- road estimation
+
+/// The road-estimation experiments load, and each bad estimation input
+/// is refused before anything runs in one line naming file:line:column
+/// and the field.
+#[test]
+fn estimation_experiments_validate_and_bad_inputs_are_located() {
+    let dir = tempfile::tempdir().unwrap();
+    for f in ["road_estimation.yaml", "road_estimation_reduced.yaml"] {
+        let p = repo().join("experiments").join(f);
+        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        assert!(o.status.success(), "{f}: {}", stderr(&o));
+    }
+    let head = "name: x\nestimation:\n  estimators:\n    - {name: t, kind: count_rule}\n";
+    let cases: [(&str, String, &[&str]); 4] = [
+        (
+            "noise.yaml",
+            format!(
+                "{head}  sensors:\n    - {{name: ideal}}\n    - {{name: bad, noise_rms_m_s2: -0.1}}\n"
+            ),
+            &[
+                "noise.yaml:7:19",
+                "estimation.sensors[1].noise_rms_m_s2",
+                "-0.1",
+            ],
+        ),
+        (
+            "dwell.yaml",
+            "name: x\nestimation:\n  estimators:\n    - {name: t, kind: count_rule}\n    - {name: r, kind: rms_corrected, min_dwell_s: -2}\n".into(),
+            &["dwell.yaml:5:38", "estimation.estimators[1].min_dwell_s", "-2"],
+        ),
+        (
+            "hyst.yaml",
+            "name: x\nestimation:\n  estimators:\n    - {name: r, kind: rms_corrected, hysteresis: 0.7}\n".into(),
+            &["hyst.yaml:4:38", "estimation.estimators[0].hysteresis", "[0, 0.6)"],
+        ),
+        (
+            "course.yaml",
+            format!("{head}  courses: [nowhere]\n"),
+            &["course.yaml:5:13", "estimation.courses[0]", "unknown course"],
+        ),
+    ];
+    for (name, text, expect) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
+        for x in expect {
+            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
+        }
+    }
+    assert!(!dir.path().join("data/lake").exists(), "nothing ran");
+}
+
+/// The reduced road-estimation benchmark (experiments/
+/// road_estimation_reduced.yaml) end to end. With an ideal sensor, in
+/// closed loop at the course's own speed, the count rule with the
+/// pipeline's thresholds reproduces the thesis' controller of the same
+/// experiment exactly: the same state runs as `evaluate`'s, the same
+/// switches as `controller`'s, and bit-identical ride metrics. In open
+/// loop on stationary roads `rms_corrected` is unbiased within 5 % at
+/// every speed, mass and design of the benchmark.
+#[test]
+fn reduced_estimation_benchmark() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = repo().join("experiments/road_estimation_reduced.yaml");
+    let t0 = std::time::Instant::now();
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    eprintln!(
+        "reduced estimation benchmark: {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
+    let out = dir.path().join("data/experiments/road_estimation_reduced");
+    let read = |p: &str| Lake::read_path(&out.join(p)).unwrap().0;
+    let ctl = read("controller.parquet");
+    let mut compared = 0;
+    for m in ["454.5", "554.5"] {
+        let mut switches = 0.0;
+        for s in [0, 1] {
+            let ev = read(&format!("evaluate/{m}kg_classes_s{s}.parquet"));
+            let run = read(&format!(
+                "estimation_run/thesis_ideal_closed_100kmh_{m}kg_classes_s{s}.parquet"
+            ));
+            let a = read(&format!("states/{m}kg_classes_s{s}.parquet"));
+            let b = read(&format!(
+                "estimation_states/thesis_ideal_closed_100kmh_{m}kg_classes_s{s}.parquet"
+            ));
+            assert_eq!(a.i64s("state").unwrap(), b.i64s("state").unwrap());
+            assert_eq!(a.f64s("t_start_s").unwrap(), b.f64s("t_start_s").unwrap());
+            assert!(
+                a.num_rows() > 3,
+                "the controller switches: {}",
+                a.num_rows()
+            );
+            let (ep, es, em, ev_) = (
+                ev.strs("part").unwrap(),
+                ev.strs("suspension").unwrap(),
+                ev.strs("metric").unwrap(),
+                ev.f64s("value").unwrap(),
+            );
+            let (rp, rm, rv) = (
+                run.strs("part").unwrap(),
+                run.strs("metric").unwrap(),
+                run.opt_f64s("value").unwrap(),
+            );
+            for i in 0..ev.num_rows() {
+                if es[i] != "semi_active" || em[i] == "time_to_class_state_s" {
+                    continue;
+                }
+                let j = (0..run.num_rows())
+                    .find(|&j| rp[j] == ep[i] && rm[j] == em[i])
+                    .unwrap_or_else(|| panic!("no {} {} in the estimation run", ep[i], em[i]));
+                assert_eq!(
+                    rv[j].map(f64::to_bits),
+                    Some(ev_[i].to_bits()),
+                    "{m} kg seed {s}: {} {}",
+                    ep[i],
+                    em[i]
+                );
+                compared += 1;
+            }
+            let j = (0..run.num_rows())
+                .find(|&j| rp[j] == "whole" && rm[j] == "switches")
+                .unwrap();
+            switches += rv[j].unwrap();
+        }
+        // The controller stage's mean switches over the seeds of that mass.
+        let (cm, cp, cme, cv) = (
+            ctl.f64s("mass_kg").unwrap(),
+            ctl.strs("part").unwrap(),
+            ctl.strs("metric").unwrap(),
+            ctl.f64s("mean").unwrap(),
+        );
+        let i = (0..ctl.num_rows())
+            .find(|&i| cm[i].to_string() == m && cp[i] == "whole" && cme[i] == "switches")
+            .expect("controller row");
+        assert_eq!(cv[i], switches / 2.0, "{m} kg: controller switches");
+    }
+    assert!(compared >= 4 * 6 * 5, "{compared} values compared");
+    let check = read("estimation_check.parquet");
+    let bias = check.f64s("bias_pct").unwrap();
+    assert_eq!(check.num_rows(), 2 * 2 * 4);
+    for (i, b) in bias.iter().enumerate() {
+        assert!(b.abs() < 5.0, "row {i}: bias {b} %");
+    }
+    assert!(check.bools("unbiased").unwrap().iter().all(|&u| u));
+    let md = std::fs::read_to_string(out.join("estimation.md")).unwrap();
+    assert!(md.contains("## Where the thesis' controller flips"), "{md}");
+    let sum = read("estimation_summary.parquet");
+    assert!(sum.num_rows() > 0);
+}

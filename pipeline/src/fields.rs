@@ -412,6 +412,154 @@ pub const FIELDS: &[Field] = &[
         "section",
         "clipped-LQR weights {q_accel, q_tire, q_stroke or q: 3×3, r}: Q ⪰ 0 on (body accel, tire deflection, stroke), r > 0 on force",
     ),
+    f(
+        "estimation",
+        "section",
+        "road estimators behind a faulty accelerometer, over class changes at known times, at several speeds and masses, closed and open loop",
+    ),
+    f(
+        "estimation.courses",
+        "names",
+        "courses of `courses:` the estimators drive (default: sweep.course)",
+    ),
+    f(
+        "estimation.speeds_kmh",
+        "km/h",
+        "each course is driven with every segment at each of these speeds (empty: its own speeds)",
+    ),
+    f(
+        "estimation.mass_kg",
+        "kg",
+        "sprung masses (default: sweep.mass_kg); the designs and thresholds stay the pipeline's",
+    ),
+    f(
+        "estimation.seeds",
+        "seeds",
+        "road and sensor-noise seeds: a list or {count, start} (default: sweep.seed)",
+    ),
+    f("estimation.seeds.count", "count", "number of seeds"),
+    f("estimation.seeds.start", "seed", "first seed"),
+    f(
+        "estimation.loops",
+        "names",
+        "closed (the estimate picks the design) and/or open (open_loop_design throughout) (default: [closed])",
+    ),
+    f(
+        "estimation.open_loop_design",
+        "name",
+        "A, B, C or D: the selected design driven in open loop (B)",
+    ),
+    f(
+        "estimation.baseline",
+        "name",
+        "the estimator entry that stands for the thesis' controller (default: the first count_rule)",
+    ),
+    f(
+        "estimation.sensors",
+        "list",
+        "sensor cases of the unsprung accelerometer (default: one ideal sensor at 100 Hz)",
+    ),
+    f(
+        "estimation.sensors[].name",
+        "name",
+        "case name (a column value)",
+    ),
+    f(
+        "estimation.sensors[].noise_rms_m_s2",
+        "m/s²",
+        "white noise RMS at the output rate (>= 0)",
+    ),
+    f(
+        "estimation.sensors[].noise_density_ug",
+        "µg/√Hz",
+        "white noise density as data sheets give it; RMS = density · √(rate / 2)",
+    ),
+    f(
+        "estimation.sensors[].noise_fraction_of_class_a",
+        "dimensionless",
+        "white noise RMS as a fraction of the class-A signal RMS (A design, class-A mean road, the run's speed and mass)",
+    ),
+    f("estimation.sensors[].bias_mg", "mg", "constant bias (0)"),
+    f(
+        "estimation.sensors[].bits",
+        "bits",
+        "quantiser resolution (with range_g; none: not quantised)",
+    ),
+    f(
+        "estimation.sensors[].range_g",
+        "g",
+        "quantiser full scale ±range_g (with bits)",
+    ),
+    f(
+        "estimation.sensors[].sample_rate_hz",
+        "Hz",
+        "output rate: the simulation rate divided by a whole number (100)",
+    ),
+    f(
+        "estimation.sensors[].dropout",
+        "section",
+        "a dropout {start_s, duration_s, mode: stuck | missing}",
+    ),
+    f(
+        "estimation.sensors[].dropout.start_s",
+        "s",
+        "start of the dropout",
+    ),
+    f(
+        "estimation.sensors[].dropout.duration_s",
+        "s",
+        "length of the dropout",
+    ),
+    f(
+        "estimation.sensors[].dropout.mode",
+        "name",
+        "stuck (holds the last output) or missing (no samples)",
+    ),
+    f(
+        "estimation.estimators",
+        "list",
+        "the entries: {name, kind, hysteresis, min_dwell_s, known_noise}; kind one of count_rule, rms_corrected, psd_fit",
+    ),
+    f(
+        "estimation.estimators[].name",
+        "name",
+        "entry name (a column value)",
+    ),
+    f(
+        "estimation.estimators[].kind",
+        "name",
+        "count_rule (the thesis' Appendix C with the controller's settings and the pipeline's thresholds), rms_corrected or psd_fit",
+    ),
+    f(
+        "estimation.estimators[].hysteresis",
+        "dimensionless",
+        "relative hysteresis: on the thresholds for count_rule (0: controller.hysteresis), on the ISO class bounds of S0 otherwise, in [0, 0.6)",
+    ),
+    f(
+        "estimation.estimators[].min_dwell_s",
+        "s",
+        "minimum time between switches (>= 0; 0: none)",
+    ),
+    f(
+        "estimation.estimators[].known_noise",
+        "bool",
+        "whether rms_corrected / psd_fit subtract the sensor's noise variance (true)",
+    ),
+    f(
+        "estimation.check",
+        "section",
+        "the open-loop check of rms_corrected on stationary roads (none: not run)",
+    ),
+    f(
+        "estimation.check.duration_s",
+        "s",
+        "length of each stationary run, 20 .. 3600 (300)",
+    ),
+    f(
+        "estimation.check.seeds",
+        "count",
+        "road seeds per (speed, mass, design), 1 .. 100 (4)",
+    ),
 ];
 
 /// The entry of a concrete path (`courses.course1[0].s0` matches

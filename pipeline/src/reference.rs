@@ -261,7 +261,12 @@ mod tests {
              \x20   - {name: s, law: skyhook_continuous, damper_ns_per_m: [300, 3000], c_sky_ns_per_m: 2500}\n\
              \x20   - {name: h, law: hybrid, gain_ns_per_m: 2500, alpha: 0.5}\n\
              \x20   - {name: a, law: sh_add, crossover_hz: 1.5}\n\
-             \x20   - {name: q, law: clipped_lqr, lqr: {q_accel: 1, q_tire: 1, q_stroke: 0, r: 1.0e-6}}\n",
+             \x20   - {name: q, law: clipped_lqr, lqr: {q_accel: 1, q_tire: 1, q_stroke: 0, r: 1.0e-6}}\n\
+             estimation:\n  courses: [iso]\n  mass_kg: [504.5]\n  seeds: {count: 2, start: 0}\n  loops: [closed, open]\n\
+             \x20 open_loop_design: B\n  baseline: t\n  check: {duration_s: 100, seeds: 2}\n\
+             \x20 sensors:\n    - {name: i, noise_rms_m_s2: 0.1, bias_mg: 10, bits: 16, range_g: 16, sample_rate_hz: 100, dropout: {start_s: 1, duration_s: 1, mode: stuck}}\n\
+             \x20   - {name: d, noise_density_ug: 150}\n    - {name: f, noise_fraction_of_class_a: 0.5}\n\
+             \x20 estimators:\n    - {name: t, kind: count_rule, hysteresis: 0.1, min_dwell_s: 5, known_noise: true}\n",
             std::path::Path::new("full.yaml"),
         )
         .unwrap();

@@ -20,6 +20,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 pub mod controllers;
+pub mod estimation;
 pub use controllers::{ControllerEntry, ControllersSpec, LawKind};
 use stages::laws::LawSpec;
 
@@ -122,6 +123,10 @@ pub struct Experiment {
     /// Control laws compared on the sweep's roads (none by default).
     #[serde(default, skip_serializing_if = "controllers_empty")]
     pub controllers: ControllersSpec,
+    /// Road estimators under sensor faults, speeds and loads (none by
+    /// default; `experiment::estimation`).
+    #[serde(default, skip_serializing_if = "estimation_empty")]
+    pub estimation: estimation::EstimationSpec,
     /// Stages whose results are wanted; the DAG keeps only them, what they
     /// read, and the presentation nodes of what is kept (empty: every
     /// stage).
@@ -131,6 +136,10 @@ pub struct Experiment {
 
 fn controllers_empty(c: &ControllersSpec) -> bool {
     *c == ControllersSpec::default()
+}
+
+fn estimation_empty(c: &estimation::EstimationSpec) -> bool {
+    *c == estimation::EstimationSpec::default()
 }
 
 /// Vehicle parameters \[SI\].
@@ -981,7 +990,96 @@ impl Experiment {
                 "the sweep is empty: give at least one seed, e.g. {count: 20}".into(),
             ));
         }
-        self.validate_controllers()
+        self.validate_controllers()?;
+        self.validate_estimation()
+    }
+
+    /// The courses the estimators drive (`estimation.courses`, default
+    /// `sweep.course`).
+    pub fn estimation_courses(&self) -> Vec<String> {
+        let e = &self.estimation;
+        if e.courses.is_empty() {
+            self.sweep.course.clone()
+        } else {
+            e.courses.clone()
+        }
+    }
+
+    /// The estimators' sprung masses (default `sweep.mass_kg`).
+    pub fn estimation_masses(&self) -> Vec<f64> {
+        let e = &self.estimation;
+        if e.mass_kg.is_empty() {
+            self.sweep.mass_kg.clone()
+        } else {
+            e.mass_kg.clone()
+        }
+    }
+
+    /// The estimators' seeds (default `sweep.seed`).
+    pub fn estimation_seeds(&self) -> Vec<u64> {
+        self.estimation
+            .seeds
+            .as_ref()
+            .unwrap_or(&self.sweep.seed)
+            .values()
+    }
+
+    fn validate_estimation(&self) -> Result<(), (String, String)> {
+        let e = &self.estimation;
+        e.validate(self.simulation.dt_s)?;
+        if e.is_empty() {
+            return Ok(());
+        }
+        let v = &self.vehicle;
+        for (i, &m) in self.estimation_masses().iter().enumerate() {
+            stages::vehicle::Vehicle::new(m, v.unsprung_mass_kg, v.tire_stiffness_n_per_m)
+                .map_err(|x| (format!("estimation.mass_kg[{i}]"), x.to_string()))?;
+        }
+        let courses = self.estimation_courses();
+        for (i, c) in courses.iter().enumerate() {
+            let Some(segs) = self.courses.get(c) else {
+                let names: Vec<&str> = self.courses.keys().map(String::as_str).collect();
+                return Err((
+                    format!("estimation.courses[{i}]"),
+                    format!(
+                        "unknown course {c:?}: the courses defined are {}",
+                        names.join(", ")
+                    ),
+                ));
+            };
+            if segs.iter().any(|s| s.iso().is_some()) && !e.speeds_kmh.is_empty() {
+                return Err((
+                    format!("estimation.courses[{i}]"),
+                    format!(
+                        "course {c:?} has ISO 8608 segments, whose band is spatial: drive it at its own speeds (speeds_kmh: [])"
+                    ),
+                ));
+            }
+        }
+        let speeds = e.speeds_kmh.len().max(1);
+        let runs = e.estimators.len()
+            * e.sensors().len()
+            * e.loops().len()
+            * speeds
+            * self.estimation_masses().len()
+            * courses.len()
+            * self.estimation_seeds().len();
+        if runs > estimation::MAX_RUNS {
+            return Err((
+                "estimation.estimators".into(),
+                format!(
+                    "{runs} estimation runs (estimators × sensors × loops × speeds × masses × courses × seeds): the limit is {}; split the study",
+                    estimation::MAX_RUNS
+                ),
+            ));
+        }
+        if self.estimation_seeds().is_empty() {
+            return Err((
+                "estimation.seeds".into(),
+                "no seeds: give at least one, e.g. {count: 4}".into(),
+            ));
+        }
+        Ok(())
     }
 
     /// Plausibility warnings: values that validate but that no real car of

@@ -21,6 +21,10 @@
 //! | `report` | presentation | 1 | tables, controller, selection, thresholds, invariance, extremes@m, ga_quality@m | `tables.md` |
 //! | `controllers_report` | presentation | 1 | controllers | `controllers.md`, trade-off figures |
 //! | `control_record` | presentation | mass × course × recorded seed | road (selection, thresholds) | every controller's time histories: Parquet, `.rrd` |
+//! | `estimation_run` | compute | estimator × sensor × loop × speed × mass × course × seed | road, selection (thresholds for `count_rule`) | ride metrics, switches, detection delays, confusion shares |
+//! | `estimation_summary` | compute | 1 | run@estimator@sensor@loop@run | every estimator against the thesis' controller: means, intervals, paired differences |
+//! | `estimation_check` | compute | 1 | selection | `rms_corrected` on stationary roads: bias and window spread against the analytic value |
+//! | `estimation_report` | presentation | 1 | estimation_summary, estimation_check | `estimation.md` |
 //! | `html` | presentation | 1 | report, figures, record@run (their `.md` and `.svg` side outputs) | `report.html` (keep it last: it lists every stage before it) |
 //!
 //! **Targets.** An experiment's `targets` (compute stage names) keep only
@@ -38,6 +42,10 @@ pub mod control_run;
 pub mod controller;
 pub mod controllers;
 pub mod controllers_report;
+pub mod estimation_check;
+pub mod estimation_report;
+pub mod estimation_run;
+pub mod estimation_summary;
 pub mod evaluate;
 pub mod extremes;
 pub mod figures;
@@ -59,7 +67,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 19] = [
+pub static STAGES: [StageEntry; 23] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -73,11 +81,15 @@ pub static STAGES: [StageEntry; 19] = [
     entry::<controller::Controller>(),
     entry::<control_run::ControlRun>(),
     entry::<controllers::Controllers>(),
+    entry::<estimation_run::EstimationRun>(),
+    entry::<estimation_summary::EstimationSummary>(),
+    entry::<estimation_check::EstimationCheck>(),
     entry::<figures::Figures>(),
     entry::<record::Record>(),
     entry::<report::Report>(),
     entry::<controllers_report::ControllersReport>(),
     entry::<control_record::ControlRecord>(),
+    entry::<estimation_report::EstimationReport>(),
     entry::<html::Html>(),
 ];
 
@@ -194,7 +206,7 @@ mod tests {
     /// for the default experiment with the shipped controllers section.
     #[test]
     fn dispatch_table_is_complete() {
-        let d = dag(&format!("name: t\n{CONTROLLERS}"));
+        let d = dag(&format!("name: t\n{CONTROLLERS}{ESTIMATION}"));
         for (i, s) in STAGES.iter().enumerate() {
             assert!(
                 STAGES[..i].iter().all(|o| o.name != s.name),
@@ -208,6 +220,9 @@ mod tests {
             );
         }
     }
+
+    const ESTIMATION: &str =
+        "estimation:\n  estimators: [{name: t, kind: count_rule}]\n  check: {}\n";
 
     const CONTROLLERS: &str = "controllers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n    - {name: t, law: lookup_table}\n    - {name: s, law: skyhook_on_off}\n";
 
