@@ -10,7 +10,7 @@ CARGO_FLAGS = --release --workspace --locked
 SUSPLAB = $(CARGO_TARGET_DIR)/release/susplab
 PYTHON ?= python3
 
-.PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis controllers controllers-reference controllers-readme \
+.PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis controllers controllers-reference controllers-readme road-estimation road-estimation-reduced \
         thesis-check check-timing golden test pydeps bench fmt clean \
         slurm-up slurm-down look browserdeps viewerdeps
 
@@ -59,6 +59,18 @@ controllers-readme: controllers
 	@awk -v f=data/experiments/controllers/controllers_headline.md \
 	  '/<!-- controllers-headline:begin -->/ {print; while ((getline l < f) > 0) print l; skip=1; next} \
 	   /<!-- controllers-headline:end -->/ {skip=0} !skip' README.md > README.md.tmp && mv README.md.tmp README.md
+
+## Road estimators under sensor noise, speeds and loads
+## (experiments/road_estimation.yaml, 1,536 estimation runs); prints
+## data/experiments/road_estimation/estimation.md.
+road-estimation: build
+	$(SUSPLAB) run experiments/road_estimation.yaml
+	@cat data/experiments/road_estimation/estimation.md
+
+## The reduced benchmark the test suite runs (64 estimation runs).
+road-estimation-reduced: build
+	$(SUSPLAB) run experiments/road_estimation_reduced.yaml
+	@cat data/experiments/road_estimation_reduced/estimation.md
 
 ## The reading notes' §7 criteria on the full reproduction's outputs.
 thesis-check: thesis

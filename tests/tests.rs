@@ -2305,3 +2305,62 @@ fn reduced_estimation_benchmark() {
     let sum = read("estimation_summary.parquet");
     assert!(sum.num_rows() > 0);
 }
+
+/// Robust designs on the quick experiment: bad stochastic inputs are
+/// located one-line errors; a small robust study rebuilds the selection
+/// and thresholds from the robust Pareto set as their own variants and
+/// compares nominal and robust designs on the perturbed population.
+#[test]
+fn robust_designs_validate_and_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = repo().join("experiments/robust_design.yaml");
+    let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cases: [(&str, &str, &[&str]); 2] = [
+        (
+            "spread.yaml",
+            "name: x\nsweep: {mass_kg: [504.5]}\nrobust:\n  stochastic:\n    ms: {relative_normal: {sd: -0.1}}\n",
+            &["spread.yaml:5:5", "robust.stochastic.ms", "-0.1"],
+        ),
+        (
+            "samples.yaml",
+            "name: x\nsweep: {mass_kg: [504.5]}\nrobust:\n  samples: 5000\n",
+            &["samples.yaml:4:3", "robust.samples", "limit is 1024"],
+        ),
+    ];
+    for (name, text, expect) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
+        for x in expect {
+            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
+        }
+    }
+    let exp = write_quick_variant(dir.path(), "r.yaml", |t| {
+        t + "targets: [robust_evaluate, thresholds]\nrobust:\n  mass_kg: 504.5\n  stochastic:\n    ms: {relative_normal: {sd: 0.08}}\n    cs: {relative_uniform: {half_width: 0.15}}\n  samples: 4\n  population: 200\n"
+    });
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/quick");
+    for f in [
+        "selection/robust.parquet",
+        "thresholds/robust.parquet",
+        "selection.parquet",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let (t, _, _) = Lake::read_path(&out.join("robust_evaluate.parquet")).unwrap();
+    assert_eq!(t.num_rows(), 2 * 4 * 4);
+    let (w, lo, hi) = (
+        t.f64s("worst").unwrap(),
+        t.f64s("worst_ci95_low").unwrap(),
+        t.f64s("worst_ci95_high").unwrap(),
+    );
+    for i in 0..t.num_rows() {
+        assert!(lo[i] <= w[i] && w[i] <= hi[i], "row {i}");
+    }
+    assert!(t.i64s("n_cars").unwrap().iter().all(|&n| n == 200));
+}

@@ -560,6 +560,41 @@ pub const FIELDS: &[Field] = &[
         "count",
         "road seeds per (speed, mass, design), 1 .. 100 (4)",
     ),
+    f(
+        "robust",
+        "section",
+        "robust designs: the GA on a robust statistic over perturbed cars, selection and thresholds rebuilt from that Pareto set, nominal against robust on a perturbed population",
+    ),
+    f(
+        "robust.mass_kg",
+        "kg",
+        "sprung mass of the robust GA, one of sweep.mass_kg (its extremes normalise the objectives)",
+    ),
+    f(
+        "robust.stochastic",
+        "section",
+        "ms (sprung mass, kg), kt (tire stiffness, N/m), cs (damper tolerance, N·s/m), ks (spring rate, N/m): each fixed | {normal: {sd}} | {uniform: {half_width}} | {relative_normal: {sd}} | {relative_uniform: {half_width}}",
+    ),
+    f(
+        "robust.statistic",
+        "section",
+        "{mean_plus_k_sigma: {k}} (k >= 0) or {quantile: {q}} (0 <= q <= 1) over the samples of a design",
+    ),
+    f(
+        "robust.samples",
+        "count",
+        "perturbed cars per design in the GA (common random numbers), 1 .. 1024 (16)",
+    ),
+    f(
+        "robust.seed",
+        "seed",
+        "seed of the GA's samples; the comparison population uses seed + 1 (0)",
+    ),
+    f(
+        "robust.population",
+        "count",
+        "perturbed cars of the nominal-against-robust comparison, 10 .. 100000 (500)",
+    ),
 ];
 
 /// The entry of a concrete path (`courses.course1[0].s0` matches

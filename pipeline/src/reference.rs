@@ -266,7 +266,8 @@ mod tests {
              \x20 open_loop_design: B\n  baseline: t\n  check: {duration_s: 100, seeds: 2}\n\
              \x20 sensors:\n    - {name: i, noise_rms_m_s2: 0.1, bias_mg: 10, bits: 16, range_g: 16, sample_rate_hz: 100, dropout: {start_s: 1, duration_s: 1, mode: stuck}}\n\
              \x20   - {name: d, noise_density_ug: 150}\n    - {name: f, noise_fraction_of_class_a: 0.5}\n\
-             \x20 estimators:\n    - {name: t, kind: count_rule, hysteresis: 0.1, min_dwell_s: 5, known_noise: true}\n",
+             \x20 estimators:\n    - {name: t, kind: count_rule, hysteresis: 0.1, min_dwell_s: 5, known_noise: true}\n\
+             robust: {mass_kg: 504.5, stochastic: {ms: {relative_normal: {sd: 0.05}}}, statistic: {quantile: {q: 0.9}}, samples: 8, seed: 1, population: 100}\n",
             std::path::Path::new("full.yaml"),
         )
         .unwrap();
@@ -278,6 +279,8 @@ mod tests {
         // Sections whose leaves are documented as one line.
         paths.retain(|p| {
             !p.starts_with("controllers.hardware.sensors.")
+                && !p.starts_with("robust.stochastic.")
+                && !p.starts_with("robust.statistic.")
                 && !p.starts_with("controllers.laws[].lqr.")
         });
         let mut have: Vec<String> = paths

@@ -21,6 +21,7 @@ use std::path::{Path, PathBuf};
 
 pub mod controllers;
 pub mod estimation;
+pub mod robust;
 pub use controllers::{ControllerEntry, ControllersSpec, LawKind};
 use stages::laws::LawSpec;
 
@@ -127,6 +128,10 @@ pub struct Experiment {
     /// default; `experiment::estimation`).
     #[serde(default, skip_serializing_if = "estimation_empty")]
     pub estimation: estimation::EstimationSpec,
+    /// Robust designs under stochastic car parameters (none by default;
+    /// `experiment::robust`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robust: Option<robust::RobustDesignSpec>,
     /// Stages whose results are wanted; the DAG keeps only them, what they
     /// read, and the presentation nodes of what is kept (empty: every
     /// stage).
@@ -1026,6 +1031,9 @@ impl Experiment {
 
     fn validate_estimation(&self) -> Result<(), (String, String)> {
         let e = &self.estimation;
+        if let Some(r) = &self.robust {
+            r.validate(&self.sweep.mass_kg)?;
+        }
         e.validate(self.simulation.dt_s)?;
         if e.is_empty() {
             return Ok(());

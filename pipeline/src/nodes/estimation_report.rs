@@ -239,7 +239,7 @@ fn markdown(p: &Params, rows: &[Row], check: Option<&Table>) -> Result<String, N
     // 2. Per estimator, sensor, loop.
     let _ = writeln!(
         md,
-        "\n## Every estimator against the thesis' controller\n\nOver all speeds and masses: the worst group's false switches per hour, the mean share of time in the class state, the mean detection delay after a class change, the largest paired delay difference to the baseline (any speed, mass and change), missed changes (seeds × changes), and the mean paired change of the weighted RMS body acceleration (whole course). *Removes flipping*: zero false switches wherever the baseline has some; *on time*: no paired delay difference above one decision period.\n\n| estimator | sensor | loop | false switches/h (worst) | in class state | delay s (mean) | max extra delay s | missed | comfort change % | removes flipping | on time |\n|---|---|---|---|---|---|---|---|---|---|---|"
+        "\n## Every estimator against the thesis' controller\n\nOver all speeds and masses: the worst group's false switches per hour, the mean share of time in the class state, the mean detection delay after a class change, the paired delay difference to the baseline (mean over speeds, masses and changes, and the largest), missed changes (seeds × changes), and the mean paired change of the weighted RMS body acceleration (whole course). *Removes flipping*: zero false switches wherever the baseline has some; *on time*: no paired delay difference above one decision period.\n\n| estimator | sensor | loop | false switches/h (worst) | in class state | delay s (mean) | extra delay s (mean) | max extra delay s | missed | comfort change % | removes flipping | on time |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     let mut combos: Vec<(String, String, String)> = vec![];
     for r in rows {
@@ -277,6 +277,7 @@ fn markdown(p: &Params, rows: &[Row], check: Option<&Table>) -> Result<String, N
                 .filter(|x| x.is_finite())
                 .collect::<Vec<_>>(),
         );
+        let mean_extra = mean_of(&delays.iter().filter_map(|r| r.diff).collect::<Vec<_>>());
         let extra = delays
             .iter()
             .filter_map(|r| r.diff)
@@ -301,7 +302,12 @@ fn markdown(p: &Params, rows: &[Row], check: Option<&Table>) -> Result<String, N
         let yes = |b: bool| if b { "yes" } else { "no" };
         let _ = writeln!(
             md,
-            "| {e} | {s} | {l} | {worst:.1} | {share:.3} | {delay:.1} | {} | {missed:.0} | {} | {} | {} |",
+            "| {e} | {s} | {l} | {worst:.1} | {share:.3} | {delay:.1} | {} | {} | {missed:.0} | {} | {} | {} |",
+            if mean_extra.is_finite() {
+                format!("{mean_extra:+.1}")
+            } else {
+                "—".into()
+            },
             if extra.is_finite() {
                 format!("{extra:.1}")
             } else {

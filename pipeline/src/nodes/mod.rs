@@ -24,6 +24,8 @@
 //! | `estimation_run` | compute | estimator × sensor × loop × speed × mass × course × seed | road, selection (thresholds for `count_rule`) | ride metrics, switches, detection delays, confusion shares |
 //! | `estimation_summary` | compute | 1 | run@estimator@sensor@loop@run | every estimator against the thesis' controller: means, intervals, paired differences |
 //! | `estimation_check` | compute | 1 | selection | `rms_corrected` on stationary roads: bias and window spread against the analytic value |
+//! | `robust_pareto` | compute | 1 | extremes@m | NSGA-II on the robust objectives; adds `selection/robust` and `thresholds/robust` |
+//! | `robust_evaluate` | compute | 1 | selection, selection/robust | nominal against robust designs on perturbed cars: worst-case objectives with intervals |
 //! | `estimation_report` | presentation | 1 | estimation_summary, estimation_check | `estimation.md` |
 //! | `html` | presentation | 1 | report, figures, record@run (their `.md` and `.svg` side outputs) | `report.html` (keep it last: it lists every stage before it) |
 //!
@@ -57,6 +59,8 @@ pub mod pareto;
 pub mod record;
 pub mod report;
 pub mod road;
+pub mod robust_evaluate;
+pub mod robust_pareto;
 pub mod selection;
 pub mod tables;
 pub mod thresholds;
@@ -67,7 +71,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 23] = [
+pub static STAGES: [StageEntry; 25] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -84,6 +88,8 @@ pub static STAGES: [StageEntry; 23] = [
     entry::<estimation_run::EstimationRun>(),
     entry::<estimation_summary::EstimationSummary>(),
     entry::<estimation_check::EstimationCheck>(),
+    entry::<robust_pareto::RobustPareto>(),
+    entry::<robust_evaluate::RobustEvaluate>(),
     entry::<figures::Figures>(),
     entry::<record::Record>(),
     entry::<report::Report>(),
@@ -221,8 +227,7 @@ mod tests {
         }
     }
 
-    const ESTIMATION: &str =
-        "estimation:\n  estimators: [{name: t, kind: count_rule}]\n  check: {}\n";
+    const ESTIMATION: &str = "estimation:\n  estimators: [{name: t, kind: count_rule}]\n  check: {}\nrobust: {samples: 4}\n";
 
     const CONTROLLERS: &str = "controllers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n    - {name: t, law: lookup_table}\n    - {name: s, law: skyhook_on_off}\n";
 
