@@ -10,7 +10,7 @@ CARGO_FLAGS = --release --workspace --locked
 SUSPLAB = $(CARGO_TARGET_DIR)/release/susplab
 PYTHON ?= python3
 
-.PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis controllers controllers-reference controllers-readme road-estimation road-estimation-reduced \
+.PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis controllers controllers-reference controllers-readme road-estimation road-estimation-reduced robust-design \
         thesis-check check-timing golden test pydeps bench fmt clean \
         slurm-up slurm-down look browserdeps viewerdeps
 
@@ -66,6 +66,10 @@ controllers-readme: controllers
 road-estimation: build
 	$(SUSPLAB) run experiments/road_estimation.yaml
 	@cat data/experiments/road_estimation/estimation.md
+
+## Robust designs against the nominal ones (experiments/robust_design.yaml).
+robust-design: build
+	$(SUSPLAB) run experiments/robust_design.yaml
 
 ## The reduced benchmark the test suite runs (64 estimation runs).
 road-estimation-reduced: build

@@ -140,6 +140,9 @@ fn speed_key(v: f64) -> String {
 /// Group key: (estimator, sensor, loop, speed, mass bits, course, part, metric).
 type Key = (String, String, String, String, u64, String, String, String);
 
+/// One per-seed value: its group key, seed and value.
+type Obs = (Key, i64, Option<f64>);
+
 const KEYS: [&str; 8] = [
     "estimator",
     "sensor",
@@ -157,7 +160,7 @@ fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError> {
     // Baseline values by (speed, mass, course, seed, part, metric).
     type Pair = (String, u64, String, i64, String, String);
     let mut base: BTreeMap<Pair, f64> = BTreeMap::new();
-    let mut rows: Vec<(Key, i64, Option<f64>)> = vec![];
+    let mut rows: Vec<Obs> = vec![];
     for (tag, t) in inputs.all("run") {
         let mut it = tag.split('@');
         let (est, sen, lp) = (
@@ -214,7 +217,7 @@ fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError> {
             ));
         }
     }
-    let table_of = |sel: &dyn Fn(&(Key, i64, Option<f64>)) -> Option<f64>| {
+    let table_of = |sel: &dyn Fn(&Obs) -> Option<f64>| {
         let mut cols: [Vec<String>; 7] = Default::default();
         let (mut mass, mut val) = (vec![], vec![]);
         for r in &rows {
@@ -242,7 +245,7 @@ fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError> {
             .with_opt_f64("value", val)
             .build()
     };
-    let paired = |r: &(Key, i64, Option<f64>)| -> Option<(f64, f64)> {
+    let paired = |r: &Obs| -> Option<(f64, f64)> {
         let k = &r.0;
         let b = base.get(&(k.3.clone(), k.4, k.5.clone(), r.1, k.6.clone(), k.7.clone()))?;
         Some((r.2?, *b))
