@@ -10,7 +10,7 @@ CARGO_FLAGS = --release --workspace --locked
 SUSPLAB = $(CARGO_TARGET_DIR)/release/susplab
 PYTHON ?= python3
 
-.PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis controllers controllers-reference controllers-readme range-study pneumatic heavy-vehicle \
+.PHONY: all run build quick thesis thesis-published thesis-lag thesis-hysteresis controllers controllers-reference controllers-readme range-study pneumatic heavy-vehicle road-estimation road-estimation-reduced robust-design \
         thesis-check check-timing golden test pydeps bench fmt clean \
         slurm-up slurm-down look browserdeps viewerdeps
 

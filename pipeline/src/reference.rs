@@ -269,7 +269,13 @@ mod tests {
              \x20   - {name: h, law: hybrid, gain_ns_per_m: 2500, alpha: 0.5}\n\
              \x20   - {name: a, law: sh_add, crossover_hz: 1.5}\n\
              \x20   - {name: q, law: clipped_lqr, lqr: {q_accel: 1, q_tire: 1, q_stroke: 0, r: 1.0e-6}}\n\
-             vehicle_model: {kind: full_car}\n",
+             vehicle_model: {kind: full_car}\n\
+             estimation:\n  courses: [iso]\n  mass_kg: [504.5]\n  seeds: {count: 2, start: 0}\n  loops: [closed, open]\n\
+             \x20 open_loop_design: B\n  baseline: t\n  check: {duration_s: 100, seeds: 2}\n\
+             \x20 sensors:\n    - {name: i, noise_rms_m_s2: 0.1, bias_mg: 10, bits: 16, range_g: 16, sample_rate_hz: 100, dropout: {start_s: 1, duration_s: 1, mode: stuck}}\n\
+             \x20   - {name: d, noise_density_ug: 150}\n    - {name: f, noise_fraction_of_class_a: 0.5}\n\
+             \x20 estimators:\n    - {name: t, kind: count_rule, hysteresis: 0.1, min_dwell_s: 5, known_noise: true}\n\
+             robust: {mass_kg: 504.5, stochastic: {ms: {relative_normal: {sd: 0.05}}}, statistic: {quantile: {q: 0.9}}, samples: 8, seed: 1, population: 100}\n",
             std::path::Path::new("full.yaml"),
         )
         .unwrap();
@@ -281,6 +287,8 @@ mod tests {
         // Sections whose leaves are documented as one line.
         paths.retain(|p| {
             !p.starts_with("controllers.hardware.sensors.")
+                && !p.starts_with("robust.stochastic.")
+                && !p.starts_with("robust.statistic.")
                 && !p.starts_with("controllers.laws[].lqr.")
         });
         let mut have: Vec<String> = paths

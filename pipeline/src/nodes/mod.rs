@@ -30,6 +30,12 @@
 //! | `mdof_quality` | compute | model | mdof_bounds, archive@search | hypervolume with Monte Carlo error, NSGA-II minus Sobol' over seeds |
 //! | `mdof_report` | presentation | model | mdof_bounds, mdof_quality | `<model>.md` |
 //! | `pneumatic_report` | presentation | 1 | pneumatic_schedule, pneumatic_transitions, pneumatic_deviation | `pneumatic.md` |
+//! | `estimation_run` | compute | estimator × sensor × loop × speed × mass × course × seed | road, selection (thresholds for `count_rule`) | ride metrics, switches, detection delays, confusion shares |
+//! | `estimation_summary` | compute | 1 | run@estimator@sensor@loop@run | every estimator against the thesis' controller: means, intervals, paired differences |
+//! | `estimation_check` | compute | 1 | selection | `rms_corrected` on stationary roads: bias and window spread against the analytic value |
+//! | `robust_pareto` | compute | 1 | extremes@m | NSGA-II on the robust objectives; adds `selection/robust` and `thresholds/robust` |
+//! | `robust_evaluate` | compute | 1 | selection, selection/robust | nominal against robust designs on perturbed cars: worst-case objectives with intervals |
+//! | `estimation_report` | presentation | 1 | estimation_summary, estimation_check | `estimation.md` |
 //! | `html` | presentation | 1 | report, figures, record@run (their `.md` and `.svg` side outputs) | `report.html` (keep it last: it lists every stage before it) |
 //!
 //! **Targets.** An experiment's `targets` (compute stage names) keep only
@@ -47,6 +53,10 @@ pub mod control_run;
 pub mod controller;
 pub mod controllers;
 pub mod controllers_report;
+pub mod estimation_check;
+pub mod estimation_report;
+pub mod estimation_run;
+pub mod estimation_summary;
 pub mod evaluate;
 pub mod events;
 pub mod events_report;
@@ -69,6 +79,8 @@ pub mod pneumatic_transitions;
 pub mod record;
 pub mod report;
 pub mod road;
+pub mod robust_evaluate;
+pub mod robust_pareto;
 pub mod selection;
 pub mod tables;
 pub mod thresholds;
@@ -80,7 +92,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 30] = [
+pub static STAGES: [StageEntry; 36] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -102,6 +114,11 @@ pub static STAGES: [StageEntry; 30] = [
     entry::<pneumatic_transitions::PneumaticTransitions>(),
     entry::<pneumatic_run::PneumaticRunStage>(),
     entry::<pneumatic_deviation::PneumaticDeviation>(),
+    entry::<estimation_run::EstimationRun>(),
+    entry::<estimation_summary::EstimationSummary>(),
+    entry::<estimation_check::EstimationCheck>(),
+    entry::<robust_pareto::RobustPareto>(),
+    entry::<robust_evaluate::RobustEvaluate>(),
     entry::<figures::Figures>(),
     entry::<record::Record>(),
     entry::<report::Report>(),
@@ -110,6 +127,7 @@ pub static STAGES: [StageEntry; 30] = [
     entry::<mdof_report::MdofReport>(),
     entry::<pneumatic_report::PneumaticReport>(),
     entry::<events_report::EventsReport>(),
+    entry::<estimation_report::EstimationReport>(),
     entry::<html::Html>(),
 ];
 
@@ -305,7 +323,7 @@ mod tests {
     #[test]
     fn dispatch_table_is_complete() {
         let d = dag(&format!(
-            "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000]\n{CONTROLLERS}vehicle_model: {{kind: half_car}}\npneumatic: {{}}\n"
+            "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000]\n{CONTROLLERS}vehicle_model: {{kind: half_car}}\npneumatic: {{}}\n{ESTIMATION}"
         ));
         // `events_report` expands only over a course with an event.
         let e = dag(&format!(
@@ -379,6 +397,7 @@ mod tests {
         b.sort();
         assert_eq!(a, b);
     }
+    const ESTIMATION: &str = "estimation:\n  estimators: [{name: t, kind: count_rule}]\n  check: {}\nrobust: {samples: 4}\n";
 
     const CONTROLLERS: &str = "controllers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n    - {name: t, law: lookup_table}\n    - {name: s, law: skyhook_on_off}\n";
 
