@@ -2158,7 +2158,7 @@ fn report_html_renders_in_chromium() {
 
 /// A sweep over the tire with three values shares every node the tire
 /// does not reach (the roads), says so in `plan`, publishes each variant in
-/// its folder and one stacked `tables.parquet` with the swept column; two
+/// its folder and one stacked `tables_4.parquet` with the swept column; two
 /// variants compare paired (same roads).
 #[test]
 fn a_field_sweep_shares_nodes_and_compares_paired() {
@@ -2188,7 +2188,17 @@ fn a_field_sweep_shares_nodes_and_compares_paired() {
             "{v}"
         );
     }
-    let (t, _, _) = Lake::read_path(&out.join("tables.parquet")).unwrap();
+    // Another tire is not the thesis' car: its report says so.
+    let md = std::fs::read_to_string(out.join("tire_stiffness_n_per_m-150000/tables.md")).unwrap();
+    assert!(
+        md.contains(
+            "**Not the thesis' car:** the thesis' published columns are left out: vehicle differ(s)"
+        ),
+        "{md}"
+    );
+    let md = std::fs::read_to_string(out.join("tire_stiffness_n_per_m-170000/tables.md")).unwrap();
+    assert!(!md.contains("Not the thesis' car"), "{md}");
+    let (t, _, _) = Lake::read_path(&out.join("tables_4.parquet")).unwrap();
     let mut tires: Vec<u64> = t
         .f64s("vehicle.tire_stiffness_n_per_m")
         .unwrap()

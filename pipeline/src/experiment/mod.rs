@@ -1173,6 +1173,29 @@ impl Experiment {
         vm.validate(passive)
     }
 
+    /// Why the thesis' published Tables 4-x do not compare with this
+    /// experiment's, if they do not: a vehicle, design space or band other
+    /// than the thesis' (`None`: they compare where a course's segments
+    /// are the thesis' own).
+    pub fn thesis_mismatch(&self) -> Option<String> {
+        let mut why = vec![];
+        if self.vehicle != VehicleSpec::default() {
+            why.push("vehicle");
+        }
+        if self.design_space != DesignSpaceSpec::default() {
+            why.push("design_space");
+        }
+        if self.objectives.band_hz != ObjectivesSpec::default().band_hz {
+            why.push("objectives.band_hz");
+        }
+        (!why.is_empty()).then(|| {
+            format!(
+                "the thesis' published columns are left out: {} differ(s) from the thesis'",
+                why.join(", ")
+            )
+        })
+    }
+
     /// The courses the estimators drive (`estimation.courses`, default
     /// `sweep.course`).
     pub fn estimation_courses(&self) -> Vec<String> {
@@ -1491,6 +1514,16 @@ mod tests {
         assert_eq!(e.sweep.mass_kg, vec![454.5, 504.5, 554.5]);
         assert_eq!(e.sweep.seed.values().len(), 20);
         assert_eq!(e.courses.len(), 3);
+    }
+
+    /// The thesis' published values compare only with the thesis' car,
+    /// box and band.
+    #[test]
+    fn published_values_need_the_thesis_car() {
+        assert_eq!(parse("name: t\n").unwrap().thesis_mismatch(), None);
+        let e = parse("name: t\nvehicle:\n  tire_stiffness_n_per_m: 150000\ndesign_space:\n  cs_ns_per_m: [1000, 4500]\n").unwrap();
+        let why = e.thesis_mismatch().unwrap();
+        assert!(why.contains("vehicle, design_space"), "{why}");
     }
 
     #[test]

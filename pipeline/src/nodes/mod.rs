@@ -381,7 +381,7 @@ mod tests {
                 .is_some()
         );
         let stacked = d.by_label("variants/tables").unwrap();
-        assert_eq!(d.nodes[stacked].stable_name(), "tables.parquet");
+        assert_eq!(d.nodes[stacked].stable_name(), "tables_4.parquet");
         assert_eq!(d.nodes[stacked].inputs.len(), 3);
         // The variant of the file's own value is the unswept experiment.
         let same =

@@ -23,6 +23,10 @@ pub struct Params {
     pub experiment: String,
     /// Masses \[kg\], in sweep order.
     pub masses: Vec<f64>,
+    /// Why the thesis' values do not compare, when they do not
+    /// ([`Experiment::thesis_mismatch`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thesis_mismatch: Option<String>,
 }
 
 impl Stage for Report {
@@ -57,6 +61,7 @@ impl Stage for Report {
         let p = Params {
             experiment: exp.name.clone(),
             masses: exp.sweep.mass_kg.clone(),
+            thesis_mismatch: exp.thesis_mismatch(),
         };
         dag.add::<Report>("", &p, inputs)?;
         Ok(())
@@ -87,6 +92,12 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         md,
         "Every number below was computed by this run. Columns headed *published* are the thesis' values, shown for comparison only.\n"
     );
+    if let Some(why) = &p.thesis_mismatch {
+        let _ = writeln!(
+            md,
+            "**Not the thesis' car:** {why}, so Tables 4-x show none; the published columns of Tables 3-x describe the thesis' car, not this one.\n"
+        );
+    }
 
     // Table 3-1.
     let _ = writeln!(

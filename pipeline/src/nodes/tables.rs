@@ -2,8 +2,9 @@
 //! `evaluate` run into mean, 95 % interval and seed count per (course,
 //! mass, part, suspension, metric), with the paired per-seed improvement
 //! and its interval ([`crate::montecarlo::aggregate`], a polars group-by),
-//! and the thesis' published values in labelled columns where the course
-//! is one of the thesis' own. The primary table holds the thesis' three
+//! and the thesis' published values in labelled columns where the vehicle,
+//! the design space and the course are the thesis' own (the course matched
+//! by its segments, not its name). The primary table holds the thesis' three
 //! metrics; `all_metrics.parquet` beside it holds every metric.
 
 use super::common::SegmentP;
@@ -27,6 +28,21 @@ pub struct Params {
     pub courses: BTreeMap<String, Vec<SegmentP>>,
     /// Masses \[kg\].
     pub masses: Vec<f64>,
+    /// Whether the thesis' published values compare at all: the vehicle,
+    /// the design space and the band are the thesis' own
+    /// ([`Experiment::thesis_mismatch`]); the courses are then matched by
+    /// their segments. Written only when false, so the keys of the thesis
+    /// experiments do not move.
+    #[serde(default = "yes", skip_serializing_if = "is_yes")]
+    pub published: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_yes(b: &bool) -> bool {
+    *b
 }
 
 /// Output columns and units (`mean`, `ci95_*`, `published` in the unit of
@@ -84,6 +100,7 @@ impl Stage for Tables {
                 .map(|c| (c.clone(), super::common::segments_of(exp, c)))
                 .collect(),
             masses: exp.sweep.mass_kg.clone(),
+            published: exp.thesis_mismatch().is_none(),
         };
         let inputs = evaluate_inputs(dag);
         dag.add::<Tables>("", &p, inputs)?;
@@ -95,6 +112,7 @@ impl Stage for Tables {
         let courses = p
             .courses
             .iter()
+            .filter(|_| p.published)
             .map(|(k, v)| {
                 (
                     k.clone(),

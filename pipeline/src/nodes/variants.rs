@@ -3,7 +3,7 @@
 //! (`tables`, `selection`, `controllers`, …) that stacks that stage's table
 //! of every variant, with the variant's name, its label and one column per
 //! swept field prepended. It is published under the stage's own name
-//! (`tables.parquet` beside the variant folders), so a study is analysed as
+//! (`tables_4.parquet` beside the variant folders), so a study is analysed as
 //! one table: `df.group_by("design_space.cs_ns_per_m")`.
 //!
 //! A swept value that is a number becomes a `f64` column; any other value
@@ -93,8 +93,12 @@ impl Stage for Variants {
         Ok(Output::table(all))
     }
 
+    /// The stacked stage's own stable name (`tables_4.parquet` for
+    /// `tables`), at the top of the study's folder.
     fn stable_name(variant: &str) -> String {
-        format!("{variant}.parquet")
+        crate::nodes::stage(variant)
+            .map(|s| (s.stable_name)(""))
+            .unwrap_or_else(|| format!("{variant}.parquet"))
     }
 
     fn side_name(variant: &str, side: &str) -> String {
