@@ -2230,6 +2230,54 @@ fn a_field_sweep_shares_nodes_and_compares_paired() {
     assert_eq!(counts(&again).0, 0);
 }
 
+/// Pinned designs (`selection.designs`) and thresholds (`source: given`)
+/// are the ones the controller uses: the `selection` table's Table 3-6
+/// rows and the `thresholds` table's `used` column are exactly the file's.
+#[test]
+fn pinned_designs_and_thresholds_are_used() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "pinned.yaml", |t| {
+        t.replace("name: quick", "name: pinned")
+            + "selection:\n  designs: [[17600, 2000], [22500, 2800], [28400, 3200], [35200, 4500]]\n\
+               thresholds:\n  source: given\n  values: [[20, 10, 5], [16, 8, 4], [15, 7.5, 3.75], [12, 6, 3]]\n"
+    });
+    let run = run_in(dir.path(), &["run", exp.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let out = dir.path().join("data/experiments/pinned");
+    let (sel, _, _) = Lake::read_path(&out.join("selection.parquet")).unwrap();
+    let scope = sel.strs("scope").unwrap();
+    let rows: Vec<(f64, f64)> = (0..sel.num_rows())
+        .filter(|&i| scope[i] == "all_masses")
+        .map(|i| (sel.f64s("ks").unwrap()[i], sel.f64s("cs").unwrap()[i]))
+        .collect();
+    assert_eq!(
+        rows,
+        [
+            (17600.0, 2000.0),
+            (22500.0, 2800.0),
+            (28400.0, 3200.0),
+            (35200.0, 4500.0)
+        ]
+    );
+    let (th, _, _) = Lake::read_path(&out.join("thresholds.parquet")).unwrap();
+    let table = th.strs("table").unwrap();
+    let used: Vec<f64> = (0..th.num_rows())
+        .filter(|&i| table[i] == "3-8")
+        .map(|i| th.f64s("used").unwrap()[i])
+        .collect();
+    assert_eq!(
+        used,
+        [
+            20.0, 10.0, 5.0, 16.0, 8.0, 4.0, 15.0, 7.5, 3.75, 12.0, 6.0, 3.0
+        ]
+    );
+    let md = std::fs::read_to_string(out.join("tables.md")).unwrap();
+    assert!(
+        md.contains("| Table 3-6 | pinned | D | 17600.00 | 2000.00 |"),
+        "{md}"
+    );
+}
+
 /// Every file of `tests/mistakes/` is a mistake a newcomer makes, with the
 /// one-line message it must get (`# expect:`) and whether it is an error
 /// (exit 2 before any stage runs, with `file:line:col`) or a plausibility

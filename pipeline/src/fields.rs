@@ -278,6 +278,11 @@ pub const FIELDS: &[Field] = &[
         "roughness of the road the cap is evaluated on",
     ),
     f(
+        "selection.designs",
+        "[N/m, N·s/m]",
+        "pinned [ks, cs] for the states D, C, B, A, used instead of Table 3-6's picks (absent: picked from the Pareto sets)",
+    ),
+    f(
         "thresholds",
         "section",
         "the controller's thresholds (Tables 3-7, 3-8)",

@@ -298,6 +298,7 @@ mod tests {
             .collect();
         have.push("sweep.seed.count".into());
         have.push("thresholds.values".into());
+        have.push("selection.designs".into());
         have.push("sweep.seed.start".into());
         // The field sweep is skipped when empty (every shipped experiment
         // but the studies); its entries are user paths.

@@ -468,6 +468,11 @@ pub struct SelectionSpec {
     pub rules: Vec<Rule>,
     /// Road class whose mean roughness the D rule's suspension cap uses.
     pub cap_road_s0: f64,
+    /// Pinned designs `[ks N/m, cs N·s/m]` for the controller states D, C,
+    /// B, A (in that order), used in place of the mass-invariant picks of
+    /// Table 3-6; the per-mass picks are still made and reported.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub designs: Option<[[f64; 2]; 4]>,
 }
 
 impl Default for SelectionSpec {
@@ -475,6 +480,7 @@ impl Default for SelectionSpec {
         Self {
             rules: Rule::thesis(),
             cap_road_s0: 256e-6,
+            designs: None,
         }
     }
 }
@@ -1056,6 +1062,16 @@ impl Experiment {
                     self.selection.rules.len()
                 ),
             ));
+        }
+        if let Some(d) = &self.selection.designs {
+            for (i, [ks, cs]) in d.iter().enumerate() {
+                stages::vehicle::Suspension::new(*ks, *cs).map_err(|e| {
+                    (
+                        format!("selection.designs[{i}]"),
+                        format!("{e} (each design is [ks in N/m, cs in N·s/m], for D, C, B, A in that order)"),
+                    )
+                })?;
+            }
         }
         let t = &self.thresholds;
         stages::vehicle::Vehicle::new(t.mass_kg, v.unsprung_mass_kg, v.tire_stiffness_n_per_m)

@@ -206,7 +206,12 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
             } else {
                 "per mass"
             },
-            m,
+            // A pinned design (selection.designs) has no mass it came from.
+            if m.is_nan() {
+                "pinned".to_string()
+            } else {
+                m.to_string()
+            },
             c,
             sel.f64s("ks")?[i],
             sel.f64s("cs")?[i],

@@ -83,6 +83,8 @@ impl Stage for RobustPareto {
                 kt: exp.vehicle.tire_stiffness_n_per_m,
             },
             objectives: ObjectivesP::of(exp),
+            // The robust set's own picks, never the pinned designs.
+            designs: None,
         };
         let s = dag.add::<super::selection::Selection>(
             VARIANT,

@@ -43,6 +43,10 @@ pub struct Params {
     pub vehicle: UnsprungP,
     /// Objective evaluation (band, speed, nodes of the cap evaluation).
     pub objectives: ObjectivesP,
+    /// Pinned `[ks, cs]` for D, C, B, A (`selection.designs`), in place of
+    /// the mass-invariant picks; absent (and not in the key) otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub designs: Option<[[f64; 2]; 4]>,
 }
 
 /// Output columns and units.
@@ -81,6 +85,7 @@ impl Stage for Selection {
                 kt: exp.vehicle.tire_stiffness_n_per_m,
             },
             objectives: ObjectivesP::of(exp),
+            designs: exp.selection.designs,
         };
         dag.add::<Selection>("", &p, inputs)?;
         Ok(())
@@ -115,6 +120,22 @@ impl Stage for Selection {
                 row.push((ks[i], cs[i], norm[i]));
             }
             picks.push(row);
+        }
+        // Pinned designs stand for Table 3-6 (no mass, no normalised
+        // objectives: they are not picks from this run's Pareto sets).
+        if let Some(pinned) = p.designs {
+            for (rule, [ks, cs]) in p.rules.iter().zip(pinned) {
+                out.push(
+                    "all_masses",
+                    f64::NAN,
+                    &rule.class,
+                    ks,
+                    cs,
+                    [f64::NAN; 4],
+                    f64::NAN,
+                );
+            }
+            return Ok(Output::table(out.build()?));
         }
         // Mass-invariant designs (Table 3-6).
         for (ri, rule) in p.rules.iter().enumerate() {
