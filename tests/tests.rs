@@ -2243,6 +2243,23 @@ fn pinned_designs_and_thresholds_are_used() {
     });
     let run = run_in(dir.path(), &["run", exp.to_str().unwrap()]);
     assert!(run.status.success(), "{}", stderr(&run));
+    // The run ends with its headline, where the tables are, and a word on
+    // its size (two seeds).
+    let err = stderr(&run);
+    assert!(
+        err.contains(
+            "headline: improvement of the semi-active car over passive [%], whole course, 504.5 kg"
+        ),
+        "{err}"
+    );
+    assert!(
+        err.contains("short      sprung_accel_rms") && err.contains("(2 seed(s): no interval)"),
+        "{err}"
+    );
+    assert!(
+        err.contains("pinned/tables.md") && err.contains("a smoke test, not a result"),
+        "{err}"
+    );
     let out = dir.path().join("data/experiments/pinned");
     let (sel, _, _) = Lake::read_path(&out.join("selection.parquet")).unwrap();
     let scope = sel.strs("scope").unwrap();

@@ -349,6 +349,81 @@ fn results_dir(ws: &Workspace, arg: &str) -> Result<PathBuf, Failure> {
     )))
 }
 
+/// What `run` ends with: the computed headline (the controllers' or
+/// events' headline file, else Tables 4-x's whole-course improvements at
+/// the middle mass), where the tables and the report are, and a word when
+/// the run is too small to be a result.
+fn headline(ws: &Workspace, exp: &Experiment) -> Vec<String> {
+    let dir = ws.experiment_dir(&exp.name);
+    let mut out = vec![];
+    if !exp.variants.is_empty() {
+        out.push(format!(
+            "variants in {}: {}; compare two with `susplab compare {}/{} {}/{}`",
+            dir.display(),
+            exp.variants
+                .iter()
+                .map(|v| v.dir.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+            exp.name,
+            exp.variants[0].dir,
+            exp.name,
+            exp.variants[exp.variants.len().min(2) - 1].dir,
+        ));
+        return out;
+    }
+    for f in ["controllers_headline.md", "events_headline.md"] {
+        if let Ok(t) = std::fs::read_to_string(dir.join(f)) {
+            out.extend(t.lines().take(40).map(str::to_string));
+        }
+    }
+    if out.is_empty()
+        && let Ok((t, _, _)) = crate::lake::Lake::read_path(&dir.join("tables_4.parquet"))
+        && let (Ok(c), Ok(m), Ok(p), Ok(su), Ok(me), Ok(imp), Ok(lo), Ok(hi), Ok(n)) = (
+            t.strs("course"),
+            t.f64s("mass_kg"),
+            t.strs("part"),
+            t.strs("suspension"),
+            t.strs("metric"),
+            t.opt_f64s("improvement_pct"),
+            t.opt_f64s("improvement_ci95_low"),
+            t.opt_f64s("improvement_ci95_high"),
+            t.i64s("n_seeds"),
+        )
+    {
+        let masses = &exp.sweep.mass_kg;
+        let mid = masses[masses.len() / 2];
+        out.push(format!(
+            "headline: improvement of the semi-active car over passive [%], whole course, {mid} kg, mean [95 % interval]"
+        ));
+        for i in 0..t.num_rows() {
+            if m[i] == mid && p[i] == "whole" && su[i] == "semi_active" {
+                let cell = match (imp[i], lo[i], hi[i]) {
+                    (Some(v), Some(a), Some(b)) if n[i] >= 3 => {
+                        format!("{v:+.1} [{a:+.1}, {b:+.1}]")
+                    }
+                    (Some(v), _, _) => format!("{v:+.1} ({} seed(s): no interval)", n[i]),
+                    _ => "—".into(),
+                };
+                out.push(format!("  {:<10} {:<28} {cell}", c[i], me[i]));
+            }
+        }
+    }
+    for f in ["tables.md", crate::nodes::html::PAGE] {
+        let p = dir.join(f);
+        if p.exists() {
+            out.push(format!("  {}", p.display()));
+        }
+    }
+    if exp.sweep.seed.count() < 3 && !out.is_empty() {
+        out.push(format!(
+            "  ({} road seed(s): a smoke test, not a result; `make thesis` runs the reproduction)",
+            exp.sweep.seed.count()
+        ));
+    }
+    out
+}
+
 fn stages_of(names: &[String]) -> Result<Vec<String>, Failure> {
     names
         .iter()
@@ -454,6 +529,11 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                         )
                     }
                 );
+            }
+            if !cli.quiet {
+                for l in headline(&ws, &exp) {
+                    eprintln!("{l}");
+                }
             }
             Ok(())
         }
