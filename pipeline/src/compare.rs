@@ -193,22 +193,21 @@ impl Side {
     }
 }
 
+/// Sample standard deviation (NaN below 2 samples).
+fn sd(x: &[f64]) -> f64 {
+    let n = x.len();
+    if n < 2 {
+        return f64::NAN;
+    }
+    let m = x.iter().sum::<f64>() / n as f64;
+    (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+}
+
 /// Mean, 95 % half-width (NaN below 2 samples), count.
 fn stats(x: &[f64]) -> (f64, f64, usize) {
     let n = x.len();
     let mean = x.iter().sum::<f64>() / n as f64;
-    let sd = if n > 1 {
-        (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
-    } else {
-        f64::NAN
-    };
-    (mean, ci95_half(sd, n as i64), n)
-}
-
-fn sd(x: &[f64]) -> f64 {
-    let n = x.len() as f64;
-    let m = x.iter().sum::<f64>() / n;
-    (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    (mean, ci95_half(sd(x), n as i64), n)
 }
 
 fn cell(mean: f64, half: f64, n: usize) -> String {

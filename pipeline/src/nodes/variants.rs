@@ -56,6 +56,10 @@ impl Stage for Variants {
     }
 
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
+        // A field is a number column when every variant's value is one.
+        let numeric: Vec<bool> = (0..p.fields.len())
+            .map(|j| p.rows.iter().all(|(_, _, vs)| vs[j].is_number()))
+            .collect();
         let mut all = Table::new();
         for (dir, label, values) in &p.rows {
             let t = inputs.tagged("variant", dir)?;
@@ -64,10 +68,7 @@ impl Stage for Variants {
                 Column::new("variant", ColumnData::Str(vec![dir.clone(); n])),
                 Column::new("variant_label", ColumnData::Str(vec![label.clone(); n])),
             ];
-            for (f, v) in p.fields.iter().zip(values) {
-                let numeric = p.rows.iter().all(|(_, _, vs)| {
-                    vs[p.fields.iter().position(|x| x == f).unwrap_or(0)].is_number()
-                });
+            for ((f, v), &numeric) in p.fields.iter().zip(values).zip(&numeric) {
                 let data = if numeric {
                     ColumnData::F64(vec![v.as_f64().unwrap_or(f64::NAN); n])
                 } else {
