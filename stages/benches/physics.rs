@@ -27,6 +27,16 @@ fn frequency_domain(c: &mut Criterion) {
     g.bench_function("design_4000_points", |b| {
         b.iter(|| black_box(grid.evaluate(black_box(&car()))))
     });
+    // 200 designs (one row of the thesis' reference grid) through the
+    // four-lane batched kernel; throughput counts design × node pairs.
+    let v = car().vehicle;
+    let row: Vec<Suspension> = (0..200)
+        .map(|j| Suspension::new(26400.0, 300.0 + 20.0 * j as f64).unwrap())
+        .collect();
+    g.throughput(Throughput::Elements((grid.len() * row.len()) as u64));
+    g.bench_function("many_200_designs_4000_points", |b| {
+        b.iter(|| black_box(grid.evaluate_many(&v, black_box(&row))))
+    });
     g.finish();
 }
 

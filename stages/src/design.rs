@@ -53,6 +53,31 @@ impl Problem for DesignProblem<'_> {
             self.grid,
         )));
     }
+    /// Four designs per pass over the grid ([`SpectralGrid::evaluate_many`]),
+    /// bit-identical to [`Problem::evaluate`] design by design.
+    fn evaluate_batch(&self, xs: &[Vec<f64>], out: &mut [Vec<f64>]) {
+        let designs: Vec<Suspension> = xs
+            .iter()
+            .map(|x| {
+                let (ks, cs) = self.space.clamp(x[0], x[1]);
+                Suspension::new(ks, cs)
+                    .unwrap_or_else(|_| unreachable!("clamped into a positive box"))
+            })
+            .collect();
+        for (m, o) in self
+            .grid
+            .evaluate_many(&self.vehicle, &designs)
+            .iter()
+            .zip(out.iter_mut())
+        {
+            o.copy_from_slice(&objectives::as_minimised(&[
+                m.sprung_accel_weighted_rms,
+                m.suspension_deflection_rms,
+                m.tire_deflection_rms,
+                m.natural_frequency_hz,
+            ]));
+        }
+    }
 }
 
 /// Spreads of the normalised objectives between masses (module doc).

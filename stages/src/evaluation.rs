@@ -76,9 +76,28 @@ pub fn parts(profile: &Profile) -> Vec<Part> {
 /// to five separate calls (tested) at a fifth of their latency.
 pub fn part_metrics(h: &History, parts: &[Part]) -> Vec<[f64; 5]> {
     let wk = WkFilter::apply(h.dt, &h.sprung_accel);
+    metrics_with_wk(h, &wk, parts)
+}
+
+/// [`part_metrics`] of two histories of one profile, their `Wk` filters run
+/// side by side ([`WkFilter::apply_pair`]); bit-identical to two calls.
+pub fn part_metrics_pair(
+    a: &History,
+    b: &History,
+    parts: &[Part],
+) -> (Vec<[f64; 5]>, Vec<[f64; 5]>) {
+    let (wa, wb) = WkFilter::apply_pair(a.dt, &a.sprung_accel, &b.sprung_accel);
+    (
+        metrics_with_wk(a, &wa, parts),
+        metrics_with_wk(b, &wb, parts),
+    )
+}
+
+/// RMS per part of the five signals, `wk` the weighted sprung acceleration.
+fn metrics_with_wk(h: &History, wk: &[f64], parts: &[Part]) -> Vec<[f64; 5]> {
     let sig: [&[f64]; 5] = [
         &h.sprung_accel,
-        &wk,
+        wk,
         &h.suspension_deflection,
         &h.tire_deflection,
         &h.unsprung_accel,
@@ -190,14 +209,16 @@ pub fn simulate_pair(
 ) -> Result<PairRun, ModelError> {
     let dt = profile.dt;
     let total = profile.steps() as f64 * dt;
-    let hp = sim::simulate_history_observed(vehicle, profile, &mut Passive(passive), &mut |t| {
-        progress(0.5 * t / total, "passive")
-    })?;
     let lut = LookupTable::new(semi.lookup, semi.thresholds)?;
     let mut pol = Switched::new(lut, semi.designs, dt, semi.stiffness_lag_s)?;
-    let hs = sim::simulate_history_observed(vehicle, profile, &mut pol, &mut |t| {
-        progress(0.5 + 0.5 * t / total, "semi-active")
-    })?;
+    // Both cars in one loop (bit-identical to two runs; faster).
+    let [hp, hs] = sim::simulate_histories_lockstep(
+        vehicle,
+        profile,
+        &mut Passive(passive),
+        &mut pol,
+        &mut |t| progress(t / total, "passive and semi-active"),
+    )?;
     Ok(PairRun {
         passive: hp,
         semi_active: hs,

@@ -244,6 +244,187 @@ impl SpectralGrid {
     }
 }
 
+/// Designs evaluated side by side by [`SpectralGrid::evaluate_many`].
+const LANES: usize = 4;
+
+/// The six integrals of [`SpectralGrid::evaluate`] for [`LANES`] designs of
+/// one vehicle at once: `[s_as, s_at, s_ak, s_z, s_y, s_au]` per lane.
+///
+/// Every lane performs exactly the scalar kernel's operations in the same
+/// order (IEEE-754 additions and multiplications, no fused multiply-add), so
+/// each lane's sums are bit-identical to [`SpectralGrid::evaluate`] for that
+/// design; the lanes only let the compiler keep several independent
+/// dependency chains (and vector registers) busy per node.
+#[inline(always)]
+fn sums_lanes(
+    g: &SpectralGrid,
+    ms: f64,
+    mus: f64,
+    kt: f64,
+    ks: [f64; LANES],
+    cs: [f64; LANES],
+) -> [[f64; LANES]; 6] {
+    let kt2 = kt * kt;
+    let mut acc = [[0.0f64; LANES]; 6];
+    for i in 0..g.w.len() {
+        let (w, w2, q, qt, qk) = (g.w[i], g.w2[i], g.q[i], g.qt[i], g.qk[i]);
+        for l in 0..LANES {
+            let (ks, cs) = (ks[l], cs[l]);
+            let ai = w * cs;
+            let d1r = ks - w2 * ms;
+            let d2r = ks + kt - w2 * mus;
+            let det_r = d1r * d2r - ks * ks;
+            let det_i = ai * (d1r + d2r) - 2.0 * ks * ai;
+            let inv = 1.0 / (det_r * det_r + det_i * det_i);
+            let a2 = ks * ks + ai * ai;
+            let d12 = d1r * d1r + ai * ai;
+            let xs2 = a2 * kt2 * inv;
+            let xus2 = d12 * kt2 * inv;
+            let z2 = w2 * w2 * ms * ms * kt2 * inv;
+            let yr = d1r * kt - det_r;
+            let yi = ai * kt - det_i;
+            let y2 = (yr * yr + yi * yi) * inv;
+            let acc_s = w2 * w2 * xs2;
+            acc[0][l] += acc_s * q;
+            acc[1][l] += acc_s * qt;
+            acc[2][l] += acc_s * qk;
+            acc[3][l] += z2 * q;
+            acc[4][l] += y2 * q;
+            acc[5][l] += w2 * w2 * xus2 * q;
+        }
+    }
+    acc
+}
+
+/// [`sums_lanes`] written with AVX2 intrinsics (four f64 per register).
+/// Only plain vector adds, subtracts, multiplies and divides — no FMA — in
+/// the scalar kernel's order, so every lane equals the scalar result bit
+/// for bit.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn sums_lanes_avx2(
+    g: &SpectralGrid,
+    ms: f64,
+    mus: f64,
+    kt: f64,
+    ks: [f64; LANES],
+    cs: [f64; LANES],
+) -> [[f64; LANES]; 6] {
+    use std::arch::x86_64::*;
+    let kt2 = kt * kt;
+    let ksv = _mm256_set_pd(ks[3], ks[2], ks[1], ks[0]);
+    let csv = _mm256_set_pd(cs[3], cs[2], cs[1], cs[0]);
+    let ksks = _mm256_mul_pd(ksv, ksv);
+    let (msv, musv, ktv, kt2v) = (
+        _mm256_set1_pd(ms),
+        _mm256_set1_pd(mus),
+        _mm256_set1_pd(kt),
+        _mm256_set1_pd(kt2),
+    );
+    let (one, two) = (_mm256_set1_pd(1.0), _mm256_set1_pd(2.0));
+    let two_ks = _mm256_mul_pd(two, ksv);
+    let ks_kt = _mm256_add_pd(ksv, ktv);
+    let mut acc = [_mm256_setzero_pd(); 6];
+    for i in 0..g.w.len() {
+        let w = _mm256_set1_pd(g.w[i]);
+        let w2 = _mm256_set1_pd(g.w2[i]);
+        let ai = _mm256_mul_pd(w, csv);
+        let d1r = _mm256_sub_pd(ksv, _mm256_mul_pd(w2, msv));
+        let d2r = _mm256_sub_pd(ks_kt, _mm256_mul_pd(w2, musv));
+        let det_r = _mm256_sub_pd(_mm256_mul_pd(d1r, d2r), ksks);
+        let det_i = _mm256_sub_pd(
+            _mm256_mul_pd(ai, _mm256_add_pd(d1r, d2r)),
+            _mm256_mul_pd(two_ks, ai),
+        );
+        let inv = _mm256_div_pd(
+            one,
+            _mm256_add_pd(_mm256_mul_pd(det_r, det_r), _mm256_mul_pd(det_i, det_i)),
+        );
+        let aiai = _mm256_mul_pd(ai, ai);
+        let a2 = _mm256_add_pd(ksks, aiai);
+        let d12 = _mm256_add_pd(_mm256_mul_pd(d1r, d1r), aiai);
+        let xs2 = _mm256_mul_pd(_mm256_mul_pd(a2, kt2v), inv);
+        let xus2 = _mm256_mul_pd(_mm256_mul_pd(d12, kt2v), inv);
+        // w2 * w2 * ms * ms * kt2 * inv, left to right as in the scalar code.
+        let w4 = _mm256_mul_pd(w2, w2);
+        let z2 = _mm256_mul_pd(
+            _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(w4, msv), msv), kt2v),
+            inv,
+        );
+        let yr = _mm256_sub_pd(_mm256_mul_pd(d1r, ktv), det_r);
+        let yi = _mm256_sub_pd(_mm256_mul_pd(ai, ktv), det_i);
+        let y2 = _mm256_mul_pd(
+            _mm256_add_pd(_mm256_mul_pd(yr, yr), _mm256_mul_pd(yi, yi)),
+            inv,
+        );
+        let acc_s = _mm256_mul_pd(w4, xs2);
+        let (q, qt, qk) = (
+            _mm256_set1_pd(g.q[i]),
+            _mm256_set1_pd(g.qt[i]),
+            _mm256_set1_pd(g.qk[i]),
+        );
+        acc[0] = _mm256_add_pd(acc[0], _mm256_mul_pd(acc_s, q));
+        acc[1] = _mm256_add_pd(acc[1], _mm256_mul_pd(acc_s, qt));
+        acc[2] = _mm256_add_pd(acc[2], _mm256_mul_pd(acc_s, qk));
+        acc[3] = _mm256_add_pd(acc[3], _mm256_mul_pd(z2, q));
+        acc[4] = _mm256_add_pd(acc[4], _mm256_mul_pd(y2, q));
+        acc[5] = _mm256_add_pd(acc[5], _mm256_mul_pd(_mm256_mul_pd(w4, xus2), q));
+    }
+    let mut out = [[0.0; LANES]; 6];
+    for (o, a) in out.iter_mut().zip(acc) {
+        // SAFETY: `o` is four f64, exactly one unaligned 256-bit store.
+        unsafe { _mm256_storeu_pd(o.as_mut_ptr(), a) };
+    }
+    out
+}
+
+impl SpectralGrid {
+    /// [`SpectralGrid::evaluate`] for many suspensions of one vehicle:
+    /// element `k` of the result is bit-identical to
+    /// `self.evaluate(&QuarterCar::new(*vehicle, designs[k]))` (tested),
+    /// computed four designs per pass over the nodes (with AVX2 where the
+    /// CPU has it). The grid, the GA populations and the selection's cap
+    /// checks evaluate thousands of designs on one grid; this is their path.
+    pub fn evaluate_many(
+        &self,
+        vehicle: &crate::vehicle::Vehicle,
+        designs: &[crate::vehicle::Suspension],
+    ) -> Vec<FdMetrics> {
+        let (ms, mus, kt) = (vehicle.ms(), vehicle.mus(), vehicle.kt());
+        #[cfg(target_arch = "x86_64")]
+        let avx2 = std::arch::is_x86_feature_detected!("avx2");
+        let mut out = Vec::with_capacity(designs.len());
+        for chunk in designs.chunks(LANES) {
+            // A short last chunk repeats its last design in the spare lanes.
+            let pick = |l: usize| chunk[l.min(chunk.len() - 1)];
+            let ks = std::array::from_fn(|l| pick(l).ks());
+            let cs = std::array::from_fn(|l| pick(l).cs());
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: AVX2 support was checked at run time just above.
+            let acc = if avx2 {
+                unsafe { sums_lanes_avx2(self, ms, mus, kt, ks, cs) }
+            } else {
+                sums_lanes(self, ms, mus, kt, ks, cs)
+            };
+            #[cfg(not(target_arch = "x86_64"))]
+            let acc = sums_lanes(self, ms, mus, kt, ks, cs);
+            for (l, &s) in chunk.iter().enumerate() {
+                out.push(FdMetrics {
+                    sprung_accel_rms: acc[0][l].sqrt(),
+                    sprung_accel_weighted_rms: acc[1][l].sqrt(),
+                    sprung_accel_wk_rms: acc[2][l].sqrt(),
+                    suspension_deflection_rms: acc[3][l].sqrt(),
+                    tire_deflection_rms: acc[4][l].sqrt(),
+                    unsprung_accel_rms: acc[5][l].sqrt(),
+                    natural_frequency_hz: QuarterCar::new(*vehicle, s)
+                        .sprung_natural_frequency_hz(),
+                });
+            }
+        }
+        out
+    }
+}
+
 /// Convenience: metrics of `car` on `road` over the thesis band at the
 /// default grid size.
 pub fn metrics(car: &QuarterCar, road: RoadInput) -> FdMetrics {
@@ -261,6 +442,45 @@ mod tests {
             Vehicle::new(ms, 45.45, 170e3).unwrap(),
             Suspension::new(ks, cs).unwrap(),
         )
+    }
+
+    /// The batched evaluator gives every design exactly the scalar
+    /// kernel's bits, for full and short chunks (7 designs: 4 + 3).
+    #[test]
+    fn evaluate_many_is_bit_identical_to_evaluate() {
+        let v = Vehicle::new(504.5, 45.45, 170e3).unwrap();
+        let road = RoadInput::new(64e-6, 100.0 / 3.6).unwrap();
+        let g = SpectralGrid::new(road, Band::THESIS, 4000);
+        let designs: Vec<Suspension> = [
+            (10e3, 500.0),
+            (22e3, 2500.0),
+            (35.2e3, 3000.0),
+            (60e3, 300.0),
+            (15e3, 4000.0),
+            (47e3, 1234.5),
+            (30e3, 2000.0),
+        ]
+        .iter()
+        .map(|&(k, c)| Suspension::new(k, c).unwrap())
+        .collect();
+        let many = g.evaluate_many(&v, &designs);
+        assert_eq!(many.len(), designs.len());
+        for (s, m) in designs.iter().zip(&many) {
+            let one = g.evaluate(&QuarterCar::new(v, *s));
+            let bits = |m: &FdMetrics| {
+                [
+                    m.sprung_accel_rms,
+                    m.sprung_accel_weighted_rms,
+                    m.sprung_accel_wk_rms,
+                    m.suspension_deflection_rms,
+                    m.tire_deflection_rms,
+                    m.unsprung_accel_rms,
+                    m.natural_frequency_hz,
+                ]
+                .map(f64::to_bits)
+            };
+            assert_eq!(bits(m), bits(&one), "{s:?}");
+        }
     }
 
     /// The fused evaluator against the plain complex FRF (second method):

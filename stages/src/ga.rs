@@ -155,6 +155,16 @@ pub trait Problem: Sync {
     /// Must be deterministic: the archive treats two bit-identical designs as
     /// one.
     fn evaluate(&self, x: &[f64], out: &mut [f64]);
+    /// Objective values of several designs: `out[k]` (len n_objs) for
+    /// `xs[k]`. Must give exactly what [`Problem::evaluate`] gives design by
+    /// design; a problem overrides it when evaluating designs together is
+    /// faster (several designs per pass over a frequency grid). The GA calls
+    /// it with chunks of [`BATCH`] designs.
+    fn evaluate_batch(&self, xs: &[Vec<f64>], out: &mut [Vec<f64>]) {
+        for (x, o) in xs.iter().zip(out.iter_mut()) {
+            self.evaluate(x, o);
+        }
+    }
     /// Total constraint violation of design `x`: 0 when `x` is feasible,
     /// otherwise a positive measure of how far it is from feasibility (e.g.
     /// the sum of `max(0, g_j(x))` over constraints `g_j <= 0`). Values
@@ -525,6 +535,11 @@ fn run_nsga2<P: Problem + ?Sized>(
     })
 }
 
+/// Designs per [`Problem::evaluate_batch`] call: a multiple of the
+/// frequency kernel's four lanes, small enough that a population of 100
+/// still spreads over both cores.
+pub const BATCH: usize = 8;
+
 /// Evaluates `xs` in order, replacing `NaN` objectives by `+∞`; pairs each
 /// design with its constraint violation (`<= 0` → 0, `NaN` → `+∞`).
 fn evaluate_all<P: Problem + ?Sized>(
@@ -534,34 +549,43 @@ fn evaluate_all<P: Problem + ?Sized>(
     parallel: bool,
 ) -> Vec<(Individual, f64)> {
     *evaluations += xs.len();
+    let chunks: Vec<Vec<Vec<f64>>> = xs.chunks(BATCH).map(<[_]>::to_vec).collect();
     if parallel {
         use rayon::prelude::*;
-        return xs
+        return chunks
             .into_par_iter()
-            .map(|x| evaluate_one(problem, x))
+            .flat_map_iter(|c| evaluate_chunk(problem, c))
             .collect();
     }
-    xs.into_iter().map(|x| evaluate_one(problem, x)).collect()
+    chunks
+        .into_iter()
+        .flat_map(|c| evaluate_chunk(problem, c))
+        .collect()
 }
 
-/// One design of [`evaluate_all`].
-fn evaluate_one<P: Problem + ?Sized>(problem: &P, x: Vec<f64>) -> (Individual, f64) {
-    let mut f = vec![0.0; problem.n_objs()];
-    problem.evaluate(&x, &mut f);
-    for v in &mut f {
-        if v.is_nan() {
-            *v = f64::INFINITY;
-        }
-    }
-    let cv = problem.constraint_violation(&x);
-    let cv = if cv.is_nan() {
-        f64::INFINITY
-    } else if cv > 0.0 {
-        cv
-    } else {
-        0.0
-    };
-    (Individual { x, f }, cv)
+/// One chunk of [`evaluate_all`].
+fn evaluate_chunk<P: Problem + ?Sized>(problem: &P, xs: Vec<Vec<f64>>) -> Vec<(Individual, f64)> {
+    let mut fs = vec![vec![0.0; problem.n_objs()]; xs.len()];
+    problem.evaluate_batch(&xs, &mut fs);
+    xs.into_iter()
+        .zip(fs)
+        .map(|(x, mut f)| {
+            for v in &mut f {
+                if v.is_nan() {
+                    *v = f64::INFINITY;
+                }
+            }
+            let cv = problem.constraint_violation(&x);
+            let cv = if cv.is_nan() {
+                f64::INFINITY
+            } else if cv > 0.0 {
+                cv
+            } else {
+                0.0
+            };
+            (Individual { x, f }, cv)
+        })
+        .collect()
 }
 
 // ---------------------------------------------------------------------------

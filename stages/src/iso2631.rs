@@ -212,6 +212,21 @@ impl WkFilter {
         let mut f = Self::new(dt);
         x.iter().map(|&v| f.step(v)).collect()
     }
+    /// [`WkFilter::apply`] of two signals in one loop: each output equals
+    /// its own `apply` bit for bit; the two filters' recursions (serial,
+    /// latency-bound) overlap in the processor.
+    pub fn apply_pair(dt: f64, a: &[f64], b: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let (mut fa, mut fb) = (Self::new(dt), Self::new(dt));
+        let n = a.len().min(b.len());
+        let (mut ya, mut yb) = (Vec::with_capacity(a.len()), Vec::with_capacity(b.len()));
+        for i in 0..n {
+            ya.push(fa.step(a[i]));
+            yb.push(fb.step(b[i]));
+        }
+        ya.extend(a[n..].iter().map(|&v| fa.step(v)));
+        yb.extend(b[n..].iter().map(|&v| fb.step(v)));
+        (ya, yb)
+    }
     /// Gain of the discrete cascade at `f` \[Hz\].
     pub fn gain(&self, f: f64) -> f64 {
         self.sections.iter().map(|s| s.gain(f, self.dt)).product()
@@ -221,6 +236,18 @@ impl WkFilter {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The paired filter equals two single runs bit for bit, also for
+    /// signals of different lengths.
+    #[test]
+    fn apply_pair_equals_two_applies() {
+        let a: Vec<f64> = (0..5000).map(|i| (i as f64 * 0.013).sin()).collect();
+        let b: Vec<f64> = (0..4000).map(|i| (i as f64 * 0.071).cos() * 2.0).collect();
+        let (ya, yb) = WkFilter::apply_pair(1e-3, &a, &b);
+        let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&ya), bits(&WkFilter::apply(1e-3, &a)));
+        assert_eq!(bits(&yb), bits(&WkFilter::apply(1e-3, &b)));
+    }
 
     /// Continuous `Wk` against the published table (Appendix B / ISO 2631-1
     /// Table 3), 0.5–20 Hz: within 3 % (the tolerance); in fact the

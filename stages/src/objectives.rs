@@ -133,12 +133,22 @@ pub fn dense_grid(
         .into_par_iter()
         .map(|i| {
             let ks = at(i, space.ks.0, space.ks.1);
-            (0..n)
+            let row: Vec<Suspension> = (0..n)
                 .map(|j| {
-                    let cs = at(j, space.cs.0, space.cs.1);
-                    let s = Suspension::new(ks, cs)
-                        .unwrap_or_else(|_| unreachable!("the box is validated positive"));
-                    (ks, cs, evaluate(vehicle, s, grid))
+                    Suspension::new(ks, at(j, space.cs.0, space.cs.1))
+                        .unwrap_or_else(|_| unreachable!("the box is validated positive"))
+                })
+                .collect();
+            row.iter()
+                .zip(grid.evaluate_many(vehicle, &row))
+                .map(|(s, m)| {
+                    let o = [
+                        m.sprung_accel_weighted_rms,
+                        m.suspension_deflection_rms,
+                        m.tire_deflection_rms,
+                        m.natural_frequency_hz,
+                    ];
+                    (ks, s.cs(), o)
                 })
                 .collect()
         })

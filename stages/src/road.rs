@@ -334,6 +334,19 @@ pub fn synthesize(course: &Course, dt: f64, band: Band, seed: u64) -> Result<Pro
     Ok(render(harmonics, dt, starts))
 }
 
+/// The inverse real FFT of length `n`, planned once per thread and length.
+/// Planning computes the twiddle factors (a few thousand `sin_cos` per
+/// length) and chooses the algorithm from the length alone, so a cached
+/// plan transforms exactly as a fresh one would; the 180 road renders of a
+/// thesis run share three lengths.
+fn inverse_plan(n: usize) -> std::sync::Arc<dyn realfft::ComplexToReal<f64>> {
+    thread_local! {
+        static PLANNER: std::cell::RefCell<realfft::RealFftPlanner<f64>> =
+            std::cell::RefCell::new(realfft::RealFftPlanner::new());
+    }
+    PLANNER.with(|p| p.borrow_mut().plan_fft_inverse(n))
+}
+
 /// Turns harmonics into a profile on the grid `t_n = n dt`: one inverse FFT
 /// of length `N` per distinct amplitude shape (segments whose amplitudes are
 /// a scalar multiple of an earlier segment's reuse its transform), then the
@@ -342,7 +355,7 @@ pub fn synthesize(course: &Course, dt: f64, band: Band, seed: u64) -> Result<Pro
 /// recomputed.
 pub fn render(mut h: Harmonics, dt: f64, segment_starts: Vec<usize>) -> Profile {
     let n = h.n;
-    let c2r = realfft::RealFftPlanner::<f64>::new().plan_fft_inverse(n);
+    let c2r = inverse_plan(n);
     let mut elevation = vec![0.0; n + 1];
     // (segment whose transform is cached, its transform)
     let mut cache: Vec<(usize, Vec<f64>)> = Vec::new();

@@ -230,6 +230,95 @@ pub fn simulate(
     Ok(())
 }
 
+/// One simulation in progress: the discretisations met so far, the one in
+/// force and the state. [`simulate`]'s loop body, factored so that
+/// [`simulate_histories_lockstep`] can advance several runs per sample.
+struct Run<'p> {
+    policy: &'p mut dyn Policy,
+    cache: Vec<Discrete>,
+    current: usize,
+    x: [f64; 4],
+}
+
+impl<'p> Run<'p> {
+    fn start(vehicle: &Vehicle, profile: &Profile, policy: &'p mut dyn Policy, dt: f64) -> Self {
+        let (first, _) = policy.decide_initial();
+        let car0 = QuarterCar::new(*vehicle, first);
+        let x = stationary_state(&car0, profile).unwrap_or([0.0; 4]);
+        Self {
+            policy,
+            cache: vec![Discrete::new(&car0, dt)],
+            current: 0,
+            x,
+        }
+    }
+
+    /// Sample `n`: outputs, decision, then the step to `n + 1` (exactly
+    /// [`simulate`]'s operations in its order).
+    #[inline(always)]
+    fn advance(&mut self, vehicle: &Vehicle, r: &[f64], n: usize, dt: f64, h: &mut History) {
+        let out = outputs(vehicle, &self.cache[self.current].suspension, &self.x, r[n]);
+        let (s, id) = self.policy.decide(n, &out);
+        if s != self.cache[self.current].suspension {
+            self.current = match self.cache.iter().position(|d| d.suspension == s) {
+                Some(i) => i,
+                None => {
+                    self.cache
+                        .push(Discrete::new(&QuarterCar::new(*vehicle, s), dt));
+                    self.cache.len() - 1
+                }
+            };
+        }
+        h.sprung_accel.push(out.sprung_accel);
+        h.unsprung_accel.push(out.unsprung_accel);
+        h.suspension_deflection.push(out.suspension_deflection);
+        h.tire_deflection.push(out.tire_deflection);
+        h.state.push(id);
+        h.ks.push(s.ks());
+        self.cache[self.current].step(&mut self.x, r[n], r[n + 1]);
+    }
+}
+
+/// [`simulate_history_observed`] for two policies over one profile, both
+/// advanced one sample at a time in the same loop. Each run performs
+/// exactly the operations of its own [`simulate`] call, so each history is
+/// bit-identical to a separate run (tested); what changes is only that the
+/// two runs' serial dependency chains (the state update, ~25 cycles of
+/// latency per step) overlap in the processor. `observe` gets the simulated
+/// time once per simulated second.
+pub fn simulate_histories_lockstep(
+    vehicle: &Vehicle,
+    profile: &Profile,
+    a: &mut dyn Policy,
+    b: &mut dyn Policy,
+    observe: &mut dyn FnMut(f64),
+) -> Result<[History; 2], ModelError> {
+    let dt = within("time step", "dt", profile.dt, "s", 1e-6, MAX_DT)?;
+    let r = &profile.elevation;
+    let n = profile.steps();
+    let every = ((1.0 / dt).round() as usize).max(1);
+    let empty = || History {
+        dt,
+        sprung_accel: Vec::with_capacity(n),
+        unsprung_accel: Vec::with_capacity(n),
+        suspension_deflection: Vec::with_capacity(n),
+        tire_deflection: Vec::with_capacity(n),
+        state: Vec::with_capacity(n),
+        ks: Vec::with_capacity(n),
+    };
+    let (mut ha, mut hb) = (empty(), empty());
+    let mut ra = Run::start(vehicle, profile, a, dt);
+    let mut rb = Run::start(vehicle, profile, b, dt);
+    for k in 0..n {
+        if k % every == 0 {
+            observe(k as f64 * dt);
+        }
+        ra.advance(vehicle, r, k, dt, &mut ha);
+        rb.advance(vehicle, r, k, dt, &mut hb);
+    }
+    Ok([ha, hb])
+}
+
 /// Runs [`simulate`] and records every output.
 pub fn simulate_history(
     vehicle: &Vehicle,
@@ -317,6 +406,45 @@ mod tests {
 
     fn vehicle() -> Vehicle {
         Vehicle::new(454.5, 45.45, 170e3).unwrap()
+    }
+
+    /// Two runs in lockstep give each run's own histories bit for bit.
+    #[test]
+    fn lockstep_pair_equals_separate_runs() {
+        let course = Course {
+            segments: vec![
+                Segment::new(64e-6, 100.0, 20.0).unwrap(),
+                Segment::new(256e-6, 60.0, 20.0).unwrap(),
+            ],
+        };
+        let p = synthesize(&course, 1e-3, Band::THESIS, 7).unwrap();
+        let v = vehicle();
+        let soft = Suspension::new(15000.0, 1200.0).unwrap();
+        let hard = Suspension::new(40000.0, 3500.0).unwrap();
+        let sep_a = simulate_history(&v, &p, &mut Passive(soft)).unwrap();
+        let sep_b = simulate_history(&v, &p, &mut Toggle(soft, hard, 250)).unwrap();
+        let mut seen = 0;
+        let [a, b] = simulate_histories_lockstep(
+            &v,
+            &p,
+            &mut Passive(soft),
+            &mut Toggle(soft, hard, 250),
+            &mut |_| seen += 1,
+        )
+        .unwrap();
+        assert_eq!(seen, 40);
+        for (x, y) in [(&a, &sep_a), (&b, &sep_b)] {
+            let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&x.sprung_accel), bits(&y.sprung_accel));
+            assert_eq!(bits(&x.unsprung_accel), bits(&y.unsprung_accel));
+            assert_eq!(
+                bits(&x.suspension_deflection),
+                bits(&y.suspension_deflection)
+            );
+            assert_eq!(bits(&x.tire_deflection), bits(&y.tire_deflection));
+            assert_eq!(x.state, y.state);
+            assert_eq!(bits(&x.ks), bits(&y.ks));
+        }
     }
 
     /// Switches between two settings every 0.25 s.

@@ -170,8 +170,8 @@ impl Stage for Evaluate {
         let parts = evaluation::parts(&prof);
         let nseg = parts.len() - 1;
         let mut rows = Rows::default();
-        for (name, h) in [("passive", &run.passive), ("semi_active", &run.semi_active)] {
-            let metrics = evaluation::part_metrics(h, &parts);
+        let (mp, ms) = evaluation::part_metrics_pair(&run.passive, &run.semi_active, &parts);
+        for (name, metrics) in [("passive", mp), ("semi_active", ms)] {
             for (part, vals) in parts.iter().zip(metrics) {
                 for ((m, unit), val) in METRICS.iter().zip(vals) {
                     rows.push(&part.name, name, m, val, unit);

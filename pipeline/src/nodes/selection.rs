@@ -12,7 +12,6 @@ use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress};
 use crate::table::{Table, TableError};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use stages::objectives;
 use stages::select::{self, Rule};
 use stages::vehicle::{Suspension, Vehicle};
 
@@ -104,10 +103,14 @@ impl Stage for Selection {
             let raw = objectives_of(t)?;
             let norm: Vec<[f64; 4]> = raw.iter().map(|r| ex.normalise(r)).collect();
             // Every archive design on the cap road, in parallel (order kept).
-            let susp: Vec<f64> = (0..raw.len())
-                .into_par_iter()
-                .map(|i| Ok(objectives::evaluate(&v, Suspension::new(ks[i], cs[i])?, &cap_grid)[1]))
-                .collect::<Result<_, NodeError>>()?;
+            let designs: Vec<Suspension> = (0..raw.len())
+                .map(|i| Suspension::new(ks[i], cs[i]))
+                .collect::<Result<_, _>>()?;
+            let susp: Vec<f64> = designs
+                .par_chunks(64)
+                .flat_map_iter(|c| cap_grid.evaluate_many(&v, c))
+                .map(|m| m.suspension_deflection_rms)
+                .collect();
             let mut row = vec![];
             for rule in &p.rules {
                 let i = select::pick(rule, &norm, &susp).ok_or_else(|| {
