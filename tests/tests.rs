@@ -980,6 +980,36 @@ fn show_status_and_gc() {
         o.status.success() && s.contains("stage: tables") && s.contains("improvement_pct"),
         "{s}"
     );
+    // Other outputs are described, not called corrupt; node labels and
+    // stage names resolve or say what to give instead.
+    let o = run_in(dir.path(), &["show", "data/experiments/quick/tables.md"]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success() && s.contains("Markdown report") && s.contains("sections: "),
+        "{s}{}",
+        stderr(&o)
+    );
+    let label = std::fs::read_dir(dir.path().join("data/experiments/quick/evaluate"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().replace(".parquet", ""))
+        .next()
+        .unwrap();
+    let o = run_in(dir.path(), &["show", &format!("quick/evaluate/{label}")]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success() && s.contains("stage: evaluate"),
+        "{s}{}",
+        stderr(&o)
+    );
+    let o = run_in(dir.path(), &["show", "evaluate"]);
+    assert!(
+        !o.status.success()
+            && stderr(&o).contains("a stage with")
+            && stderr(&o).contains("node label"),
+        "{}",
+        stderr(&o)
+    );
     let o = run_in(dir.path(), &["status"]);
     assert!(
         String::from_utf8_lossy(&o.stdout).contains("quick: complete: 17 nodes, 17 in the lake")

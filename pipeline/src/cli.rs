@@ -112,9 +112,12 @@ pub enum Command {
     },
     /// Experiments with results, and lake totals.
     Status,
-    /// Schema, row count and provenance of a lake file (path or key prefix).
+    /// Schema, row count and provenance of a lake file; what any other
+    /// output file is.
     Show {
-        /// A Parquet path, or a node key (prefix).
+        /// A file path (Parquet, `.rrd`, `.md`, `.svg`, ...), a node label
+        /// such as `thesis/evaluate/504.5kg_course1_s0`, or a node key
+        /// (prefix).
         target: String,
     },
     /// Delete lake files that no experiment's manifest references.
@@ -701,29 +704,11 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             Ok(())
         }
         Command::Show { target } => {
-            let path = if Path::new(&target).exists() {
-                PathBuf::from(&target)
-            } else {
-                let hits: Vec<_> = ws
-                    .lake
-                    .list()
-                    .map_err(Failure::run)?
-                    .into_iter()
-                    .filter(|e| e.key.starts_with(&target))
-                    .collect();
-                match hits.as_slice() {
-                    [one] => one.path.clone(),
-                    [] => {
-                        return Err(Failure::input(format!(
-                            "{target}: no such file, and no lake key starts with it"
-                        )));
-                    }
-                    _ => {
-                        return Err(Failure::input(format!(
-                            "{target}: {} lake keys start with it; give more digits",
-                            hits.len()
-                        )));
-                    }
+            let path = match show_target(&ws, &target)? {
+                ShowTarget::Parquet(p) => p,
+                ShowTarget::Other(text) => {
+                    print!("{text}");
+                    return Ok(());
                 }
             };
             let (_, prov, info) = Lake::read_path(&path).map_err(Failure::run)?;
@@ -787,6 +772,112 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             Ok(())
         }
     }
+}
+
+/// What `susplab show` was pointed at.
+enum ShowTarget {
+    /// A Parquet file to describe with its schema and provenance.
+    Parquet(PathBuf),
+    /// Any other output, already described.
+    Other(String),
+}
+
+/// Resolves `show`'s argument: an existing path (a non-Parquet output is
+/// described by its kind, size and how to open it), a node label
+/// `<experiment>/<stage>/<label>` or `<experiment>/<file>` under
+/// `data/experiments/`, or a lake key prefix.
+fn show_target(ws: &Workspace, target: &str) -> Result<ShowTarget, Failure> {
+    let mut path = PathBuf::from(target);
+    if !path.exists() {
+        let under = ws.data.join("experiments");
+        let label = [under.join(format!("{target}.parquet")), under.join(target)]
+            .into_iter()
+            .find(|p| p.is_file());
+        if let Some(p) = label {
+            path = p;
+        } else {
+            let hits: Vec<_> = ws
+                .lake
+                .list()
+                .map_err(Failure::run)?
+                .into_iter()
+                .filter(|e| e.key.starts_with(target) || e.stage == target)
+                .collect();
+            let stages: std::collections::BTreeSet<&str> =
+                hits.iter().map(|e| e.stage.as_str()).collect();
+            match hits.as_slice() {
+                [one] => path = one.path.clone(),
+                [] => {
+                    return Err(Failure::input(format!(
+                        "{target}: no such file, node label (e.g. thesis/evaluate/504.5kg_course1_s0) or lake key"
+                    )));
+                }
+                _ if stages.len() == 1 && stages.contains(target) => {
+                    return Err(Failure::input(format!(
+                        "{target}: a stage with {} lake files; give a node label such as <experiment>/{target}/<label> or a key prefix",
+                        hits.len()
+                    )));
+                }
+                _ => {
+                    return Err(Failure::input(format!(
+                        "{target}: {} lake keys start with it; give more digits",
+                        hits.len()
+                    )));
+                }
+            }
+        }
+    }
+    let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    let kind = match ext.as_str() {
+        "parquet" => return Ok(ShowTarget::Parquet(path)),
+        "rrd" => "a rerun recording (time histories); open it with `rerun FILE` (viewer 0.36)",
+        "md" => "a Markdown report",
+        "html" => "a self-contained HTML report; open it in a browser",
+        "svg" => "an SVG figure",
+        "png" => "a PNG image",
+        "json" => "a JSON document",
+        "yaml" | "yml" => "a YAML document",
+        "csv" => "a CSV profile or table",
+        _ => {
+            // Unknown extension: a Parquet file under another name still
+            // gets its schema; anything else is described by its size.
+            let mut magic = [0u8; 4];
+            let is_parquet = std::fs::File::open(&path)
+                .and_then(|mut f| std::io::Read::read_exact(&mut f, &mut magic))
+                .is_ok()
+                && &magic == b"PAR1";
+            if is_parquet {
+                return Ok(ShowTarget::Parquet(path));
+            }
+            "a file susplab does not describe"
+        }
+    };
+    let mut text = format!(
+        "file: {}\nkind: {kind}\nsize: {size} bytes\n",
+        path.display()
+    );
+    if matches!(ext.as_str(), "md" | "yaml" | "yml" | "csv" | "json") {
+        let body = std::fs::read_to_string(&path).unwrap_or_default();
+        let lines: Vec<&str> = body.lines().collect();
+        text.push_str(&format!("lines: {}\n", lines.len()));
+        if ext == "md" {
+            let heads: Vec<&str> = lines
+                .iter()
+                .copied()
+                .filter(|l| l.starts_with('#'))
+                .collect();
+            text.push_str(&format!("sections: {}\n", heads.len()));
+            for h in heads.iter().take(40) {
+                text.push_str(&format!("  {h}\n"));
+            }
+        }
+    }
+    Ok(ShowTarget::Other(text))
 }
 
 /// `susplab report`: runs the experiment, prints the report's path (as
