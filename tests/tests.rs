@@ -961,6 +961,38 @@ fn python_reads_the_outputs() {
     assert!(out.contains(" passed, 0 failed"), "{out}");
 }
 
+/// A run whose results no real car would give (a class-H-and-beyond road
+/// at 130 km/h) ends with warnings that name the value, the limit and what
+/// to check; the plain `quick` run has none.
+#[test]
+fn implausible_results_are_flagged_after_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "rough.yaml", |t| {
+        t.replace(
+            "{s0: 256.0e-6, speed_kmh: 100, duration_s: 30}",
+            "{s0: 16000.0e-6, speed_kmh: 130, duration_s: 30}",
+        )
+    });
+    let o = run_in(dir.path(), &["run", exp.to_str().unwrap()]);
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.lines()
+            .any(|l| l.starts_with("warning: implausible result")
+                && l.contains("above 1 g")
+                && l.contains("check `vehicle`")),
+        "{err}"
+    );
+    assert!(err.contains("the tyre would leave the road"), "{err}");
+    let plain = write_quick_variant(dir.path(), "plain.yaml", |t| t);
+    let o = run_in(dir.path(), &["run", plain.to_str().unwrap()]);
+    assert!(
+        o.status.success() && !stderr(&o).contains("implausible"),
+        "{}",
+        stderr(&o)
+    );
+}
+
 /// `show`, `status` and `gc --dry-run` on a finished run.
 #[test]
 fn show_status_and_gc() {

@@ -411,6 +411,7 @@ fn headline(ws: &Workspace, exp: &Experiment) -> Vec<String> {
                 out.push(format!("  {:<10} {:<28} {cell}", c[i], me[i]));
             }
         }
+        out.extend(implausible_results(exp, &t));
     }
     for f in ["tables.md", crate::nodes::html::PAGE] {
         let p = dir.join(f);
@@ -424,6 +425,51 @@ fn headline(ws: &Workspace, exp: &Experiment) -> Vec<String> {
             exp.sweep.seed.count()
         ));
     }
+    out
+}
+
+/// Results that no linear quarter car on a real road should give, each as
+/// a warning line: a whole-course RMS sprung acceleration above 1 g
+/// (9.81 m/s²; ISO 2631-1 calls 2 m/s² "extremely uncomfortable"), or an
+/// RMS dynamic tyre deflection above half the static one,
+/// `g (m_s + m_us) / k_t` — then the tyre leaves the road in a few per cent
+/// of the time (Gaussian: P(x > 2σ) ≈ 2.3 %), which the linear tyre does
+/// not model. Both point at the vehicle or the road, not at the controller.
+fn implausible_results(exp: &Experiment, t: &crate::table::Table) -> Vec<String> {
+    const G: f64 = 9.81;
+    let (Ok(c), Ok(m), Ok(p), Ok(su), Ok(me), Ok(mean)) = (
+        t.strs("course"),
+        t.f64s("mass_kg"),
+        t.strs("part"),
+        t.strs("suspension"),
+        t.strs("metric"),
+        t.f64s("mean"),
+    ) else {
+        return vec![];
+    };
+    let v = &exp.vehicle;
+    let mut out = vec![];
+    for i in 0..t.num_rows() {
+        if p[i] != "whole" {
+            continue;
+        }
+        let static_defl = G * (m[i] + v.unsprung_mass_kg) / v.tire_stiffness_n_per_m;
+        let why = match me[i].as_str() {
+            "sprung_accel_rms" if mean[i] > G => {
+                format!("RMS sprung acceleration {:.1} m/s² is above 1 g", mean[i])
+            }
+            "tire_deflection_rms" if mean[i] > 0.5 * static_defl => format!(
+                "RMS tyre deflection {:.4} m is above half the static {:.4} m: the tyre would leave the road",
+                mean[i], static_defl
+            ),
+            _ => continue,
+        };
+        out.push(format!(
+            "warning: implausible result ({} kg, {}, {}): {why}; check `vehicle` and the course's `s0` (units: N/m, m³)",
+            m[i], c[i], su[i]
+        ));
+    }
+    out.truncate(6);
     out
 }
 
