@@ -1671,29 +1671,34 @@ fn plan_explains_against_another_experiment() {
 /// is up) a missing cluster fails the test instead.
 fn slurm_up(test: &str) -> bool {
     // A node that is finishing another test's job reports `completing` for a
-    // few seconds; it still takes work. Only a node that stays down, drained
-    // or unreachable for 30 s counts as no cluster.
+    // few seconds; it still takes work. A node in another state is asked
+    // again for up to 30 s; a cluster that does not answer is not retried.
     let usable = ["idle", "mix", "alloc", "completing"];
-    let mut why = None;
-    for _ in 0..60 {
-        why = match Command::new("sinfo").args(["-h", "-o", "%T"]).output() {
-            Err(_) => Some("sbatch/sinfo are not on PATH".to_string()),
-            Ok(o) if !o.status.success() => Some(format!(
-                "the cluster does not answer: {}",
-                String::from_utf8_lossy(&o.stderr).trim()
-            )),
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+    let why = loop {
+        let (why, retry) = match Command::new("sinfo").args(["-h", "-o", "%T"]).output() {
+            Err(_) => (Some("sbatch/sinfo are not on PATH".to_string()), false),
+            Ok(o) if !o.status.success() => (
+                Some(format!(
+                    "the cluster does not answer: {}",
+                    String::from_utf8_lossy(&o.stderr).trim()
+                )),
+                false,
+            ),
             Ok(o) => {
                 let s = String::from_utf8_lossy(&o.stdout).into_owned();
-                (!usable.iter().any(|st| s.contains(st)))
-                    .then(|| format!("no usable node (sinfo: {})", s.trim()))
+                let bad = !usable.iter().any(|st| s.contains(st));
+                (
+                    bad.then(|| format!("no usable node (sinfo: {})", s.trim())),
+                    bad,
+                )
             }
         };
-        match &why {
-            None => break,
-            Some(w) if w.contains("not on PATH") => break,
-            Some(_) => std::thread::sleep(std::time::Duration::from_millis(500)),
+        if !retry || std::time::Instant::now() >= deadline {
+            break why;
         }
-    }
+        std::thread::sleep(std::time::Duration::from_millis(500));
+    };
     match why {
         None => true,
         Some(why) if std::env::var("SUSPLAB_REQUIRE_SLURM").is_ok_and(|v| v == "1") => {
