@@ -13,6 +13,7 @@
 //! | [`spring`] | geometry, force `F(x, p1, p2)`, small-signal stiffness, the polytropic potential, the pressure schedule, the load estimate |
 //! | [`valve`] | ISO 6358 valve flow, the chamber pressure rates, the flow-limited transition between two designs and its fitted first-order lag |
 //! | [`quarter`] | the quarter car with the pneumatic force law, its integrator, and the force / energy step at every switch |
+//! | [`feasible`] | the design problem with the spring's reach (and optionally the road-friendly body mode) as a constraint for the GA |
 //! | [`heavy`] | 2-DOF eigen-analysis (body-mode frequency and damping ratio), the EU 96/53/EC road-friendly check, the dynamic load coefficient |
 //!
 //! **Conventions.** Pressures are absolute \[Pa\]. The deflection `x` is the
@@ -24,11 +25,13 @@
 //! Like the rest of `stages`, nothing here does I/O; every result is a pure
 //! function of its inputs.
 
+pub mod feasible;
 pub mod heavy;
 pub mod quarter;
 pub mod spring;
 pub mod valve;
 
+pub use feasible::FeasibleDesignProblem;
 pub use heavy::{BodyMode, RoadFriendly, body_mode, dynamic_load_coefficient, road_friendly};
 pub use quarter::{
     Integrator, PneumaticCar, PneumaticRun, Stepper, SwitchEvent, Valving, linear_switch_events,
