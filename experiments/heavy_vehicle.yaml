@@ -55,3 +55,10 @@ pneumatic:
   supply_conductance_m3_per_s_pa: 1.0e-7
   exhaust_conductance_m3_per_s_pa: 1.0e-7
   transition_duration_s: 20
+  # The GA with the spring's reach and the road-friendly body mode (at the
+  # heaviest load each table serves) as constraints: one table designed at
+  # 4,500 kg for every load, and one per load picked by the load estimate
+  # from the chamber pressures at rest.
+  ga:
+    road_friendly: true
+    nominal_mass_kg: 4500

@@ -42,3 +42,9 @@ pneumatic:
   # × 2 leaves the stiffest designs out of reach at the heavier masses: the
   # schedule reports them and those semi-active runs are not made.
   volume_factors: [0.9, 1.25, 2.0]
+  # The GA with the spring's reach as a constraint, on the spring with
+  # volumes × 2 (which cannot reach the stiffest designs of the box at the
+  # heavier masses): one table designed at 504.5 kg that every load can
+  # use, and one per load picked by the load estimate from the pressures.
+  ga:
+    volume_factor: 2.0

@@ -739,6 +739,26 @@ pub const FIELDS: &[Field] = &[
         "both dead volumes × each factor, run beside × 1 (the volume sweep)",
     ),
     f(
+        "pneumatic.ga",
+        "section",
+        "NSGA-II with the spring's reach as a constraint (constrained domination): one lookup table per sprung mass and one at the nominal mass, both evaluated on the same roads (absent: none)",
+    ),
+    f(
+        "pneumatic.ga.volume_factor",
+        "dimensionless",
+        "dead volumes × this factor for the spring whose reach constrains the GA (default 1)",
+    ),
+    f(
+        "pneumatic.ga.road_friendly",
+        "bool",
+        "also require the EU 96/53/EC body mode (damped frequency <= 2.0 Hz, damping ratio >= 0.2) at the heaviest load each table serves: every mass for the single table, its own for a per-load one (default false)",
+    ),
+    f(
+        "pneumatic.ga.nominal_mass_kg",
+        "kg",
+        "mass the single-mass table is designed at, one of sweep.mass_kg (default: the middle one)",
+    ),
+    f(
         "estimation",
         "section",
         "road estimators behind a faulty accelerometer, over class changes at known times, at several speeds and masses, closed and open loop",

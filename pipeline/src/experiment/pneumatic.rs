@@ -88,6 +88,58 @@ pub struct PneumaticSpec {
     /// Dead volumes × each factor, run beside × 1 (empty: no sweep).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub volume_factors: Vec<f64>,
+    /// The constrained GA and the per-load lookup tables (none by default).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ga: Option<PneumaticGa>,
+}
+
+/// `pneumatic.ga`: NSGA-II over the experiment's design box with the
+/// spring's reach at the table's masses as a constraint
+/// (`stages::pneumatic::FeasibleDesignProblem`), one lookup table per
+/// sprung mass and one designed at the nominal mass, both run on the same
+/// roads (`nodes::pneumatic_pareto`, `nodes::pneumatic_mass_table`).
+///
+/// ```yaml
+/// pneumatic:
+///   ga:
+///     volume_factor: 1        # the spring whose reach constrains the GA
+///     road_friendly: true     # EU 96/53/EC body mode at the heaviest load a table serves
+///     nominal_mass_kg: 4500   # the single-mass table's mass (default: the middle sweep mass)
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PneumaticGa {
+    /// Dead volumes × this factor for the constraining spring \[-\].
+    pub volume_factor: f64,
+    /// Also require the road-friendly body mode at the heaviest load a
+    /// table serves.
+    pub road_friendly: bool,
+    /// Mass the single-mass table is designed at \[kg\] (default: the
+    /// middle of the sweep's masses in increasing order).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nominal_mass_kg: Option<f64>,
+}
+
+impl Default for PneumaticGa {
+    fn default() -> Self {
+        Self {
+            volume_factor: 1.0,
+            road_friendly: false,
+            nominal_mass_kg: None,
+        }
+    }
+}
+
+impl PneumaticGa {
+    /// The single-mass table's mass \[kg\]: the given one, or the middle of
+    /// `masses` sorted (the lower middle for an even count).
+    pub fn nominal(&self, masses: &[f64]) -> f64 {
+        self.nominal_mass_kg.unwrap_or_else(|| {
+            let mut m = masses.to_vec();
+            m.sort_by(f64::total_cmp);
+            m[(m.len() - 1) / 2]
+        })
+    }
 }
 
 impl Default for PneumaticSpec {
@@ -116,6 +168,7 @@ impl Default for PneumaticSpec {
             // 0.25 % of a 0-10 bar full scale (a common transducer class).
             pressure_sensor_sd_pa: 2500.0,
             volume_factors: vec![],
+            ga: None,
         }
     }
 }
@@ -245,6 +298,31 @@ impl PneumaticSpec {
                 ));
             }
             self.spring(f).map_err(|e| (field.clone(), e.to_string()))?;
+        }
+        if let Some(g) = &self.ga {
+            if !(g.volume_factor.is_finite() && g.volume_factor > 0.0) {
+                return Err((
+                    "pneumatic.ga.volume_factor".into(),
+                    format!(
+                        "{} makes the dead volumes {} and {} m³: a volume must be > 0; give a factor > 0",
+                        g.volume_factor,
+                        self.v1_dead_m3 * g.volume_factor,
+                        self.v2_dead_m3 * g.volume_factor
+                    ),
+                ));
+            }
+            self.spring(g.volume_factor)
+                .map_err(|e| ("pneumatic.ga.volume_factor".to_string(), e.to_string()))?;
+            if let Some(m) = g.nominal_mass_kg
+                && !masses.contains(&m)
+            {
+                return Err((
+                    "pneumatic.ga.nominal_mass_kg".into(),
+                    format!(
+                        "{m} kg is not a mass of the sweep: give one of sweep.mass_kg {masses:?} (its Pareto set and extremes are the ones computed)"
+                    ),
+                ));
+            }
         }
         for (j, f) in self.factors().into_iter().enumerate() {
             let spring = self.spring(f).map_err(|e| (at(&e), e.to_string()))?;

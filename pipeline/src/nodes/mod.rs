@@ -20,6 +20,8 @@
 //! | `pneumatic_transitions` | compute | 1 | selection | flow-limited switch between every pair of designs, best-fit lag |
 //! | `pneumatic_run` | compute | volume factor × mass × course × seed | road, selection, thresholds | passive and semi-active on the pneumatic spring: metrics per part, switch records |
 //! | `pneumatic_deviation` | compute | 1 | evaluate@run, run@factor@run | deviation of each Tables 4-x cell from the linear spring, with intervals |
+//! | `pneumatic_pareto` | compute | lookup table (single, load per mass) | — (adds `selection`, `thresholds` variants) | NSGA-II with the spring's reach (and the road-friendly body mode) as a constraint |
+//! | `pneumatic_mass_table` | compute | 1 | single@run, load@run (adds `evaluate` variants) | mass-scheduled lookup table against the single-mass one, paired intervals |
 //! | `figures` | presentation | 1 | pareto@m, grid@m, extremes@m | Figs. 3-5..3-8 |
 //! | `record` | presentation | mass × course × recorded seed | road, selection, thresholds | time histories: Parquet, `.rrd`, figures |
 //! | `report` | presentation | 1 | tables, controller, selection, thresholds, invariance, extremes@m, ga_quality@m | `tables.md` |
@@ -29,7 +31,7 @@
 //! | `mdof_bounds` | compute | model | — | objective bounds from a scrambled Sobol' sample and the box corners |
 //! | `mdof_quality` | compute | model | mdof_bounds, archive@search | hypervolume with Monte Carlo error, NSGA-II minus Sobol' over seeds |
 //! | `mdof_report` | presentation | model | mdof_bounds, mdof_quality | `<model>.md` |
-//! | `pneumatic_report` | presentation | 1 | pneumatic_schedule, pneumatic_transitions, pneumatic_deviation | `pneumatic.md` |
+//! | `pneumatic_report` | presentation | 1 | pneumatic_schedule, pneumatic_transitions, pneumatic_deviation, pneumatic_mass_table, designs@table | `pneumatic.md` |
 //! | `estimation_run` | compute | estimator × sensor × loop × speed × mass × course × seed | road, selection (thresholds for `count_rule`) | ride metrics, switches, detection delays, confusion shares |
 //! | `estimation_summary` | compute | 1 | run@estimator@sensor@loop@run | every estimator against the thesis' controller: means, intervals, paired differences |
 //! | `estimation_check` | compute | 1 | selection | `rms_corrected` on stationary roads: bias and window spread against the analytic value |
@@ -72,6 +74,8 @@ pub mod mdof_report;
 pub mod mdof_search;
 pub mod pareto;
 pub mod pneumatic_deviation;
+pub mod pneumatic_mass_table;
+pub mod pneumatic_pareto;
 pub mod pneumatic_report;
 pub mod pneumatic_run;
 pub mod pneumatic_schedule;
@@ -92,7 +96,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 36] = [
+pub static STAGES: [StageEntry; 38] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -114,6 +118,8 @@ pub static STAGES: [StageEntry; 36] = [
     entry::<pneumatic_transitions::PneumaticTransitions>(),
     entry::<pneumatic_run::PneumaticRunStage>(),
     entry::<pneumatic_deviation::PneumaticDeviation>(),
+    entry::<pneumatic_pareto::PneumaticPareto>(),
+    entry::<pneumatic_mass_table::PneumaticMassTable>(),
     entry::<estimation_run::EstimationRun>(),
     entry::<estimation_summary::EstimationSummary>(),
     entry::<estimation_check::EstimationCheck>(),

@@ -52,6 +52,16 @@ impl Stage for PneumaticReport {
                 inputs.push((s.to_string(), i));
             }
         }
+        if let Some(i) = dag.find("pneumatic_mass_table", "") {
+            inputs.push(("pneumatic_mass_table".into(), i));
+            for (name, _, _) in super::pneumatic_pareto::tables(exp) {
+                let v = super::pneumatic_pareto::variant(&name);
+                inputs.push((
+                    crate::stage::tagged("designs", &name),
+                    dag.get("selection", &v),
+                ));
+            }
+        }
         if inputs.is_empty() {
             return Ok(());
         }
@@ -72,6 +82,10 @@ impl Stage for PneumaticReport {
         }
         if let Ok(t) = inputs.one("pneumatic_deviation") {
             deviation(&mut md, t)?;
+        }
+        if let Ok(t) = inputs.one("pneumatic_mass_table") {
+            let designs = inputs.all("designs");
+            super::pneumatic_mass_table::markdown(&mut md, t, &designs)?;
         }
         let table = Table::builder()
             .with_str("file", vec!["pneumatic.md".to_string()])

@@ -2,14 +2,15 @@
 //! constraint: the thesis' four objectives over `(ks, cs)`
 //! ([`crate::design::DesignProblem`]) whose designs must be realisable by
 //! the dual-chamber spring at every sprung mass the lookup table will be
-//! used at, and optionally road-friendly (EU 96/53/EC Annex II) there.
+//! used at, and optionally road-friendly (EU 96/53/EC Annex II) at the
+//! heaviest of them (the directive's maximum load).
 //! NSGA-II ranks it by Deb's constrained domination
 //! ([`crate::ga::Problem::constraint_violation`]).
 //!
 //! **Violation.** For design `x = (ks, cs)` and the constraint masses
 //! `m_1..m_k`, the total violation is dimensionless,
 //!
-//! `V(x) = Σ_i [ r(ks, m_i) + f(ks, cs, m_i) ]`,
+//! `V(x) = Σ_i r(ks, m_i) + f(ks, cs, max_i m_i)`,
 //!
 //! * reach: `r = max(0, k_lo - ks, ks - k_hi) / ks` with `[k_lo, k_hi]` the
 //!   stiffness range the spring reaches while holding `m_i` at ride height
@@ -20,7 +21,8 @@
 //!   gives `r = 1` (no stiffness realises it);
 //! * road-friendly, when asked: `f = max(0, 0.2 - ζ)/0.2 + max(0, f_d - 2.0
 //!   Hz)/2.0 Hz` with `ζ` and `f_d` the damping ratio and damped frequency
-//!   of the body mode of the linear quarter car at `m_i` from its 2-DOF
+//!   of the body mode of the linear quarter car at the heaviest constraint
+//!   mass from its 2-DOF
 //!   eigenvalues ([`super::heavy::body_mode`]); 0 when the design passes
 //!   both conditions ([`super::heavy::road_friendly`]).
 //!
@@ -43,7 +45,7 @@ pub struct FeasibleDesignProblem<'a> {
     pub spring: DualChamberSpring,
     /// Sprung masses \[kg\] at which every design must be reachable.
     pub masses: Vec<f64>,
-    /// Also require the road-friendly body mode at each of those masses.
+    /// Also require the road-friendly body mode at the heaviest of them.
     pub road_friendly: bool,
 }
 
@@ -89,19 +91,25 @@ impl Problem for FeasibleDesignProblem<'_> {
     /// objectives are).
     fn constraint_violation(&self, x: &[f64]) -> f64 {
         let (ks, cs) = self.inner.space.clamp(x[0], x[1]);
-        self.masses
+        let reach: f64 = self
+            .masses
             .iter()
-            .map(|&m| self.reach_violation(ks, m) + self.road_friendly_violation(ks, cs, m))
-            .sum()
+            .map(|&m| self.reach_violation(ks, m))
+            .sum();
+        let heaviest = self.masses.iter().copied().fold(f64::NAN, f64::max);
+        if heaviest.is_nan() {
+            return reach;
+        }
+        reach + self.road_friendly_violation(ks, cs, heaviest)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::objectives::DesignSpace;
     use crate::freq::SpectralGrid;
     use crate::ga::{Nsga2Config, nsga2};
+    use crate::objectives::DesignSpace;
     use crate::pneumatic::G;
 
     fn grid() -> SpectralGrid {
@@ -171,7 +179,10 @@ mod tests {
             masses: vec![6750.0],
             road_friendly: true,
         };
-        assert_eq!(problem.road_friendly_violation(400_000.0, 30_000.0, 6750.0), 0.0);
+        assert_eq!(
+            problem.road_friendly_violation(400_000.0, 30_000.0, 6750.0),
+            0.0
+        );
         let v = problem.road_friendly_violation(400_000.0, 17_000.0, 6750.0);
         let mode = body_mode(&QuarterCar::new(
             Vehicle::new(6750.0, 500.0, 1.75e6).unwrap(),
