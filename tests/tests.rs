@@ -2692,6 +2692,127 @@ fn pneumatic_reduced_run_checks_schedule_and_linear_limit() {
     assert_eq!(checked, 30);
 }
 
+/// `pneumatic.ga` at two masses (454.5 and 554.5 kg) on the spring with
+/// volumes × 2, whose reach at 554.5 kg (below 26.7 kN/m) cuts into the
+/// design box: every archived design of the constrained GA has a pressure
+/// schedule within [ambient, supply] at each mass its table serves
+/// (checked here with the spring's own `schedule`, not the GA's violation),
+/// while the unconstrained `pareto` archive leaves the reach; the
+/// mass-table comparison pairs both tables' runs on the same roads, and its
+/// means are the published `evaluate` variants' own numbers (recomputed
+/// here to 1e-12).
+#[test]
+fn pneumatic_constrained_ga_and_mass_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write_quick_variant(dir.path(), "pn_ga.yaml", |t| {
+        format!(
+            "{}pneumatic:\n  ga:\n    volume_factor: 2.0\n",
+            t.replace("duration_s: 30", "duration_s: 10")
+                .replace("mass_kg: [504.5]", "mass_kg: [454.5, 554.5]")
+                .replace("name: quick", "name: pn_ga")
+        )
+    });
+    let o = run_in(dir.path(), &["-q", "run", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/pn_ga");
+    let base = stages::pneumatic::DualChamberSpring::passenger_car();
+    let sp = *base.params();
+    let spring = base
+        .with_dead_volumes(2.0 * sp.v1_dead, 2.0 * sp.v2_dead)
+        .unwrap();
+    let masses = [454.5, 554.5];
+    for (file, at) in [
+        ("single", &masses[..]),
+        ("load_454.5kg", &masses[..1]),
+        ("load_554.5kg", &masses[1..]),
+    ] {
+        let (t, _, _) =
+            Lake::read_path(&out.join(format!("pneumatic_pareto/{file}.parquet"))).unwrap();
+        assert!(t.num_rows() > 0, "{file}");
+        for &ks in t.f64s("ks").unwrap() {
+            for &m in at {
+                assert!(spring.schedule(ks, m).is_ok(), "{file}: {ks} N/m at {m} kg");
+            }
+        }
+    }
+    let (free, _, _) = Lake::read_path(&out.join("pareto/554.5kg.parquet")).unwrap();
+    assert!(
+        free.f64s("ks")
+            .unwrap()
+            .iter()
+            .any(|&ks| spring.schedule(ks, 554.5).is_err()),
+        "the unconstrained archive leaves the reach"
+    );
+    let (t, _, _) = Lake::read_path(&out.join("pneumatic_mass_table.parquet")).unwrap();
+    // 2 masses × 1 course × 3 parts × (5 metrics + DLC).
+    assert_eq!(t.num_rows(), 2 * 3 * 6);
+    assert!(t.i64s("n_seeds").unwrap().iter().all(|&n| n == 2));
+    assert!(
+        t.f64s("wrong_table_probability")
+            .unwrap()
+            .iter()
+            .all(|&x| x < 1e-6)
+    );
+    let (m, pt, me, sched) = (
+        t.f64s("mass_kg").unwrap(),
+        t.strs("part").unwrap(),
+        t.strs("metric").unwrap(),
+        t.f64s("scheduled_mean").unwrap(),
+    );
+    let i = (0..t.num_rows())
+        .find(|&i| m[i] == 554.5 && pt[i] == "whole" && me[i] == "sprung_accel_rms")
+        .unwrap();
+    let mut vals = vec![];
+    for seed in [0, 1] {
+        let (e, _, _) = Lake::read_path(&out.join(format!(
+            "evaluate/pneumatic_load_554.5kg_short_s{seed}.parquet"
+        )))
+        .unwrap();
+        let (pt, su, me, v) = (
+            e.strs("part").unwrap(),
+            e.strs("suspension").unwrap(),
+            e.strs("metric").unwrap(),
+            e.f64s("value").unwrap(),
+        );
+        vals.extend((0..e.num_rows()).filter_map(|j| {
+            (pt[j] == "whole" && su[j] == "semi_active" && me[j] == "sprung_accel_rms")
+                .then_some(v[j])
+        }));
+    }
+    assert_eq!(vals.len(), 2);
+    assert!((sched[i] - (vals[0] + vals[1]) / 2.0).abs() < 1e-12);
+    let md = std::fs::read_to_string(out.join("pneumatic/pneumatic.md")).unwrap();
+    assert!(md.contains("Constrained GA"), "{md}");
+    assert!(md.contains("| load_554.5kg |"), "{md}");
+}
+
+/// Bad `pneumatic.ga` values are refused at load in one located line.
+#[test]
+fn pneumatic_ga_bad_inputs_are_located() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, body, field) in [
+        (
+            "gavol.yaml",
+            "  ga:\n    volume_factor: 0\n",
+            "pneumatic.ga.volume_factor",
+        ),
+        (
+            "ganom.yaml",
+            "  ga:\n    nominal_mass_kg: 700\n",
+            "pneumatic.ga.nominal_mass_kg",
+        ),
+    ] {
+        let p = pneumatic_variant(dir.path(), name, body);
+        let line = std::fs::read_to_string(&p).unwrap().lines().count();
+        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{name}: {e}");
+        assert!(e.contains(&format!("{name}:{line}:")), "{name}: {e}");
+        assert!(e.contains(field), "{name}: {e}");
+    }
+}
+
 // ------------------------------------------------------------- road events
 
 /// The shipped events experiment loads and plans: every law on every event
