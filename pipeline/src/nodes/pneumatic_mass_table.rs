@@ -355,89 +355,6 @@ fn compare(inputs: &Inputs, p: &Params, sd: f64) -> Result<Table, NodeError> {
     Ok(b.build()?)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// `erfc` against tabulated values (Abramowitz & Stegun Table 7.1):
-    /// erfc(0) = 1, erfc(1) = 0.157299207, erfc(2) = 0.004677735,
-    /// erfc(-1) = 1.842700793; relative 2e-7.
-    #[test]
-    fn erfc_matches_the_table() {
-        for (x, want) in [
-            (0.0, 1.0),
-            (1.0, 0.157_299_207),
-            (2.0, 0.004_677_735),
-            (-1.0, 1.842_700_793),
-        ] {
-            assert!(((erfc(x) - want) / want).abs() < 2e-7, "{x}: {}", erfc(x));
-        }
-    }
-
-    /// A table mass with neighbours 1.96 σ·2 away on both sides is
-    /// mistaken with probability 2 · 0.025 = 0.05 (the normal quantile);
-    /// one neighbour gives half that; no neighbour, or σ = 0, gives 0.
-    #[test]
-    fn wrong_table_probability_is_the_normal_tail() {
-        let sd = 10.0;
-        let gap = 2.0 * 1.959_963_985 * sd;
-        let m = [100.0, 100.0 + gap, 100.0 + 2.0 * gap];
-        assert!((wrong_table_probability(&m, 1, sd) - 0.05).abs() < 1e-7);
-        assert!((wrong_table_probability(&m, 0, sd) - 0.025).abs() < 1e-7);
-        assert_eq!(wrong_table_probability(&[100.0], 0, sd), 0.0);
-        assert_eq!(wrong_table_probability(&m, 1, 0.0), 0.0);
-    }
-
-    fn eval(mass: f64, seed: i64, passive: f64, semi: f64) -> Table {
-        Table::builder()
-            .with_f64("mass_kg", vec![mass; 2])
-            .with_str("course", vec!["c".to_string(); 2])
-            .with_i64("seed", vec![seed; 2])
-            .with_str("part", vec!["whole".to_string(); 2])
-            .with_str(
-                "suspension",
-                vec!["passive".to_string(), "semi_active".to_string()],
-            )
-            .with_str("metric", vec!["sprung_accel_rms".to_string(); 2])
-            .with_f64("value", vec![passive, semi])
-            .with_str("model", vec!["quarter_car".to_string(); 2])
-            .with_str("unit", vec!["m/s²".to_string(); 2])
-            .build()
-            .unwrap()
-    }
-
-    /// Paired statistics by hand: passive 1.0 on both seeds, single 0.9 and
-    /// 0.8, scheduled 0.81 and 0.76: improvements 10/20 % and 19/24 %, gains
-    /// 10/5 %; mean 7.5 %, sd 3.5355, half-width t(1) = 12.7062 · 3.5355/√2
-    /// = 31.766.
-    #[test]
-    fn paired_gain_by_hand() {
-        let items = vec![
-            ("single@a".to_string(), eval(500.0, 0, 1.0, 0.9)),
-            ("single@b".to_string(), eval(500.0, 1, 1.0, 0.8)),
-            ("load@a".to_string(), eval(500.0, 0, 1.0, 0.81)),
-            ("load@b".to_string(), eval(500.0, 1, 1.0, 0.76)),
-        ];
-        let inputs = Inputs::new(&items);
-        let p = Params {
-            spring: *DualChamberSpring::passenger_car().params(),
-            sensor_sd_pa: 2500.0,
-            masses: vec![500.0],
-            unsprung_tire: [50.0, 2e5],
-        };
-        let t = compare(&inputs, &p, 3.0).unwrap();
-        let col = |c: &str| t.f64s(c).unwrap()[0];
-        assert_eq!(t.num_rows(), 1);
-        assert!((col("single_improvement_pct") - 15.0).abs() < 1e-9);
-        assert!((col("scheduled_improvement_pct") - 21.5).abs() < 1e-9);
-        assert!((col("scheduled_gain_pct") - 7.5).abs() < 1e-9);
-        let half = 12.7062 * (12.5f64).sqrt() / 2f64.sqrt();
-        assert!((col("scheduled_gain_ci95_high") - (7.5 + half)).abs() < 1e-9);
-        assert!((col("scheduled_mean") - 0.785).abs() < 1e-12);
-        assert_eq!(col("wrong_table_probability"), 0.0);
-    }
-}
-
 /// The designs of a `selection` table (scope `all_masses`): `(class, ks,
 /// cs)` in D, C, B, A order.
 fn table_designs(t: &Table) -> Result<Vec<(String, f64, f64)>, NodeError> {
@@ -526,4 +443,87 @@ pub fn markdown(
     }
     md.push('\n');
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `erfc` against tabulated values (Abramowitz & Stegun Table 7.1):
+    /// erfc(0) = 1, erfc(1) = 0.157299207, erfc(2) = 0.004677735,
+    /// erfc(-1) = 1.842700793; relative 2e-7.
+    #[test]
+    fn erfc_matches_the_table() {
+        for (x, want) in [
+            (0.0, 1.0),
+            (1.0, 0.157_299_207),
+            (2.0, 0.004_677_735),
+            (-1.0, 1.842_700_793),
+        ] {
+            assert!(((erfc(x) - want) / want).abs() < 2e-7, "{x}: {}", erfc(x));
+        }
+    }
+
+    /// A table mass with neighbours 1.96 σ·2 away on both sides is
+    /// mistaken with probability 2 · 0.025 = 0.05 (the normal quantile);
+    /// one neighbour gives half that; no neighbour, or σ = 0, gives 0.
+    #[test]
+    fn wrong_table_probability_is_the_normal_tail() {
+        let sd = 10.0;
+        let gap = 2.0 * 1.959_963_985 * sd;
+        let m = [100.0, 100.0 + gap, 100.0 + 2.0 * gap];
+        assert!((wrong_table_probability(&m, 1, sd) - 0.05).abs() < 1e-7);
+        assert!((wrong_table_probability(&m, 0, sd) - 0.025).abs() < 1e-7);
+        assert_eq!(wrong_table_probability(&[100.0], 0, sd), 0.0);
+        assert_eq!(wrong_table_probability(&m, 1, 0.0), 0.0);
+    }
+
+    fn eval(mass: f64, seed: i64, passive: f64, semi: f64) -> Table {
+        Table::builder()
+            .with_f64("mass_kg", vec![mass; 2])
+            .with_str("course", vec!["c".to_string(); 2])
+            .with_i64("seed", vec![seed; 2])
+            .with_str("part", vec!["whole".to_string(); 2])
+            .with_str(
+                "suspension",
+                vec!["passive".to_string(), "semi_active".to_string()],
+            )
+            .with_str("metric", vec!["sprung_accel_rms".to_string(); 2])
+            .with_f64("value", vec![passive, semi])
+            .with_str("model", vec!["quarter_car".to_string(); 2])
+            .with_str("unit", vec!["m/s²".to_string(); 2])
+            .build()
+            .unwrap()
+    }
+
+    /// Paired statistics by hand: passive 1.0 on both seeds, single 0.9 and
+    /// 0.8, scheduled 0.81 and 0.76: improvements 10/20 % and 19/24 %, gains
+    /// 10/5 %; mean 7.5 %, sd 3.5355, half-width t(1) = 12.7062 · 3.5355/√2
+    /// = 31.766.
+    #[test]
+    fn paired_gain_by_hand() {
+        let items = vec![
+            ("single@a".to_string(), eval(500.0, 0, 1.0, 0.9)),
+            ("single@b".to_string(), eval(500.0, 1, 1.0, 0.8)),
+            ("load@a".to_string(), eval(500.0, 0, 1.0, 0.81)),
+            ("load@b".to_string(), eval(500.0, 1, 1.0, 0.76)),
+        ];
+        let inputs = Inputs::new(&items);
+        let p = Params {
+            spring: *DualChamberSpring::passenger_car().params(),
+            sensor_sd_pa: 2500.0,
+            masses: vec![500.0],
+            unsprung_tire: [50.0, 2e5],
+        };
+        let t = compare(&inputs, &p, 3.0).unwrap();
+        let col = |c: &str| t.f64s(c).unwrap()[0];
+        assert_eq!(t.num_rows(), 1);
+        assert!((col("single_improvement_pct") - 15.0).abs() < 1e-9);
+        assert!((col("scheduled_improvement_pct") - 21.5).abs() < 1e-9);
+        assert!((col("scheduled_gain_pct") - 7.5).abs() < 1e-9);
+        let half = 12.7062 * (12.5f64).sqrt() / 2f64.sqrt();
+        assert!((col("scheduled_gain_ci95_high") - (7.5 + half)).abs() < 1e-9);
+        assert!((col("scheduled_mean") - 0.785).abs() < 1e-12);
+        assert_eq!(col("wrong_table_probability"), 0.0);
+    }
 }
