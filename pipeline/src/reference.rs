@@ -260,7 +260,7 @@ mod tests {
              \x20   {event: measured, file: ../experiments/profiles/generated.csv, track: left, speed_kmh: 72, duration_s: 3}]}\n\
              sweep: {course: [iso]}\n\
              targets: [controllers]\n\
-             pneumatic: {volume_factors: [1.25]}\n\
+             pneumatic: {volume_factors: [1.25], ga: {nominal_mass_kg: 504.5}}\n\
              controllers:\n  baseline: p\n  damper_ns_per_m: [300, 3000]\n  ks_n_per_m: 20000\n  mass_kg: [504.5]\n\
              \x20 hardware: {control_rate_hz: 500, damper_bandwidth_hz: 20}\n\
              \x20 laws:\n\
