@@ -642,6 +642,26 @@ pub const FIELDS: &[Field] = &[
         "reference point in every normalised objective (>= 1; 1 = worst value of the bounds sample)",
     ),
     f(
+        "vehicle_model.lookup",
+        "section",
+        "the lookup-table controller on both axles of the half car against the passive car, on every course and seed of sweep (designs by selection.rules from the NSGA-II archive, thresholds by thresholds.placement and speed_kmh, settings of controller); absent: not run",
+    ),
+    f(
+        "vehicle_model.lookup.modes",
+        "names",
+        "once (one classifier on the front wheel, the rear switched a wheelbase later), per_axle (one classifier per axle), or both",
+    ),
+    f(
+        "vehicle_model.lookup.archive_seed",
+        "seed",
+        "GA seed of the NSGA-II archive the designs are drawn from (default: the first of search.seeds)",
+    ),
+    f(
+        "vehicle_model.lookup.record_seeds",
+        "seeds",
+        "road seeds whose runs are recorded as .rrd (body bounce, pitch, wheels, axle states); none by default",
+    ),
+    f(
         "pneumatic",
         "section",
         "the dual-chamber pneumatic spring in place of the linear ks (absent: none; {} is the documented passenger-car spring): pressure schedule, transitions, nonlinear Tables 4-x, volume sweep",

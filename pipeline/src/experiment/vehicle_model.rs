@@ -27,6 +27,7 @@ use super::Seeds;
 use serde::{Deserialize, Serialize};
 use stages::ModelError;
 use stages::vehicle::Suspension;
+pub use stages::vehicles::axle_lookup::Classification;
 use stages::vehicles::fullcar::{FullCar, FullCarParams};
 use stages::vehicles::halfcar::{Axle, HalfCar, Wheel};
 use stages::vehicles::track::Coherence;
@@ -218,6 +219,47 @@ pub struct VehicleModelSpec {
     pub search: SearchSpec,
     /// Their scoring.
     pub quality: QualitySpec,
+    /// The lookup-table controller on both axles (half car; absent: not
+    /// evaluated).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lookup: Option<LookupSpec>,
+}
+
+/// `lookup:` — the thesis' lookup-table controller on both axles of the
+/// half car (`stages::vehicles::axle_lookup`): per-axle designs picked by
+/// `selection.rules` from the NSGA-II archive of `archive_seed`, per-axle
+/// thresholds by `thresholds.placement` at `thresholds.speed_kmh`, the
+/// controller settings of `controller`, run on every course of
+/// `sweep.course` and seed of `sweep.seed` against the passive car.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LookupSpec {
+    /// Classifications compared with the passive car (which always runs).
+    pub modes: Vec<Classification>,
+    /// GA seed of the archive the designs are drawn from (default: the
+    /// first of `search.seeds`).
+    pub archive_seed: Option<u64>,
+    /// Road seeds whose runs are recorded (`.rrd` of the body motion and
+    /// wheels); none by default.
+    pub record_seeds: Vec<u64>,
+}
+
+impl Default for LookupSpec {
+    fn default() -> Self {
+        Self {
+            modes: vec![Classification::Once, Classification::PerAxle],
+            archive_seed: None,
+            record_seeds: vec![],
+        }
+    }
+}
+
+impl LookupSpec {
+    /// The archive's GA seed.
+    pub fn seed(&self, search: &SearchSpec) -> u64 {
+        self.archive_seed
+            .unwrap_or_else(|| search.seeds.values().first().copied().unwrap_or(1))
+    }
 }
 
 impl Default for VehicleModelSpec {
@@ -242,6 +284,7 @@ impl Default for VehicleModelSpec {
             coherence: CoherenceSpec::default(),
             search: SearchSpec::default(),
             quality: QualitySpec::default(),
+            lookup: None,
         }
     }
 }
@@ -422,6 +465,43 @@ impl VehicleModelSpec {
                     "reference {} must be >= 1 (1 is the worst value of the bounds sample in every objective), e.g. 1.1",
                     q.reference
                 ),
+            ));
+        }
+        self.validate_lookup()
+    }
+
+    /// Checks `lookup` against the searches.
+    fn validate_lookup(&self) -> Result<(), (String, String)> {
+        let Some(l) = &self.lookup else {
+            return Ok(());
+        };
+        let at = format!("{AT}.lookup");
+        if self.kind != ModelKind::HalfCar {
+            return Err((
+                format!("{at}"),
+                "the lookup-table evaluation is built for the half car: set kind: half_car or remove lookup".into(),
+            ));
+        }
+        let mut m = l.modes.clone();
+        m.sort();
+        m.dedup();
+        if m.is_empty() || m.len() != l.modes.len() || m.contains(&Classification::Passive) {
+            return Err((
+                format!("{at}.modes"),
+                "list once, per_axle or both, each once (the passive car always runs as the baseline)".into(),
+            ));
+        }
+        if !self.search.methods.contains(&SearchMethod::Nsga2) {
+            return Err((
+                format!("{at}"),
+                "the designs are drawn from an NSGA-II archive: add nsga2 to search.methods".into(),
+            ));
+        }
+        let seed = l.seed(&self.search);
+        if !self.search.seeds.values().contains(&seed) {
+            return Err((
+                format!("{at}.archive_seed"),
+                format!("seed {seed} is not among search.seeds: give one of them"),
             ));
         }
         Ok(())

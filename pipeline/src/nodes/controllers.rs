@@ -109,7 +109,7 @@ pub const HIGHER_IS_BETTER: [&str; 1] = ["min_tire_load"];
 /// Group key: (controller, course, mass bits, part, metric).
 type Key = (String, String, u64, String, String);
 
-fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError> {
+pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError> {
     // Every per-seed row, with its controller; the baseline's values by
     // (course, mass, seed, part, metric).
     let (mut ctl, mut course, mut mass, mut part, mut metric, mut value) =

@@ -28,6 +28,9 @@
 //! | `mdof_search` | compute | model × method × seed | — | half/full-car archive of non-dominated designs (NSGA-II or scrambled Sobol') |
 //! | `mdof_bounds` | compute | model | — | objective bounds from a scrambled Sobol' sample and the box corners |
 //! | `mdof_quality` | compute | model | mdof_bounds, archive@search | hypervolume with Monte Carlo error, NSGA-II minus Sobol' over seeds |
+//! | `mdof_lookup_design` | compute | 1 | archive (NSGA-II), mdof_bounds | half-car lookup table: per-axle designs and thresholds |
+//! | `mdof_lookup_run` | compute | classification × course × seed | road (mdof_lookup_design) | half car passive, classified once or per axle: metrics per part |
+//! | `mdof_lookup` | compute | 1 | run@classification@run | each classification against the passive car: means, intervals, paired improvements |
 //! | `mdof_report` | presentation | model | mdof_bounds, mdof_quality | `<model>.md` |
 //! | `pneumatic_report` | presentation | 1 | pneumatic_schedule, pneumatic_transitions, pneumatic_deviation | `pneumatic.md` |
 //! | `estimation_run` | compute | estimator × sensor × loop × speed × mass × course × seed | road, selection (thresholds for `count_rule`) | ride metrics, switches, detection delays, confusion shares |
@@ -67,6 +70,9 @@ pub mod grid;
 pub mod html;
 pub mod invariance;
 pub mod mdof_bounds;
+pub mod mdof_lookup;
+pub mod mdof_lookup_design;
+pub mod mdof_lookup_run;
 pub mod mdof_quality;
 pub mod mdof_report;
 pub mod mdof_search;
@@ -92,7 +98,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 36] = [
+pub static STAGES: [StageEntry; 39] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -110,6 +116,9 @@ pub static STAGES: [StageEntry; 36] = [
     entry::<mdof_search::MdofSearch>(),
     entry::<mdof_bounds::MdofBounds>(),
     entry::<mdof_quality::MdofQuality>(),
+    entry::<mdof_lookup_design::MdofLookupDesign>(),
+    entry::<mdof_lookup_run::MdofLookupRun>(),
+    entry::<mdof_lookup::MdofLookup>(),
     entry::<pneumatic_schedule::PneumaticSchedule>(),
     entry::<pneumatic_transitions::PneumaticTransitions>(),
     entry::<pneumatic_run::PneumaticRunStage>(),

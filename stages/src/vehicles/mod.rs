@@ -13,12 +13,14 @@
 //! | [`weighting`] | ISO 2631-1 rotational weighting `We`, seat multiplying factors, vibration total value |
 //! | [`halfcar`] | bounce, pitch and two wheels: parameters, fused frequency-domain kernel, time domain, body modes |
 //! | [`fullcar`] | bounce, pitch, roll and four wheels with anti-roll bars: symmetric/antisymmetric frequency-domain kernel, general cross-spectral evaluation, time domain |
+//! | [`axle_lookup`] | the lookup-table controller on both axles of the half car: per-axle designs from the 4-D archive, per-axle thresholds, classification once (rear a wheelbase later) or per axle |
 //! | [`problems`] | the 4-variable half-car and 6-variable full-car design problems for [`crate::ga`] |
 //!
 //! Axes after ISO 8855: `x` forward, `y` left, `z` up; pitch `θ` positive
 //! nose down, roll `φ` positive left side up. The scrambled quasi-random
 //! sampling for the GA comparison is [`crate::qmc`].
 
+pub mod axle_lookup;
 pub mod fullcar;
 pub mod halfcar;
 pub mod mdof;
