@@ -7,9 +7,14 @@
 # Parameters: the documented SUV (stages::vehicles::fullcar::FullCar::suv,
 # 2018 kg sprung; the half car is one side of it). Objectives on road class
 # D (S0 = 256e-6 m³) at 100 km/h over 0.05-30 Hz.
+# The lookup table on both axles: per-axle designs picked by the thesis'
+# selection rules from the NSGA-II archive, per-axle thresholds; the road
+# classified once on the front wheel (the rear switched a wheelbase later)
+# or per axle, against the passive car on the thesis' three courses over
+# the 20 road seeds of sweep.seed.
 name: half_car
 description: Half car, 4-variable design problem; NSGA-II against scrambled Sobol' at 10 000 evaluations.
-targets: [mdof_quality]
+targets: [mdof_quality, mdof_lookup]
 vehicle_model:
   kind: half_car
   search:
@@ -21,3 +26,6 @@ vehicle_model:
     bounds_samples: 16384
     hv_samples: 200000
     reference: 1.1
+  lookup:
+    modes: [once, per_axle]
+    record_seeds: [0]

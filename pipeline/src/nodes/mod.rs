@@ -31,6 +31,7 @@
 //! | `mdof_lookup_design` | compute | 1 | archive (NSGA-II), mdof_bounds | half-car lookup table: per-axle designs and thresholds |
 //! | `mdof_lookup_run` | compute | classification × course × seed | road (mdof_lookup_design) | half car passive, classified once or per axle: metrics per part |
 //! | `mdof_lookup` | compute | 1 | run@classification@run | each classification against the passive car: means, intervals, paired improvements |
+//! | `mdof_lookup_record` | presentation | course × recorded seed | road (mdof_lookup_design) | half car body motion, wheel hop and axle states of every classification: Parquet, `.rrd` |
 //! | `mdof_report` | presentation | model | mdof_bounds, mdof_quality | `<model>.md` |
 //! | `pneumatic_report` | presentation | 1 | pneumatic_schedule, pneumatic_transitions, pneumatic_deviation | `pneumatic.md` |
 //! | `estimation_run` | compute | estimator × sensor × loop × speed × mass × course × seed | road, selection (thresholds for `count_rule`) | ride metrics, switches, detection delays, confusion shares |
@@ -72,6 +73,7 @@ pub mod invariance;
 pub mod mdof_bounds;
 pub mod mdof_lookup;
 pub mod mdof_lookup_design;
+pub mod mdof_lookup_record;
 pub mod mdof_lookup_run;
 pub mod mdof_quality;
 pub mod mdof_report;
@@ -98,7 +100,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 39] = [
+pub static STAGES: [StageEntry; 40] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -134,6 +136,7 @@ pub static STAGES: [StageEntry; 39] = [
     entry::<controllers_report::ControllersReport>(),
     entry::<control_record::ControlRecord>(),
     entry::<mdof_report::MdofReport>(),
+    entry::<mdof_lookup_record::MdofLookupRecord>(),
     entry::<pneumatic_report::PneumaticReport>(),
     entry::<events_report::EventsReport>(),
     entry::<estimation_report::EstimationReport>(),
