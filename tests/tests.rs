@@ -3205,3 +3205,143 @@ fn robust_designs_validate_and_run() {
     }
     assert!(t.i64s("n_cars").unwrap().iter().all(|&n| n == 200));
 }
+
+// ------------------------------------------------- the half car's lookup table on both axles
+
+/// A reduced lookup-table run on the half car (NSGA-II 24 × 6 archive,
+/// one 2 × 20 s course from class A to class D at 100 and 60 km/h, two
+/// road seeds, one recorded): the design table holds both axles' four
+/// states, each picked from the archive, with thresholds decreasing C↔D >
+/// B↔C > A↔B; the summary pairs `once` and `per_axle` with the passive car
+/// on both seeds (`n_seeds` 2), the passive car's improvement is 0, the
+/// controller counts have no improvement; `once` switches the rear as
+/// often as the front with a lag of about `L/v` (0.1 s at 100 km/h, 0.168 s
+/// at 60 km/h: between 100 and 170 samples); the recording holds every
+/// classification's bounce, pitch and wheel hop.
+#[test]
+fn half_car_lookup_reduced_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("hl.yaml");
+    std::fs::write(
+        &p,
+        "name: hl\ntargets: [mdof_lookup]\nobjectives: {nodes: 400}\n\
+         courses:\n  ad:\n    - {s0: 4.0e-6, speed_kmh: 100, duration_s: 20}\n    - {s0: 256.0e-6, speed_kmh: 60, duration_s: 20}\n\
+         sweep: {mass_kg: [504.5], course: [ad], seed: [0, 1]}\n\
+         vehicle_model:\n  kind: half_car\n  search: {methods: [nsga2], seeds: [1], population: 24, generations: 6}\n  quality: {bounds_samples: 256, hv_samples: 2000}\n  lookup: {modes: [once, per_axle], record_seeds: [0]}\n",
+    )
+    .unwrap();
+    let o = run_in(dir.path(), &["-q", "run", p.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/hl");
+    let (d, _, _) = Lake::read_path(&out.join("mdof_lookup_design/half_car.parquet")).unwrap();
+    assert_eq!(d.num_rows(), 8);
+    let (cd, bc, ab) = (
+        d.f64s("threshold_cd").unwrap(),
+        d.f64s("threshold_bc").unwrap(),
+        d.f64s("threshold_ab").unwrap(),
+    );
+    for i in 0..8 {
+        assert!(cd[i] > bc[i] && bc[i] > ab[i] && ab[i] > 0.0, "row {i}");
+    }
+    let (a, _, _) = Lake::read_path(&out.join("mdof_search/half_car_nsga2_s1.parquet")).unwrap();
+    let size = a
+        .strs("name")
+        .unwrap()
+        .iter()
+        .position(|n| n == "archive_size")
+        .unwrap();
+    let size = a.f64s("value").unwrap()[size] as i64;
+    assert!(
+        d.i64s("archive_design")
+            .unwrap()
+            .iter()
+            .all(|&i| (0..size).contains(&i))
+    );
+    let (t, _, _) = Lake::read_path(&out.join("mdof_lookup.parquet")).unwrap();
+    assert!(t.strs("model").unwrap().iter().all(|m| m == "half_car"));
+    let (ctl, part, met) = (
+        t.strs("controller").unwrap(),
+        t.strs("part").unwrap(),
+        t.strs("metric").unwrap(),
+    );
+    let (mean, n, imp) = (
+        t.f64s("mean").unwrap(),
+        t.i64s("n_seeds").unwrap(),
+        t.opt_f64s("improvement_pct").unwrap(),
+    );
+    let row = |c: &str, m: &str| {
+        (0..t.num_rows())
+            .find(|&i| ctl[i] == c && part[i] == "whole" && met[i] == m)
+            .unwrap_or_else(|| panic!("{c} {m}"))
+    };
+    for c in ["passive", "once", "per_axle"] {
+        let i = row(c, "vibration_total_value");
+        assert_eq!(n[i], 2, "{c}");
+        assert!(imp[i].is_some(), "{c}");
+    }
+    assert_eq!(imp[row("passive", "seat_accel_wk_rms")], Some(0.0));
+    let i = row("once", "front_switches");
+    assert!(imp[i].is_none());
+    assert_eq!(mean[i], mean[row("once", "rear_switches")]);
+    if mean[i] > 0.0 {
+        let lag = mean[row("once", "rear_lag_samples")];
+        assert!((100.0..=170.0).contains(&lag), "lag {lag}");
+    }
+    let rrd = out.join("rrd/half_car_ad_s0.rrd");
+    let rows = susplab::recording::rrd_row_counts(&rrd).unwrap();
+    for e in [
+        "bounce/passive",
+        "pitch/once",
+        "front_wheel_hop/per_axle",
+        "rear_state/once",
+    ] {
+        assert!(rows.keys().any(|k| k.contains(e)), "{e}: {rows:?}");
+    }
+}
+
+/// The lookup section's bad values are one line naming file:line:column
+/// and the field, exit 2, before anything runs: the full car, a mode
+/// listed twice, an archive seed the search does not run.
+#[test]
+fn half_car_lookup_refuses_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &str, &[&str]); 3] = [
+        (
+            "full.yaml",
+            "  kind: full_car\n  lookup: {modes: [once]}\n",
+            &["full.yaml:6:3", "vehicle_model.lookup", "half_car"],
+        ),
+        (
+            "twice.yaml",
+            "  kind: half_car\n  lookup:\n    modes: [once, once]\n",
+            &["twice.yaml:7:5", "vehicle_model.lookup.modes"],
+        ),
+        (
+            "seed.yaml",
+            "  kind: half_car\n  lookup:\n    archive_seed: 7\n",
+            &[
+                "seed.yaml:7:5",
+                "vehicle_model.lookup.archive_seed",
+                "search.seeds",
+            ],
+        ),
+    ];
+    for (name, body, expect) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(
+            &p,
+            format!(
+                "name: x\ntargets: [mdof_lookup]\nsweep: {{seed: [0]}}\nvehicle_model:\n{body}"
+            ),
+        )
+        .unwrap();
+        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
+        for x in expect {
+            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
+        }
+    }
+    assert!(!dir.path().join("data/lake").exists(), "nothing ran");
+}

@@ -478,7 +478,7 @@ impl VehicleModelSpec {
         let at = format!("{AT}.lookup");
         if self.kind != ModelKind::HalfCar {
             return Err((
-                format!("{at}"),
+                at.clone(),
                 "the lookup-table evaluation is built for the half car: set kind: half_car or remove lookup".into(),
             ));
         }
@@ -493,7 +493,7 @@ impl VehicleModelSpec {
         }
         if !self.search.methods.contains(&SearchMethod::Nsga2) {
             return Err((
-                format!("{at}"),
+                at.clone(),
                 "the designs are drawn from an NSGA-II archive: add nsga2 to search.methods".into(),
             ));
         }
