@@ -32,6 +32,7 @@
 //! | `mdof_lookup_run` | compute | classification × course × seed | road (mdof_lookup_design) | half car passive, classified once or per axle: metrics per part |
 //! | `mdof_lookup` | compute | 1 | run@classification@run | each classification against the passive car: means, intervals, paired improvements |
 //! | `mdof_lookup_record` | presentation | course × recorded seed | road (mdof_lookup_design) | half car body motion, wheel hop and axle states of every classification: Parquet, `.rrd` |
+//! | `mdof_lookup_report` | presentation | 1 | mdof_lookup_design, mdof_lookup | `half_car_lookup.md` |
 //! | `mdof_report` | presentation | model | mdof_bounds, mdof_quality | `<model>.md` |
 //! | `pneumatic_report` | presentation | 1 | pneumatic_schedule, pneumatic_transitions, pneumatic_deviation | `pneumatic.md` |
 //! | `estimation_run` | compute | estimator × sensor × loop × speed × mass × course × seed | road, selection (thresholds for `count_rule`) | ride metrics, switches, detection delays, confusion shares |
@@ -74,6 +75,7 @@ pub mod mdof_bounds;
 pub mod mdof_lookup;
 pub mod mdof_lookup_design;
 pub mod mdof_lookup_record;
+pub mod mdof_lookup_report;
 pub mod mdof_lookup_run;
 pub mod mdof_quality;
 pub mod mdof_report;
@@ -100,7 +102,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 40] = [
+pub static STAGES: [StageEntry; 41] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -137,6 +139,7 @@ pub static STAGES: [StageEntry; 40] = [
     entry::<control_record::ControlRecord>(),
     entry::<mdof_report::MdofReport>(),
     entry::<mdof_lookup_record::MdofLookupRecord>(),
+    entry::<mdof_lookup_report::MdofLookupReport>(),
     entry::<pneumatic_report::PneumaticReport>(),
     entry::<events_report::EventsReport>(),
     entry::<estimation_report::EstimationReport>(),
