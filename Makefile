@@ -62,11 +62,12 @@ controllers-reference: build
 	@cat data/experiments/controllers_reference/controllers_headline.md
 
 ## Half car (experiments/half_car.yaml): NSGA-II, one seed at 100 x 100, against
-## its scrambled-Sobol' twin; prints the hypervolume comparison.
+## its scrambled-Sobol' twin, and the lookup table on both axles (once and
+## per axle) against the passive car on the courses; prints both reports.
 .PHONY: half-car full-car vehicles-compare
 half-car: build
 	$(SUSPLAB) run experiments/half_car.yaml
-	@cat data/experiments/half_car/half_car.md
+	@cat data/experiments/half_car/half_car.md data/experiments/half_car/half_car_lookup.md
 
 ## Full car (experiments/full_car.yaml): the 6-variable problem, as half-car.
 full-car: build

@@ -184,6 +184,9 @@ pub fn select_designs(
     Ok((idx, AxleDesigns { front, rear }))
 }
 
+/// Thresholds of one axle \[m/s²\], `t[state-1] = [C↔D, B↔C, A↔B]`.
+pub type StateThresholds = [[f64; 3]; 4];
+
 /// Per-axle thresholds \[m/s²\] `(front, rear)`, `t[state-1] = [C↔D, B↔C,
 /// A↔B]` (module doc), at `speed` \[m/s\] over `band` with `nodes`
 /// quadrature nodes.
@@ -194,7 +197,7 @@ pub fn axle_thresholds(
     speed: f64,
     band: Band,
     nodes: usize,
-) -> Result<([[f64; 3]; 4], [[f64; 3]; 4]), ModelError> {
+) -> Result<(StateThresholds, StateThresholds), ModelError> {
     let s = boundary_roughness(placement);
     let grids = s
         .iter()
@@ -359,7 +362,7 @@ pub fn simulate(
             sr = if target < 0.0 {
                 s0
             } else {
-                while j + 1 <= k && dist[j + 1] <= target {
+                while j < k && dist[j + 1] <= target {
                     j += 1;
                 }
                 out.front_state[j] as usize
