@@ -299,6 +299,11 @@ mod tests {
         have.push("sweep.seed.count".into());
         have.push("thresholds.values".into());
         have.push("selection.designs".into());
+        // The half car's lookup section is absent by default (and refused
+        // on the full car of the experiment above).
+        for p in ["", ".modes", ".archive_seed", ".record_seeds"] {
+            have.push(format!("vehicle_model.lookup{p}"));
+        }
         have.push("sweep.seed.start".into());
         // The field sweep is skipped when empty (every shipped experiment
         // but the studies); its entries are user paths.

@@ -338,7 +338,7 @@ mod tests {
     #[test]
     fn dispatch_table_is_complete() {
         let d = dag(&format!(
-            "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000]\n{CONTROLLERS}vehicle_model: {{kind: half_car}}\npneumatic: {{}}\n{ESTIMATION}"
+            "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000]\n{CONTROLLERS}vehicle_model: {{kind: half_car, lookup: {{record_seeds: [0]}}}}\npneumatic: {{}}\n{ESTIMATION}"
         ));
         // `events_report` expands only over a course with an event.
         let e = dag(&format!(
