@@ -30,6 +30,11 @@
 //! | `mdof_search` | compute | model × method × seed | — | half/full-car archive of non-dominated designs (NSGA-II or scrambled Sobol') |
 //! | `mdof_bounds` | compute | model | — | objective bounds from a scrambled Sobol' sample and the box corners |
 //! | `mdof_quality` | compute | model | mdof_bounds, archive@search | hypervolume with Monte Carlo error, NSGA-II minus Sobol' over seeds |
+//! | `mdof_lookup_design` | compute | 1 | archive (NSGA-II), mdof_bounds | half-car lookup table: per-axle designs and thresholds |
+//! | `mdof_lookup_run` | compute | classification × course × seed | road (mdof_lookup_design) | half car passive, classified once or per axle: metrics per part |
+//! | `mdof_lookup` | compute | 1 | run@classification@run | each classification against the passive car: means, intervals, paired improvements |
+//! | `mdof_lookup_record` | presentation | course × recorded seed | road (mdof_lookup_design) | half car body motion, wheel hop and axle states of every classification: Parquet, `.rrd` |
+//! | `mdof_lookup_report` | presentation | 1 | mdof_lookup_design, mdof_lookup | `half_car_lookup.md` |
 //! | `mdof_report` | presentation | model | mdof_bounds, mdof_quality | `<model>.md` |
 //! | `pneumatic_report` | presentation | 1 | pneumatic_schedule, pneumatic_transitions, pneumatic_deviation, pneumatic_mass_table, designs@table | `pneumatic.md` |
 //! | `estimation_run` | compute | estimator × sensor × loop × speed × mass × course × seed | road, selection (thresholds for `count_rule`) | ride metrics, switches, detection delays, confusion shares |
@@ -69,6 +74,11 @@ pub mod grid;
 pub mod html;
 pub mod invariance;
 pub mod mdof_bounds;
+pub mod mdof_lookup;
+pub mod mdof_lookup_design;
+pub mod mdof_lookup_record;
+pub mod mdof_lookup_report;
+pub mod mdof_lookup_run;
 pub mod mdof_quality;
 pub mod mdof_report;
 pub mod mdof_search;
@@ -96,7 +106,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 38] = [
+pub static STAGES: [StageEntry; 43] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -114,6 +124,9 @@ pub static STAGES: [StageEntry; 38] = [
     entry::<mdof_search::MdofSearch>(),
     entry::<mdof_bounds::MdofBounds>(),
     entry::<mdof_quality::MdofQuality>(),
+    entry::<mdof_lookup_design::MdofLookupDesign>(),
+    entry::<mdof_lookup_run::MdofLookupRun>(),
+    entry::<mdof_lookup::MdofLookup>(),
     entry::<pneumatic_schedule::PneumaticSchedule>(),
     entry::<pneumatic_transitions::PneumaticTransitions>(),
     entry::<pneumatic_run::PneumaticRunStage>(),
@@ -131,6 +144,8 @@ pub static STAGES: [StageEntry; 38] = [
     entry::<controllers_report::ControllersReport>(),
     entry::<control_record::ControlRecord>(),
     entry::<mdof_report::MdofReport>(),
+    entry::<mdof_lookup_record::MdofLookupRecord>(),
+    entry::<mdof_lookup_report::MdofLookupReport>(),
     entry::<pneumatic_report::PneumaticReport>(),
     entry::<events_report::EventsReport>(),
     entry::<estimation_report::EstimationReport>(),
@@ -329,7 +344,7 @@ mod tests {
     #[test]
     fn dispatch_table_is_complete() {
         let d = dag(&format!(
-            "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000]\n{CONTROLLERS}vehicle_model: {{kind: half_car}}\npneumatic: {{ga: {{}}}}\n{ESTIMATION}"
+            "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000]\n{CONTROLLERS}vehicle_model: {{kind: half_car, lookup: {{record_seeds: [0]}}}}\npneumatic: {{ga: {{}}}}\n{ESTIMATION}"
         ));
         // `events_report` expands only over a course with an event.
         let e = dag(&format!(
