@@ -27,6 +27,8 @@ pub const PALETTE: [Rgb; 6] = [
 /// How a series is drawn.
 #[derive(Clone, Copy, PartialEq)]
 pub enum Style {
+    /// Crosses (a few points, told apart from [`Style::Markers`]).
+    Cross,
     /// Connected line.
     Line,
     /// Step line (held until the next sample).
@@ -56,6 +58,7 @@ pub struct Series {
 }
 
 /// One panel: axes with a title and y label, several series.
+#[derive(Default)]
 pub struct Panel {
     /// Title above the panel.
     pub title: String,
@@ -63,9 +66,128 @@ pub struct Panel {
     pub ylabel: String,
     /// The series.
     pub series: Vec<Series>,
+    /// Vertical lines across the panel at these x, each with its label
+    /// (empty: none) written at the top beside it (segment boundaries).
+    pub vlines: Vec<(f64, String)>,
+    /// Text centred above the point `(x, y)` in data coordinates (the
+    /// design of a controller-state interval).
+    pub notes: Vec<(f64, f64, String)>,
+    /// A logarithmic y axis: values `<= 0` are not drawn, ticks at the
+    /// powers of ten.
+    pub log_y: bool,
+    /// A legend even for a single labelled series.
+    pub legend: bool,
+    /// A filled map beneath the series, with its colour bar in the legend
+    /// margin.
+    pub map: Option<Heat>,
+}
+
+/// A scalar field on a rectangular grid, drawn as filled bands of
+/// [`Heat::levels`] equal steps between its minimum and maximum (one
+/// rectangle per run of equal band along a row, so a smooth field costs a
+/// few rectangles per row).
+pub struct Heat {
+    /// Cell centres along x, ascending.
+    pub xs: Vec<f64>,
+    /// Cell centres along y, ascending.
+    pub ys: Vec<f64>,
+    /// Values, row-major: `values[iy * xs.len() + ix]`.
+    pub values: Vec<f64>,
+    /// Number of bands.
+    pub levels: usize,
+    /// Label of the colour bar (quantity and unit).
+    pub label: String,
+}
+
+/// Viridis at `t` in `[0, 1]`, linear between five of its colours.
+pub fn viridis(t: f64) -> Rgb {
+    const STOPS: [Rgb; 5] = [
+        [68, 1, 84],
+        [59, 82, 139],
+        [33, 145, 140],
+        [94, 201, 98],
+        [253, 231, 37],
+    ];
+    let t = t.clamp(0.0, 1.0) * 4.0;
+    let i = (t.floor() as usize).min(3);
+    let f = t - i as f64;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    std::array::from_fn(|k| (a[k] as f64 + f * (b[k] as f64 - a[k] as f64)).round() as u8)
+}
+
+impl Heat {
+    /// The value range `(lo, hi)` of the finite values.
+    fn range(&self) -> (f64, f64) {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &v in self.values.iter().filter(|v| v.is_finite()) {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+        (lo, hi)
+    }
+
+    /// The band of `v` in `0..levels`.
+    fn band(&self, v: f64, (lo, hi): (f64, f64)) -> usize {
+        let n = self.levels.max(1);
+        let t = ((v - lo) / (hi - lo).max(f64::MIN_POSITIVE)) * n as f64;
+        (t.floor().max(0.0) as usize).min(n - 1)
+    }
+
+    /// Colour of band `b`.
+    fn color(&self, b: usize) -> Rgb {
+        let n = self.levels.max(2);
+        viridis(b as f64 / (n - 1) as f64)
+    }
+
+    /// Cell edges along an axis of centres `c`: midpoints, the ends
+    /// extended by half a cell.
+    fn edges(c: &[f64]) -> Vec<f64> {
+        let n = c.len();
+        let mut e = Vec::with_capacity(n + 1);
+        if n == 0 {
+            return e;
+        }
+        let half = |i: usize| if n > 1 { 0.5 * (c[i + 1] - c[i]) } else { 0.5 };
+        e.push(c[0] - half(0));
+        for i in 0..n - 1 {
+            e.push(0.5 * (c[i] + c[i + 1]));
+        }
+        e.push(c[n - 1] + half(n.saturating_sub(2)));
+        e
+    }
+
+    /// The rectangles `([x0, y0], [x1, y1], band)`, grouped by band.
+    fn runs(&self) -> Vec<([f64; 2], [f64; 2], usize)> {
+        let (nx, ny) = (self.xs.len(), self.ys.len());
+        let (ex, ey) = (Self::edges(&self.xs), Self::edges(&self.ys));
+        let range = self.range();
+        let mut out = vec![];
+        for iy in 0..ny {
+            let mut ix = 0;
+            while ix < nx {
+                let v = self.values[iy * nx + ix];
+                if !v.is_finite() {
+                    ix += 1;
+                    continue;
+                }
+                let b = self.band(v, range);
+                let start = ix;
+                while ix < nx && {
+                    let w = self.values[iy * nx + ix];
+                    w.is_finite() && self.band(w, range) == b
+                } {
+                    ix += 1;
+                }
+                out.push(([ex[start], ey[iy]], [ex[ix], ey[iy + 1]], b));
+            }
+        }
+        out.sort_by_key(|r| r.2);
+        out
+    }
 }
 
 /// A figure of stacked panels sharing an x label.
+#[derive(Default)]
 pub struct Figure {
     /// Title.
     pub title: String,
@@ -77,23 +199,56 @@ pub struct Figure {
     pub width: usize,
     /// Height of each panel in pixels.
     pub panel_height: usize,
+    /// A logarithmic x axis (as [`Panel::log_y`]).
+    pub log_x: bool,
+    /// Named x ticks `(x, label)`: when given, the x axis is categorical
+    /// and only these ticks are labelled.
+    pub xticks: Vec<(f64, String)>,
+}
+
+/// `log10 v` on a log axis (not drawn, NaN, for `v <= 0`), else `v`.
+fn axis_value(v: f64, log: bool) -> f64 {
+    match (log, v > 0.0) {
+        (false, _) => v,
+        (true, true) => v.log10(),
+        (true, false) => f64::NAN,
+    }
+}
+
+/// The tick label of a log axis at `v = log10(value)`: `10` with a
+/// superscript exponent at whole decades, nothing between them.
+fn decade_label(v: f64) -> String {
+    let k = v.round();
+    if (v - k).abs() > 1e-9 {
+        return String::new();
+    }
+    let sup: String = format!("{}", k as i64)
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹']
+                [d.to_digit(10).unwrap_or(0) as usize],
+        })
+        .collect();
+    format!("10{sup}")
 }
 
 /// Min/max decimation of a line to `cols` columns over `[x0, x1]`: every
-/// column keeps its first, lowest, highest and last sample in time order, so
-/// the drawn envelope is the one of the full series at that width.
+/// column keeps its lowest and highest sample in time order, so the drawn
+/// envelope is the one of the full series at that width (the line between
+/// neighbouring columns joins their extremes, within one pixel of the
+/// original's path).
 pub fn minmax_decimate(x: &[f64], y: &[f64], x0: f64, x1: f64, cols: usize) -> Vec<(f64, f64)> {
     let n = x.len().min(y.len());
-    if n <= 4 * cols.max(1) {
+    if n <= 2 * cols.max(1) {
         return (0..n).map(|i| (x[i], y[i])).collect();
     }
     let span = (x1 - x0).max(f64::MIN_POSITIVE);
     let col = |v: f64| (((v - x0) / span) * cols as f64).floor() as i64;
-    let mut out = Vec::with_capacity(4 * cols);
+    let mut out = Vec::with_capacity(2 * cols);
     let mut i = 0;
     while i < n {
         let c = col(x[i]);
-        let start = i;
         let (mut lo, mut hi) = (i, i);
         while i < n && col(x[i]) == c {
             if y[i] < y[lo] {
@@ -104,14 +259,10 @@ pub fn minmax_decimate(x: &[f64], y: &[f64], x0: f64, x1: f64, cols: usize) -> V
             }
             i += 1;
         }
-        let mut keep = [start, lo, hi, i - 1];
-        keep.sort_unstable();
-        let mut last = usize::MAX;
-        for k in keep {
-            if k != last {
-                out.push((x[k], y[k]));
-                last = k;
-            }
+        let (a, b) = (lo.min(hi), lo.max(hi));
+        out.push((x[a], y[a]));
+        if b != a {
+            out.push((x[b], y[b]));
         }
     }
     out
@@ -277,26 +428,75 @@ impl Figure {
     /// to the panel's pixel width and scatters reduced to one point per
     /// pixel, so files stay small however long the series are. The second
     /// and later series are drawn semi-transparent so overlaid traces both
-    /// stay visible.
+    /// stay visible. Log axes plot `log10` of the values with ticks at the
+    /// powers of ten.
     pub fn svg(&self) -> String {
         use plotters::prelude::*;
+        use plotters::style::text_anchor::{HPos, Pos, VPos};
         let title_h = 36u32;
         let xlab_h = 26u32;
         let n = self.panels.len().max(1) as u32;
         let ph = self.panel_height as u32;
         let (w, h) = (self.width as u32, title_h + n * ph + xlab_h);
-        let (x0, x1) = padded_range(
-            self.panels
-                .iter()
-                .flat_map(|p| p.series.iter().flat_map(|s| s.x.iter())),
-        );
-        // Legends go in a right margin, beside the data rather than over
-        // it, and every panel keeps the same margin so the x axes align.
-        let legend = |p: &Panel| p.series.iter().filter(|s| in_legend(s)).count() > 1;
-        let legend_w: u32 = if self.panels.iter().any(legend) {
-            120
+        // The series in axis coordinates (log10 on a log axis).
+        let data: Vec<Vec<(Vec<f64>, Vec<f64>)>> = self
+            .panels
+            .iter()
+            .map(|p| {
+                p.series
+                    .iter()
+                    .map(|s| {
+                        (
+                            s.x.iter().map(|v| axis_value(*v, self.log_x)).collect(),
+                            s.y.iter().map(|v| axis_value(*v, p.log_y)).collect(),
+                        )
+                    })
+                    .collect()
+            })
+            .collect();
+        let map_x: Vec<f64> = self
+            .panels
+            .iter()
+            .filter_map(|p| p.map.as_ref())
+            .flat_map(|m| Heat::edges(&m.xs))
+            .collect();
+        let (x0, x1) = if !map_x.is_empty() {
+            let lo = map_x.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = map_x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            (lo, hi)
+        } else if self.xticks.is_empty() {
+            padded_range(data.iter().flat_map(|p| p.iter().flat_map(|s| s.0.iter())))
         } else {
-            16
+            let lo = self
+                .xticks
+                .iter()
+                .map(|t| t.0)
+                .fold(f64::INFINITY, f64::min);
+            let hi = self
+                .xticks
+                .iter()
+                .map(|t| t.0)
+                .fold(f64::NEG_INFINITY, f64::max);
+            (lo - 0.6, hi + 0.6)
+        };
+        // Legends go in a right margin, beside the data rather than over
+        // it, and every panel keeps the same margin so the x axes align;
+        // it is as wide as the longest label needs.
+        let legend = |p: &Panel| {
+            let n = p.series.iter().filter(|s| in_legend(s)).count();
+            n > 1 || (p.legend && n == 1)
+        };
+        let longest = self
+            .panels
+            .iter()
+            .filter(|p| legend(p))
+            .flat_map(|p| p.series.iter().filter(|s| in_legend(s)))
+            .map(|s| s.label.chars().count())
+            .max();
+        let legend_w: u32 = match longest {
+            Some(chars) => (40 + 8 * chars as u32).clamp(120, 260),
+            None if self.panels.iter().any(|p| p.map.is_some()) => 120,
+            None => 16,
         };
         let mut buf = String::new();
         {
@@ -308,9 +508,27 @@ impl Figure {
             let areas = root.split_evenly((n as usize, 1));
             let last = self.panels.len().saturating_sub(1);
             for (k, (p, area)) in self.panels.iter().zip(areas.iter()).enumerate() {
-                let integral = integral_range(p.series.iter().flat_map(|s| s.y.iter()));
-                let (y0, y1) = integral
-                    .unwrap_or_else(|| padded_range(p.series.iter().flat_map(|s| s.y.iter())));
+                let ys = || data[k].iter().flat_map(|s| s.1.iter());
+                let integral = if p.log_y { None } else { integral_range(ys()) };
+                let (mut y0, mut y1) = integral.unwrap_or_else(|| padded_range(ys()));
+                if let Some(m) = &p.map {
+                    let e = Heat::edges(&m.ys);
+                    if let (Some(a), Some(b)) = (e.first(), e.last()) {
+                        (y0, y1) = (*a, *b);
+                    }
+                }
+                // Room above the data for the labels of the vertical lines
+                // and the notes.
+                if p.vlines.iter().any(|v| !v.1.is_empty()) {
+                    y1 += 0.18 * (y1 - y0);
+                }
+                if !p.notes.is_empty() {
+                    y1 += if integral.is_some() {
+                        0.6
+                    } else {
+                        0.15 * (y1 - y0)
+                    };
+                }
                 let xlab = if k == last { 52 } else { 24 };
                 let mut chart = ChartBuilder::on(area)
                     .caption(&p.title, ("sans-serif", 17))
@@ -321,18 +539,36 @@ impl Figure {
                     .y_label_area_size(84)
                     .build_cartesian_2d(x0..x1, y0..y1)
                     .expect("SVG into a string");
-                let (xs, ys) = (x1 - x0, y1 - y0);
-                let y_ticks = integral.map_or(5, |(lo, hi)| (hi - lo).round() as usize);
-                let xfmt = |v: &f64| tick_label(*v, xs, 10);
+                let (xs, yspan) = (x1 - x0, y1 - y0);
+                let y_ticks = integral.map_or(5, |_| (y1 - y0).ceil() as usize);
+                let x_ticks = if self.xticks.is_empty() {
+                    10
+                } else {
+                    self.xticks.len() + 1
+                };
+                let xfmt = |v: &f64| {
+                    if !self.xticks.is_empty() {
+                        self.xticks
+                            .iter()
+                            .find(|t| (t.0 - v).abs() < 1e-6)
+                            .map(|t| t.1.clone())
+                            .unwrap_or_default()
+                    } else if self.log_x {
+                        decade_label(*v)
+                    } else {
+                        tick_label(*v, xs, 10)
+                    }
+                };
                 let yfmt = |v: &f64| match integral {
-                    Some(_) if v.fract() == 0.0 => format!("{v:.0}"),
+                    Some((lo, hi)) if v.fract() == 0.0 && *v > lo && *v < hi => format!("{v:.0}"),
                     Some(_) => String::new(),
-                    None => tick_label(*v, ys, y_ticks),
+                    None if p.log_y => decade_label(*v),
+                    None => tick_label(*v, yspan, y_ticks),
                 };
                 let mut mesh = chart.configure_mesh();
                 mesh.light_line_style(RGBColor(235, 235, 235))
                     .bold_line_style(RGBColor(215, 215, 215))
-                    .x_labels(10)
+                    .x_labels(x_ticks)
                     .y_labels(y_ticks)
                     .x_label_formatter(&xfmt)
                     .y_label_formatter(&yfmt)
@@ -343,25 +579,95 @@ impl Figure {
                     mesh.x_desc(self.xlabel.as_str());
                 }
                 mesh.draw().expect("SVG into a string");
+                if let Some(m) = &p.map {
+                    chart
+                        .draw_series(m.runs().into_iter().map(|(a, b, band)| {
+                            let [r, g, bl] = m.color(band);
+                            Rectangle::new(
+                                [(a[0], a[1]), (b[0], b[1])],
+                                RGBColor(r, g, bl).filled(),
+                            )
+                        }))
+                        .expect("SVG into a string");
+                    // The colour bar: one swatch per band, lowest at the
+                    // bottom, with the band edges written beside it.
+                    let (lo, hi) = m.range();
+                    let n = m.levels.max(1);
+                    let lx = w as i32 - legend_w as i32 + 14;
+                    let (top, sw) = (30i32, 14i32);
+                    area.draw(&Text::new(
+                        m.label.as_str(),
+                        (lx - 6, top - 18),
+                        ("sans-serif", 13).into_font().color(&BLACK),
+                    ))
+                    .expect("SVG into a string");
+                    for b in 0..n {
+                        let [r, g, bl] = m.color(b);
+                        let y = top + sw * (n - 1 - b) as i32;
+                        area.draw(&Rectangle::new(
+                            [(lx, y), (lx + 16, y + sw)],
+                            RGBColor(r, g, bl).filled(),
+                        ))
+                        .expect("SVG into a string");
+                    }
+                    let span = hi - lo;
+                    for b in (0..=n).step_by(n.div_ceil(5).max(1)) {
+                        let v = lo + span * b as f64 / n as f64;
+                        let y = top + sw * (n - b) as i32 - 6;
+                        area.draw(&Text::new(
+                            tick_label(v, span, 5),
+                            (lx + 22, y),
+                            ("sans-serif", 12).into_font().color(&BLACK),
+                        ))
+                        .expect("SVG into a string");
+                    }
+                }
+                let grey = RGBColor(120, 120, 120);
+                for (x, label) in &p.vlines {
+                    let x = axis_value(*x, self.log_x);
+                    chart
+                        .draw_series(LineSeries::new(
+                            [(x, y0), (x, y1)],
+                            grey.mix(0.8).stroke_width(1),
+                        ))
+                        .expect("SVG into a string");
+                    if !label.is_empty() {
+                        chart
+                            .draw_series(std::iter::once(Text::new(
+                                format!(" {label}"),
+                                (x, y1),
+                                ("sans-serif", 12).into_font().color(&BLACK),
+                            )))
+                            .expect("SVG into a string");
+                    }
+                }
                 let cols = (self.width.saturating_sub(100 + legend_w as usize)).max(50);
                 let rows = self.panel_height.max(50);
-                for (i, s) in p.series.iter().enumerate() {
+                for (i, (s, (sx, sy))) in p.series.iter().zip(&data[k]).enumerate() {
                     let [r, g, b] = s.color;
                     let alpha = if i == 0 { 1.0 } else { 0.7 };
                     let color = RGBColor(r, g, b).mix(alpha);
+                    let finite = || {
+                        sx.iter()
+                            .zip(sy)
+                            .filter(|(a, b)| a.is_finite() && b.is_finite())
+                            .map(|(a, b)| (*a, *b))
+                    };
                     match s.style {
                         Style::Line => chart.draw_series(LineSeries::new(
-                            minmax_decimate(&s.x, &s.y, x0, x1, cols),
+                            minmax_decimate(sx, sy, x0, x1, cols)
+                                .into_iter()
+                                .filter(|(a, b)| a.is_finite() && b.is_finite()),
                             color.stroke_width(1),
                         )),
                         Style::Step => chart.draw_series(LineSeries::new(
-                            step_corners(&s.x, &s.y),
+                            step_corners(sx, sy),
                             color.stroke_width(2),
                         )),
                         Style::Points => chart.draw_series(
                             pixel_points(
-                                &s.x,
-                                &s.y,
+                                sx,
+                                sy,
                                 (x0, x1),
                                 (y0, y1),
                                 cols / POINT_CELL_PX,
@@ -370,28 +676,37 @@ impl Figure {
                             .into_iter()
                             .map(|pt| Circle::new(pt, 2, color.filled())),
                         ),
-                        Style::Markers => chart.draw_series(
-                            s.x.iter()
-                                .zip(&s.y)
-                                .filter(|(a, b)| a.is_finite() && b.is_finite())
-                                .map(|(a, b)| Circle::new((*a, *b), 6, color.filled())),
+                        Style::Markers => {
+                            chart.draw_series(finite().map(|pt| Circle::new(pt, 6, color.filled())))
+                        }
+                        Style::Cross => chart.draw_series(
+                            finite().map(|pt| Cross::new(pt, 5, color.stroke_width(2))),
                         ),
-                        Style::Annotated => chart.draw_series(
-                            s.x.iter()
-                                .zip(&s.y)
-                                .filter(|(a, b)| a.is_finite() && b.is_finite())
-                                .map(|(a, b)| {
-                                    EmptyElement::at((*a, *b))
-                                        + Circle::new((0, 0), 6, color.filled())
-                                        + Text::new(
-                                            s.label.clone(),
-                                            (8, -16),
-                                            ("sans-serif", 13).into_font().color(&BLACK),
-                                        )
-                                }),
-                        ),
+                        Style::Annotated => chart.draw_series(finite().map(|pt| {
+                            EmptyElement::at(pt)
+                                + Circle::new((0, 0), 6, color.filled())
+                                + Circle::new((0, 0), 6, WHITE.stroke_width(1))
+                                + Text::new(
+                                    s.label.clone(),
+                                    (9, -22),
+                                    ("sans-serif", 16).into_font().color(&BLACK),
+                                )
+                        })),
                     }
                     .expect("SVG into a string");
+                }
+                for (x, y, text) in &p.notes {
+                    let pt = (axis_value(*x, self.log_x), axis_value(*y, p.log_y));
+                    chart
+                        .draw_series(std::iter::once(Text::new(
+                            text.clone(),
+                            pt,
+                            ("sans-serif", 12)
+                                .into_font()
+                                .color(&BLACK)
+                                .pos(Pos::new(HPos::Center, VPos::Bottom)),
+                        )))
+                        .expect("SVG into a string");
                 }
                 if legend(p) {
                     let lx = w as i32 - legend_w as i32 + 14;
@@ -479,9 +794,11 @@ mod svg_tests {
                         style: Style::Line,
                     },
                 ],
+                ..Default::default()
             }],
             width: 900,
             panel_height: 250,
+            ..Default::default()
         };
         let svg = fig.svg();
         let text = well_formed_text(&svg).unwrap();
@@ -516,9 +833,11 @@ mod svg_tests {
                     color: PALETTE[1],
                     style: Style::Step,
                 }],
+                ..Default::default()
             }],
             width: 600,
             panel_height: 150,
+            ..Default::default()
         };
         let text = well_formed_text(&fig.svg()).unwrap();
         let words: Vec<&str> = text.split_whitespace().collect();
@@ -557,9 +876,11 @@ mod svg_tests {
                     color: PALETTE[0],
                     style: Style::Points,
                 }],
+                ..Default::default()
             }],
             width: 900,
             panel_height: 420,
+            ..Default::default()
         };
         let svg = fig.svg();
         well_formed_text(&svg).unwrap();

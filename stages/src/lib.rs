@@ -46,6 +46,7 @@ pub mod robust;
 pub mod select;
 pub mod sensors;
 pub mod shock;
+pub mod signal;
 pub mod sim;
 pub mod thresholds;
 pub mod vehicle;

@@ -3,9 +3,11 @@
 //! side: re-simulated from the same parameters and inputs as their
 //! `control_run` nodes (deterministic, milliseconds per run). Writes the
 //! histories at 100 Hz as Parquet (`time_s`, `road_m`, then
-//! `<controller>__<signal>` columns) and one rerun recording with an
-//! entity per controller and signal, so the viewer overlays the
-//! controllers of a signal. A presentation stage.
+//! `<controller>__<signal>` columns and `<controller>__design`, the index
+//! of the law's design in force, whose `ks` and damping are the `ks` and
+//! `damping` columns) and one rerun recording with an entity per
+//! controller and signal, so the viewer overlays the controllers of a
+//! signal, the design index a step line. A presentation stage.
 
 use super::control_run::{self, inputs_of, params_of};
 use crate::dag::{DagBuilder, Stage};
@@ -40,7 +42,8 @@ pub const SIGNALS: [(&str, &str); 5] = [
 impl Stage for ControlRecord {
     const NAME: &'static str = "control_record";
     // 2: the recording's layout, name and own application id (the table is unchanged).
-    const VERSION: u32 = 2;
+    // 3: the design in force of every controller, in the table and the recording.
+    const VERSION: u32 = 3;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str =
         "every controller's time histories on a recorded road: Parquet, .rrd";
@@ -48,6 +51,10 @@ impl Stage for ControlRecord {
         ("time_s", "s"),
         ("road_m", "m"),
         ("<controller>__<signal>", "see control_record::SIGNALS"),
+        (
+            "<controller>__design",
+            "index of the law's design in force (0 = first)",
+        ),
     ];
     type Params = Params;
 
@@ -113,6 +120,12 @@ impl Stage for ControlRecord {
                 b = b.with_f64(&format!("{name}__{sig}"), values.clone());
                 series.push(Series::new(format!("{sig}/{name}"), values));
             }
+            let design: Vec<u8> = idx.iter().map(|&i| h.design[i]).collect();
+            b = b.with_i64(
+                &format!("{name}__design"),
+                design.iter().map(|&d| i64::from(d)).collect(),
+            );
+            series.push(Series::from_states(format!("design/{name}"), design));
         }
         let id = format!(
             "controllers_{}kg_{}_s{}",
@@ -126,13 +139,21 @@ impl Stage for ControlRecord {
             time_s: time,
             series,
         };
-        let stepped = p.runs.iter().map(|(n, _)| format!("ks/{n}")).collect();
+        let stepped = p
+            .runs
+            .iter()
+            .flat_map(|(n, _)| [format!("ks/{n}"), format!("design/{n}")])
+            .collect();
         // One panel per signal with every controller overlaid (the stiffness last of them),
         // the road beneath.
         let mut views: Vec<View> = SIGNALS
             .iter()
             .map(|(sig, _)| View::new(*sig, p.runs.iter().map(|(n, _)| format!("{sig}/{n}"))))
             .collect();
+        views.push(View::new(
+            "design",
+            p.runs.iter().map(|(n, _)| format!("design/{n}")),
+        ));
         views.push(View::new("road", ["road/elevation"]));
         Ok(Output::table(b.build()?).with(
             "controllers.rrd",

@@ -38,7 +38,8 @@ const SHOWN: [(&str, &str); 5] = [
 
 impl Stage for ControllersReport {
     const NAME: &'static str = "controllers_report";
-    const VERSION: u32 = 1;
+    // 2: the shared plot's legend margin follows its labels.
+    const VERSION: u32 = 2;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str =
         "controllers.md and a comfort / road-holding trade-off figure per course";
@@ -280,9 +281,11 @@ fn trade_off(p: &Params, rows: &Rows, course: &str, mass: f64) -> String {
             title: "mean over seeds, whiskers: 95 % interval".into(),
             ylabel: "weighted RMS body acceleration a_w (m/s²)".into(),
             series,
+            ..Default::default()
         }],
         width: 900,
         panel_height: 560,
+        ..Default::default()
     }
     .svg()
 }

@@ -1,7 +1,10 @@
 //! `figures`: the thesis' design-space figures drawn from the lake — the
-//! Pareto archive of every mass (Figs. 3-5..3-7) and the overlay of the
-//! masses' normalised sets (Fig. 3-8). A presentation stage: changing a
-//! plot re-renders only this node. Its table lists the files it drew.
+//! Pareto archive of every mass and its objective maps over `(ks, cs)`
+//! (Figs. 3-5..3-7) and the overlay of the
+//! masses' normalised sets (Fig. 3-8), and the Monte Carlo improvements
+//! of Tables 4-4..4-30 per course against the thesis' published values. A
+//! presentation stage: changing a plot re-renders only this node. Its
+//! table lists the files it drew.
 
 use super::common::mass_tag;
 use super::invariance::{normalised_grids, per_mass};
@@ -35,7 +38,8 @@ impl Stage for Figures {
     const NAME: &'static str = "figures";
     // 2: drawn from the lake by a stage of its own. 3: SVG with real text.
     // 4: scatters thinned to a 3 px grid. 5: the selected A–D designs marked.
-    const VERSION: u32 = 5;
+    // 6: the Monte Carlo improvements per course; objective maps; larger letters.
+    const VERSION: u32 = 6;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str = "Figs. 3-5..3-8: Pareto archives and the mass overlay";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
@@ -50,6 +54,9 @@ impl Stage for Figures {
         inputs.extend(per_mass(dag, exp, "extremes"));
         if let Some(sel) = dag.find("selection", "") {
             inputs.push(("selection".into(), sel));
+        }
+        if let Some(t) = dag.find("tables", "") {
+            inputs.push(("tables".into(), t));
         }
         let p = Params {
             masses: exp.sweep.mass_kg.clone(),
@@ -90,6 +97,19 @@ impl Stage for Figures {
             rows.1.push(format!("Figs. 3-5..3-7: GA archive at {m} kg"));
             rows.2.push(svg.len() as i64);
             out.sides.push((name, Side::Bytes(svg.into_bytes())));
+            let maps = crate::figures::objective_maps(
+                &format!("Objectives over the design space, {m} kg (reference grid)"),
+                inputs.tagged("grid", &mass_tag(m))?,
+                t,
+                &picks,
+            )?;
+            let name = format!("maps_{}.svg", mass_tag(m));
+            rows.0.push(name.clone());
+            rows.1.push(format!(
+                "Figs. 3-5..3-7: objective maps over (ks, cs) at {m} kg"
+            ));
+            rows.2.push(maps.len() as i64);
+            out.sides.push((name, Side::Bytes(maps.into_bytes())));
         }
         let norms = normalised_grids(inputs, &p.masses)?;
         let labels: Vec<String> = p.masses.iter().map(|&m| mass_tag(m)).collect();
@@ -100,6 +120,26 @@ impl Stage for Figures {
         rows.2.push(svg.len() as i64);
         out.sides
             .push(("overlay.svg".into(), Side::Bytes(svg.into_bytes())));
+        if let Ok(t) = inputs.one("tables") {
+            let mut courses: Vec<&str> = vec![];
+            for c in t.strs("course")? {
+                if !courses.contains(&c.as_str()) {
+                    courses.push(c);
+                }
+            }
+            for c in courses {
+                let Some(svg) = crate::figures::improvements(c, t)? else {
+                    continue;
+                };
+                let name = format!("improvements_{c}.svg");
+                rows.0.push(name.clone());
+                rows.1.push(format!(
+                    "Tables 4-4..4-30 as a figure: Monte Carlo improvements on {c}"
+                ));
+                rows.2.push(svg.len() as i64);
+                out.sides.push((name, Side::Bytes(svg.into_bytes())));
+            }
+        }
         out.table = Table::builder()
             .with_str("figure", rows.0)
             .with_str("what", rows.1)

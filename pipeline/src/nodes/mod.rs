@@ -20,7 +20,7 @@
 //! | `pneumatic_transitions` | compute | 1 | selection | flow-limited switch between every pair of designs, best-fit lag |
 //! | `pneumatic_run` | compute | volume factor × mass × course × seed | road, selection, thresholds | passive and semi-active on the pneumatic spring: metrics per part, switch records |
 //! | `pneumatic_deviation` | compute | 1 | evaluate@run, run@factor@run | deviation of each Tables 4-x cell from the linear spring, with intervals |
-//! | `figures` | presentation | 1 | pareto@m, grid@m, extremes@m | Figs. 3-5..3-8 |
+//! | `figures` | presentation | 1 | pareto@m, grid@m, extremes@m (selection, tables) | Figs. 3-5..3-8, Monte Carlo improvements per course |
 //! | `record` | presentation | mass × course × recorded seed | road, selection, thresholds | time histories: Parquet, `.rrd`, figures |
 //! | `report` | presentation | 1 | tables, controller, selection, thresholds, invariance, extremes@m, ga_quality@m | `tables.md` |
 //! | `controllers_report` | presentation | 1 | controllers | `controllers.md`, trade-off figures |

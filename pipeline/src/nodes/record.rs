@@ -6,9 +6,11 @@
 //! style time-history and road figures. A presentation stage: changing
 //! `rrd_seeds` or a plot re-runs only these nodes.
 
+use super::common::SegmentP;
 use super::evaluate::{self, params_of};
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
+use crate::figures::{SegmentMark, SegmentSpectrum};
 use crate::recording::{Recording, Series, View, WriteOptions};
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
 use crate::table::Table;
@@ -25,6 +27,9 @@ pub struct Params {
     pub run: evaluate::Params,
     /// Rate of the stored histories \[Hz\].
     pub rate_hz: f64,
+    /// Temporal band of the road's harmonics \[Hz\] (`objectives.band_hz`),
+    /// the band the road-PSD figure compares over.
+    pub band_hz: [f64; 2],
 }
 
 /// Output columns of the history table and their units.
@@ -47,8 +52,9 @@ pub const COLUMNS: [(&str, &str); 13] = [
 impl Stage for Record {
     const NAME: &'static str = "record";
     // 2: figures as SVG. 3: whole-number ticks on the state axis. 4: the recording's
-    // layout and name (the table is unchanged).
-    const VERSION: u32 = 4;
+    // layout and name (the table is unchanged). 5: running RMS, segment boundaries
+    // and designs in the time-history figure; the road-PSD figure (table unchanged).
+    const VERSION: u32 = 5;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str = "time histories of the recorded seeds: Parquet, .rrd, figures";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
@@ -65,6 +71,7 @@ impl Stage for Record {
                     let p = Params {
                         run: params_of(exp, m, c, s),
                         rate_hz: 100.0,
+                        band_hz: exp.objectives.band_hz,
                     };
                     let inputs = evaluate::inputs_of(dag, c, s);
                     dag.add::<Record>(evaluate::variant(m, c, s), &p, inputs)?;
@@ -92,6 +99,11 @@ impl Stage for Record {
                 .unwrap_or(f64::NAN)
         };
         let designs_cs: Vec<f64> = (1..=4u8).map(cs_of).collect();
+        let designs: Option<[(f64, f64); 4]> = inputs
+            .one("selection")
+            .ok()
+            .and_then(|t| super::common::designs_from(t).ok())
+            .map(|d| std::array::from_fn(|i| (d[i].ks(), d[i].cs())));
         let mut b = Table::builder()
             .with_f64("time_s", time.clone())
             .with_f64("road_m", pick(&prof.elevation));
@@ -173,7 +185,29 @@ impl Stage for Record {
             views,
         };
         let title = format!("{}, {} kg, seed {}", v.course, v.mass_kg, v.seed);
-        let th = crate::figures::time_history(&title, dt, hp, hs);
+        let marks: Vec<SegmentMark> = v
+            .segments
+            .iter()
+            .zip(&prof.segment_starts)
+            .enumerate()
+            .map(|(i, (seg, &start))| SegmentMark {
+                t: start as f64 * dt,
+                label: segment_label(i, seg),
+            })
+            .collect();
+        let th = crate::figures::time_history(&title, dt, hp, hs, &marks, designs);
+        let band = stages::road::Band::new(p.band_hz[0], p.band_hz[1])?;
+        let spectra = v
+            .segments
+            .iter()
+            .enumerate()
+            .map(|(i, seg)| segment_spectrum(i, seg, band))
+            .collect::<Result<Vec<_>, NodeError>>()?;
+        let psd = crate::figures::road_psd(
+            &format!("{} road, seed {}", v.course, v.seed),
+            &prof,
+            &spectra,
+        );
         let speeds: Vec<f64> = v.segments.iter().map(|s| s.speed_kmh / 3.6).collect();
         let road = crate::figures::road_profile(
             &format!("{} road, seed {}", v.course, v.seed),
@@ -184,7 +218,8 @@ impl Stage for Record {
         Ok(Output::table(table)
             .with("run.rrd", Side::Recording(rec, opts))
             .with("timehistory.svg", Side::Bytes(th.into_bytes()))
-            .with("road.svg", Side::Bytes(road.into_bytes())))
+            .with("road.svg", Side::Bytes(road.into_bytes()))
+            .with("roadpsd.svg", Side::Bytes(psd.into_bytes())))
     }
 
     fn stable_name(variant: &str) -> String {
@@ -196,4 +231,40 @@ impl Stage for Record {
             other => format!("figures/{variant}_{other}"),
         }
     }
+}
+
+/// `"<i>: class C, 100 km/h"` (thesis class of `S0`, or `event`), the
+/// label of segment `i` (from 0) in the figures.
+fn segment_label(i: usize, seg: &SegmentP) -> String {
+    let what = if seg.event.is_some() {
+        "event".to_string()
+    } else {
+        format!("class {}", stages::road::RoadClass::of(seg.s0).letter())
+    };
+    format!("{}: {what}, {} km/h", i + 1, seg.speed_kmh)
+}
+
+/// The spectrum segment `i` was synthesised from (`None` for an event).
+fn segment_spectrum(
+    i: usize,
+    seg: &SegmentP,
+    band: stages::road::Band,
+) -> Result<Option<SegmentSpectrum>, NodeError> {
+    use stages::iso8608::{IsoSpectrum, RoadSpectrum, ThesisSpectrum};
+    if seg.event.is_some() {
+        return Ok(None);
+    }
+    let spectrum = match seg.iso {
+        Some((g, w, b)) => RoadSpectrum::Iso(IsoSpectrum::new(g, w, b[0], b[1])?),
+        None => RoadSpectrum::Thesis(ThesisSpectrum::new(seg.s0, band)?),
+    };
+    let form = match seg.iso {
+        Some((g, w, _)) => format!("Gd(n0) = {:.1}e-6 m³, w = {w}", g * 1e6),
+        None => format!("S0 = {:.0}e-6 m³", seg.s0 * 1e6),
+    };
+    Ok(Some(SegmentSpectrum {
+        title: format!("Segment {}: {form}, {} km/h", i + 1, seg.speed_kmh),
+        speed: seg.speed_kmh / 3.6,
+        spectrum,
+    }))
 }
