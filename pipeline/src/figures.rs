@@ -662,7 +662,7 @@ pub fn objective_maps(
             });
         }
         panels.push(Panel {
-            title: format!("{what} over (ks, cs); white: GA non-dominated designs, A–D: selected"),
+            title: format!("{what} ({unit})"),
             ylabel: "cs (kN·s/m)".into(),
             series,
             map: Some(crate::plot::Heat {
@@ -684,4 +684,203 @@ pub fn objective_maps(
         ..Default::default()
     }
     .svg())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plot::svg_tests::well_formed_text;
+
+    fn assert_text(svg: &str, want: &[&str]) {
+        let text = well_formed_text(svg).unwrap();
+        for w in want {
+            assert!(text.contains(w), "{w:?} missing from the SVG text");
+        }
+    }
+
+    fn history(n: usize, gain: f64) -> History {
+        let s =
+            |f: f64| -> Vec<f64> { (0..n).map(|i| gain * (f * i as f64 * 1e-3).sin()).collect() };
+        History {
+            dt: 1e-3,
+            sprung_accel: s(7.0),
+            unsprung_accel: s(60.0),
+            suspension_deflection: s(3.0).iter().map(|v| v * 0.01).collect(),
+            tire_deflection: s(40.0).iter().map(|v| v * 0.003).collect(),
+            state: (0..n).map(|i| if i < n / 2 { 2 } else { 4 }).collect(),
+            ks: vec![26_400.0; n],
+        }
+    }
+
+    /// 60 s at 1 kHz: the figure parses, carries its axis labels, the
+    /// running RMS' window in the legend, the segment labels and the
+    /// designs of the state intervals as text, and stays under 400 kB.
+    #[test]
+    fn time_history_marks_rms_segments_and_designs() {
+        let n = 60_000;
+        let marks = [
+            SegmentMark {
+                t: 0.0,
+                label: "1: class A, 100 km/h".into(),
+            },
+            SegmentMark {
+                t: 30.0,
+                label: "2: class D, 100 km/h".into(),
+            },
+        ];
+        let designs = [
+            (20_000.0, 1_600.0),
+            (24_000.0, 2_200.0),
+            (28_000.0, 3_000.0),
+            (34_000.0, 4_400.0),
+        ];
+        let svg = time_history(
+            "test",
+            1e-3,
+            &history(n, 1.0),
+            &history(n, 0.8),
+            &marks,
+            Some(designs),
+        );
+        assert_text(
+            &svg,
+            &[
+                "Time (s)",
+                "Acceleration (m/s²)",
+                "RMS deflection (m)",
+                "passive, 1 s RMS",
+                "semi-active, 1 s RMS",
+                "1 s trailing window",
+                "1: class A, 100 km/h",
+                "2: class D, 100 km/h",
+                &design_label("C", 24_000.0, 2_200.0),
+                &design_label("A", 34_000.0, 4_400.0),
+                "Controller state",
+            ],
+        );
+        assert!(svg.len() < 400_000, "{} bytes", svg.len());
+    }
+
+    /// A two-segment road: one panel per segment with the Welch estimate,
+    /// the target and the ISO 8608 class line, decades as tick labels.
+    #[test]
+    fn road_psd_shows_the_iso_line() {
+        use stages::road::{Band, Course, Segment, synthesize};
+        let c = Course {
+            segments: vec![
+                Segment::new(16e-6, 72.0, 60.0).unwrap(),
+                Segment::new(256e-6, 72.0, 60.0).unwrap(),
+            ],
+        };
+        let prof = synthesize(&c, 5e-3, Band::THESIS, 3).unwrap();
+        let spec = |s0: f64| {
+            Some(SegmentSpectrum {
+                title: format!("S0 = {s0}"),
+                speed: 20.0,
+                spectrum: RoadSpectrum::Thesis(
+                    iso8608::ThesisSpectrum::new(s0, Band::THESIS).unwrap(),
+                ),
+            })
+        };
+        let svg = road_psd("test", &prof, &[spec(16e-6), spec(256e-6)]);
+        assert_text(
+            &svg,
+            &[
+                "Spatial frequency n (cycles/m)",
+                "Gd (m³)",
+                "Welch estimate",
+                "target spectrum",
+                "ISO 8608 class B",
+                "ISO 8608 class D",
+                "10⁻",
+            ],
+        );
+        assert!(svg.len() < 100_000, "{} bytes", svg.len());
+    }
+
+    /// Improvements with intervals and the published column labelled.
+    #[test]
+    fn improvements_carry_the_published_values() {
+        let parts = ["segment_1", "whole"];
+        let metrics = [
+            "sprung_accel_rms",
+            "suspension_deflection_rms",
+            "tire_deflection_rms",
+        ];
+        let mut rows: (Vec<String>, Vec<String>, Vec<f64>) = (vec![], vec![], vec![]);
+        for p in parts {
+            for m in metrics {
+                rows.0.push(p.into());
+                rows.1.push(m.into());
+                rows.2.push(5.0);
+            }
+        }
+        let n = rows.0.len();
+        let t = Table::builder()
+            .with_str("course", vec!["course1".to_string(); n])
+            .with_f64("mass_kg", vec![504.5; n])
+            .with_str("part", rows.0)
+            .with_str("suspension", vec!["semi_active".to_string(); n])
+            .with_str("metric", rows.1)
+            .with_opt_f64("improvement_pct", rows.2.iter().map(|v| Some(*v)).collect())
+            .with_opt_f64("improvement_ci95_low", vec![Some(2.0); n])
+            .with_opt_f64("improvement_ci95_high", vec![Some(8.0); n])
+            .with_opt_f64("published_improvement_pct", vec![Some(6.5); n])
+            .build()
+            .unwrap();
+        let svg = improvements("course1", &t).unwrap().unwrap();
+        assert_text(
+            &svg,
+            &[
+                "Improvement (%)",
+                "thesis (published)",
+                "504.5 kg, 95 % interval",
+                "segment 1",
+                "whole",
+                "Road holding",
+            ],
+        );
+        assert!(improvements("course2", &t).unwrap().is_none());
+    }
+
+    /// A 30 × 30 grid: the maps parse, carry their axes and the letters,
+    /// and draw far fewer rectangles than cells.
+    #[test]
+    fn objective_maps_mark_the_designs() {
+        let mut g: (Vec<f64>, Vec<f64>) = (vec![], vec![]);
+        for i in 0..30 {
+            for j in 0..30 {
+                g.0.push(17_600.0 + 600.0 * i as f64);
+                g.1.push(1_500.0 + 100.0 * j as f64);
+            }
+        }
+        let f = |a: f64, b: f64| a / 1e4 + b / 1e3;
+        let grid = Table::builder()
+            .with_f64("ks", g.0.clone())
+            .with_f64("cs", g.1.clone())
+            .with_f64(
+                "comfort_m_s2",
+                g.0.iter().zip(&g.1).map(|(a, b)| f(*a, *b)).collect(),
+            )
+            .with_f64("rattle_m", g.1.iter().map(|b| 0.05 - b * 1e-5).collect())
+            .with_f64("handling_m", g.0.iter().map(|a| a * 1e-7).collect())
+            .build()
+            .unwrap();
+        let archive = Table::builder()
+            .with_f64("ks", vec![20_000.0, 30_000.0])
+            .with_f64("cs", vec![2_000.0, 3_000.0])
+            .build()
+            .unwrap();
+        let picks = [
+            ("A".to_string(), 30_000.0, 3_000.0),
+            ("D".to_string(), 20_000.0, 2_000.0),
+        ];
+        let svg = objective_maps("maps", &grid, &archive, &picks).unwrap();
+        assert_text(
+            &svg,
+            &["ks (kN/m)", "cs (kN·s/m)", "A", "D", "m/s²", "Handling"],
+        );
+        let rects = svg.matches("<rect").count();
+        assert!(rects < 3 * 30 * 30 / 2, "{rects} rectangles");
+    }
 }

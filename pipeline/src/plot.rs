@@ -734,7 +734,7 @@ impl Figure {
 }
 
 #[cfg(test)]
-mod svg_tests {
+pub(crate) mod svg_tests {
     use super::*;
 
     /// Checks that `s` is well-formed XML as far as tags go: every element
@@ -915,5 +915,59 @@ mod svg_tests {
         let d = minmax_decimate(&x, &y, 0.0, 10_000.0, 100);
         assert!(d.len() <= 400);
         assert!(d.iter().any(|p| p.1 == 9.0));
+    }
+
+    /// Decade labels of a log axis, and the ends of the colour map.
+    #[test]
+    fn decades_and_colours() {
+        assert_eq!(decade_label(-4.0), "10⁻⁴");
+        assert_eq!(decade_label(2.0), "10²");
+        assert_eq!(decade_label(-3.5), "");
+        assert_eq!(viridis(0.0), [68, 1, 84]);
+        assert_eq!(viridis(1.0), [253, 231, 37]);
+        assert_eq!(Heat::edges(&[1.0, 2.0, 4.0]), vec![0.5, 1.5, 3.0, 5.0]);
+    }
+
+    /// Vertical lines with labels, notes, a forced legend and a log axis all
+    /// end up as text of a well-formed SVG.
+    #[test]
+    fn marks_and_log_axes_are_text() {
+        let x: Vec<f64> = (1..200).map(|i| i as f64 * 0.01).collect();
+        let y: Vec<f64> = x.iter().map(|v| v.powi(-2)).collect();
+        let fig = Figure {
+            title: "Marks".into(),
+            xlabel: "n (cycles/m)".into(),
+            panels: vec![Panel {
+                title: "power law".into(),
+                ylabel: "Gd (m³)".into(),
+                series: vec![Series {
+                    label: "only series".into(),
+                    x,
+                    y,
+                    color: PALETTE[0],
+                    style: Style::Line,
+                }],
+                vlines: vec![(0.1, "boundary one".into())],
+                notes: vec![(0.5, 10.0, "a note".into())],
+                log_y: true,
+                legend: true,
+                ..Default::default()
+            }],
+            width: 700,
+            panel_height: 300,
+            log_x: true,
+            ..Default::default()
+        };
+        let text = well_formed_text(&fig.svg()).unwrap();
+        for w in [
+            "boundary one",
+            "a note",
+            "only series",
+            "10⁻¹",
+            "10⁰",
+            "n (cycles/m)",
+        ] {
+            assert!(text.contains(w), "{w:?} missing: {text}");
+        }
     }
 }

@@ -173,7 +173,8 @@ mod tests {
         let x: Vec<f64> = (1..10_000).map(|i| i as f64 * 1e-3).collect();
         let y: Vec<f64> = x.iter().map(|v| v.powi(-2)).collect();
         let b = log_bin_mean(&x, &y, 10.0);
-        assert!(b.len() >= 39 && b.len() <= 41, "{}", b.len());
+        // Forty decade-tenths, less the lowest ones no grid point falls in.
+        assert!((35..=40).contains(&b.len()), "{}", b.len());
         let (p, q) = (b[5], b[b.len() - 2]);
         let slope = (q.1.ln() - p.1.ln()) / (q.0.ln() - p.0.ln());
         assert!((slope + 2.0).abs() < 0.02, "{slope}");

@@ -98,7 +98,9 @@ impl Stage for Figures {
             rows.2.push(svg.len() as i64);
             out.sides.push((name, Side::Bytes(svg.into_bytes())));
             let maps = crate::figures::objective_maps(
-                &format!("Objectives over the design space, {m} kg (reference grid)"),
+                &format!(
+                    "{m} kg: objectives over (ks, cs); white: GA non-dominated designs, A–D: selected"
+                ),
                 inputs.tagged("grid", &mass_tag(m))?,
                 t,
                 &picks,
