@@ -41,7 +41,7 @@ impl Stage for Figures {
     // 6: the Monte Carlo improvements per course; objective maps; larger letters.
     const VERSION: u32 = 6;
     const KIND: Kind = Kind::Presentation;
-    const ABOUT: &'static str = "Figs. 3-5..3-8: Pareto archives and the mass overlay";
+    const ABOUT: &'static str = "Figs. 3-5..3-8: Pareto archives, objective maps, the mass overlay; Monte Carlo improvements";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
     type Params = Params;
 

@@ -84,7 +84,8 @@ pub const PAGE: &str = "report.html";
 
 impl Stage for Html {
     const NAME: &'static str = "html";
-    const VERSION: u32 = 1;
+    // 2: its list of items names the objective maps, improvement and road-PSD figures.
+    const VERSION: u32 = 2;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str =
         "report.html: tables, figures, YAML, files and provenance in one page";
