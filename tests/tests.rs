@@ -270,6 +270,7 @@ fn cache_reuse_and_explained_invalidation() {
             "controller",
             "record",
             "report",
+            "figures",
             "html"
         ]
         .contains(s)),
@@ -2042,7 +2043,19 @@ fn report_html_has_every_table_figure_and_file() {
         })
         .collect();
     assert!(svgs.len() >= 4, "{} inline SVGs", svgs.len());
-    let units = ["(m/s²)", "(m)", "(s)", "(–)", "(N·s/m)", "(N/m)"];
+    let units = [
+        "(m/s²)",
+        "(m)",
+        "(s)",
+        "(–)",
+        "(N·s/m)",
+        "(N/m)",
+        "(%)",
+        "(m³)",
+        "(cycles/m)",
+        "(kN/m)",
+        "(kN·s/m)",
+    ];
     for (k, s) in svgs.iter().enumerate() {
         let text = svg_text(s).unwrap_or_else(|e| panic!("SVG {k}: {e}"));
         let labelled = units.iter().map(|u| text.matches(u).count()).sum::<usize>();

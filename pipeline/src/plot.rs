@@ -567,6 +567,7 @@ impl Figure {
                 };
                 let mut mesh = chart.configure_mesh();
                 mesh.light_line_style(RGBColor(235, 235, 235))
+                    .max_light_lines(2)
                     .bold_line_style(RGBColor(215, 215, 215))
                     .x_labels(x_ticks)
                     .y_labels(y_ticks)

@@ -485,7 +485,8 @@ mod tests {
     }
 
     /// Changing the simulation step changes roads and everything
-    /// downstream of them, and nothing else.
+    /// downstream of them (`figures` draws the Monte Carlo improvements of
+    /// `tables`), and nothing else.
     #[test]
     fn edit_invalidates_downstream_only() {
         let a = dag("name: t\n");
@@ -493,7 +494,14 @@ mod tests {
         for (x, y) in a.nodes.iter().zip(&b.nodes) {
             let downstream = matches!(
                 x.stage.name,
-                "road" | "evaluate" | "tables" | "controller" | "record" | "report" | "html"
+                "road"
+                    | "evaluate"
+                    | "tables"
+                    | "controller"
+                    | "record"
+                    | "report"
+                    | "figures"
+                    | "html"
             );
             assert_eq!(x.key != y.key, downstream, "{}", x.label);
         }
