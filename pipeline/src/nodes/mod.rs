@@ -22,7 +22,7 @@
 //! | `pneumatic_deviation` | compute | 1 | evaluate@run, run@factor@run | deviation of each Tables 4-x cell from the linear spring, with intervals |
 //! | `pneumatic_pareto` | compute | lookup table (single, load per mass) | — (adds `selection`, `thresholds` variants) | NSGA-II with the spring's reach (and the road-friendly body mode) as a constraint |
 //! | `pneumatic_mass_table` | compute | 1 | single@run, load@run (adds `evaluate` variants) | mass-scheduled lookup table against the single-mass one, paired intervals |
-//! | `figures` | presentation | 1 | pareto@m, grid@m, extremes@m | Figs. 3-5..3-8 |
+//! | `figures` | presentation | 1 | pareto@m, grid@m, extremes@m (selection, tables) | Figs. 3-5..3-8, Monte Carlo improvements per course |
 //! | `record` | presentation | mass × course × recorded seed | road, selection, thresholds | time histories: Parquet, `.rrd`, figures |
 //! | `report` | presentation | 1 | tables, controller, selection, thresholds, invariance, extremes@m, ga_quality@m | `tables.md` |
 //! | `controllers_report` | presentation | 1 | controllers | `controllers.md`, trade-off figures |
@@ -506,7 +506,8 @@ mod tests {
     }
 
     /// Changing the simulation step changes roads and everything
-    /// downstream of them, and nothing else.
+    /// downstream of them (`figures` draws the Monte Carlo improvements of
+    /// `tables`), and nothing else.
     #[test]
     fn edit_invalidates_downstream_only() {
         let a = dag("name: t\n");
@@ -514,7 +515,14 @@ mod tests {
         for (x, y) in a.nodes.iter().zip(&b.nodes) {
             let downstream = matches!(
                 x.stage.name,
-                "road" | "evaluate" | "tables" | "controller" | "record" | "report" | "html"
+                "road"
+                    | "evaluate"
+                    | "tables"
+                    | "controller"
+                    | "record"
+                    | "report"
+                    | "figures"
+                    | "html"
             );
             assert_eq!(x.key != y.key, downstream, "{}", x.label);
         }
