@@ -595,6 +595,10 @@ pub fn improvements(course: &str, t: &Table) -> Result<Option<String>, NodeError
 /// grid is sampled every `ceil(n / MAP_CELLS)`-th value per axis.
 pub const MAP_CELLS: usize = 70;
 
+/// Cells (ks, cs) of the lattice on which the objective maps thin the
+/// archive's dots: about 4 × 8 pixels per cell at the figure's size.
+pub const DOT_LATTICE: (f64, f64) = (100.0, 30.0);
+
 /// Bands of equal width between an objective's minimum and maximum in the
 /// maps.
 pub const MAP_LEVELS: usize = 12;
@@ -624,6 +628,26 @@ pub fn objective_maps(
     let ys: Vec<f64> = uc.iter().step_by(sc).copied().collect();
     let find = |u: &[f64], v: f64| u.binary_search_by(|p| p.total_cmp(&v)).ok();
     let (ak, ac) = (archive.f64s("ks")?, archive.f64s("cs")?);
+    // The archive's designs, one dot per cell of a DOT_LATTICE over the box:
+    // a 10,000-design archive would otherwise be most of the file, and dots
+    // closer than a pixel or two are one dot to the eye.
+    let (klo, khi) = (uk[0], uk[uk.len() - 1]);
+    let (clo, chi) = (uc[0], uc[uc.len() - 1]);
+    let mut seen = std::collections::HashSet::new();
+    let (dk, dc): (Vec<f64>, Vec<f64>) = ak
+        .iter()
+        .zip(ac)
+        .filter(|&(&k, &c)| {
+            let cell = |v: f64, lo: f64, hi: f64, n: f64| {
+                ((v - lo) / (hi - lo).max(f64::MIN_POSITIVE) * n).floor() as i64
+            };
+            seen.insert((
+                cell(k, klo, khi, DOT_LATTICE.0),
+                cell(c, clo, chi, DOT_LATTICE.1),
+            ))
+        })
+        .map(|(k, c)| (k / 1e3, c / 1e3))
+        .unzip();
     let names = [
         (
             "comfort_m_s2",
@@ -647,8 +671,8 @@ pub fn objective_maps(
         }
         let mut series = vec![Series {
             label: String::new(),
-            x: ak.iter().map(|k| k / 1e3).collect(),
-            y: ac.iter().map(|c| c / 1e3).collect(),
+            x: dk.clone(),
+            y: dc.clone(),
             color: [255, 255, 255],
             style: Style::Points,
         }];

@@ -39,7 +39,7 @@ impl Stage for Figures {
     // 2: drawn from the lake by a stage of its own. 3: SVG with real text.
     // 4: scatters thinned to a 3 px grid. 5: the selected A–D designs marked.
     // 6: the Monte Carlo improvements per course; objective maps; larger letters.
-    const VERSION: u32 = 6;
+    const VERSION: u32 = 7;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str = "Figs. 3-5..3-8: Pareto archives, objective maps, the mass overlay; Monte Carlo improvements";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
