@@ -203,35 +203,8 @@ impl SpectralGrid {
     pub fn evaluate(&self, car: &QuarterCar) -> FdMetrics {
         let (ms, mus, kt) = (car.vehicle.ms(), car.vehicle.mus(), car.vehicle.kt());
         let (ks, cs) = (car.suspension.ks(), car.suspension.cs());
-        let kt2 = kt * kt;
-        let (mut s_as, mut s_at, mut s_ak, mut s_z, mut s_y, mut s_au) =
-            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        for i in 0..self.w.len() {
-            let w = self.w[i];
-            let w2 = self.w2[i];
-            let ai = w * cs; // imaginary part shared by a, d1, d2
-            let d1r = ks - w2 * ms;
-            let d2r = ks + kt - w2 * mus;
-            // Δ = d1 d2 - a², all with imaginary part ai
-            let det_r = d1r * d2r - ks * ks;
-            let det_i = ai * (d1r + d2r) - 2.0 * ks * ai;
-            let inv = 1.0 / (det_r * det_r + det_i * det_i);
-            let a2 = ks * ks + ai * ai;
-            let d12 = d1r * d1r + ai * ai;
-            let xs2 = a2 * kt2 * inv;
-            let xus2 = d12 * kt2 * inv;
-            let z2 = w2 * w2 * ms * ms * kt2 * inv;
-            let yr = d1r * kt - det_r;
-            let yi = ai * kt - det_i;
-            let y2 = (yr * yr + yi * yi) * inv;
-            let acc_s = w2 * w2 * xs2;
-            s_as += acc_s * self.q[i];
-            s_at += acc_s * self.qt[i];
-            s_ak += acc_s * self.qk[i];
-            s_z += z2 * self.q[i];
-            s_y += y2 * self.q[i];
-            s_au += w2 * w2 * xus2 * self.q[i];
-        }
+        let [[s_as], [s_at], [s_ak], [s_z], [s_y], [s_au]] =
+            sums_lanes(self, ms, mus, kt, [ks], [cs]);
         FdMetrics {
             sprung_accel_rms: s_as.sqrt(),
             sprung_accel_weighted_rms: s_at.sqrt(),
@@ -247,28 +220,31 @@ impl SpectralGrid {
 /// Designs evaluated side by side by [`SpectralGrid::evaluate_many`].
 const LANES: usize = 4;
 
-/// The six integrals of [`SpectralGrid::evaluate`] for [`LANES`] designs of
-/// one vehicle at once: `[s_as, s_at, s_ak, s_z, s_y, s_au]` per lane.
+/// The six integrals of the module doc for `L` designs of one vehicle at
+/// once, `[s_as, s_at, s_ak, s_z, s_y, s_au]` per lane: at each node `ω`
+/// the squared moduli of the sprung acceleration, suspension and tire
+/// deflection and unsprung acceleration responses to the road, from the
+/// closed-form 2-DOF determinant `Δ = d1 d2 − a²`, times the node's
+/// weight × road PSD (and the third-octave or `Wk` weight).
 ///
-/// Every lane performs exactly the scalar kernel's operations in the same
-/// order (IEEE-754 additions and multiplications, no fused multiply-add), so
-/// each lane's sums are bit-identical to [`SpectralGrid::evaluate`] for that
-/// design; the lanes only let the compiler keep several independent
-/// dependency chains (and vector registers) busy per node.
+/// Each lane is plain IEEE-754 arithmetic in a fixed order (no fused
+/// multiply-add), so lane `l` of any `L` gives the same bits as `L = 1`:
+/// the lanes only let the compiler keep several independent dependency
+/// chains busy per node. `L = 1` is [`SpectralGrid::evaluate`]'s own kernel.
 #[inline(always)]
-fn sums_lanes(
+fn sums_lanes<const L: usize>(
     g: &SpectralGrid,
     ms: f64,
     mus: f64,
     kt: f64,
-    ks: [f64; LANES],
-    cs: [f64; LANES],
-) -> [[f64; LANES]; 6] {
+    ks: [f64; L],
+    cs: [f64; L],
+) -> [[f64; L]; 6] {
     let kt2 = kt * kt;
-    let mut acc = [[0.0f64; LANES]; 6];
+    let mut acc = [[0.0f64; L]; 6];
     for i in 0..g.w.len() {
         let (w, w2, q, qt, qk) = (g.w[i], g.w2[i], g.q[i], g.qt[i], g.qk[i]);
-        for l in 0..LANES {
+        for l in 0..L {
             let (ks, cs) = (ks[l], cs[l]);
             let ai = w * cs;
             let d1r = ks - w2 * ms;

@@ -207,25 +207,10 @@ pub fn simulate(
     let dt = within("time step", "dt", profile.dt, "s", 1e-6, MAX_DT)?;
     let r = &profile.elevation;
     // The first decision sees the stationary outputs of the initial setting.
-    let (first, _) = policy.decide_initial();
-    let car0 = QuarterCar::new(*vehicle, first);
-    let mut cache: Vec<Discrete> = vec![Discrete::new(&car0, dt)];
-    let mut current = 0usize;
-    let mut x = stationary_state(&car0, profile).unwrap_or([0.0; 4]);
+    let mut run = Run::start(vehicle, profile, policy, dt);
     for n in 0..profile.steps() {
-        let out = outputs(vehicle, &cache[current].suspension, &x, r[n]);
-        let (s, id) = policy.decide(n, &out);
-        if s != cache[current].suspension {
-            current = match cache.iter().position(|d| d.suspension == s) {
-                Some(i) => i,
-                None => {
-                    cache.push(Discrete::new(&QuarterCar::new(*vehicle, s), dt));
-                    cache.len() - 1
-                }
-            };
-        }
-        sink(n, &out, id, s.ks());
-        cache[current].step(&mut x, r[n], r[n + 1]);
+        let (out, id, ks) = run.advance(vehicle, r, n, dt);
+        sink(n, &out, id, ks);
     }
     Ok(())
 }
@@ -253,10 +238,11 @@ impl<'p> Run<'p> {
         }
     }
 
-    /// Sample `n`: outputs, decision, then the step to `n + 1` (exactly
-    /// [`simulate`]'s operations in its order).
+    /// Sample `n`: the outputs there, the policy's decision and the step
+    /// to `n + 1`; returns what the sample observed: the outputs, the
+    /// setting's id and its stiffness \[N/m\] (module doc).
     #[inline(always)]
-    fn advance(&mut self, vehicle: &Vehicle, r: &[f64], n: usize, dt: f64, h: &mut History) {
+    fn advance(&mut self, vehicle: &Vehicle, r: &[f64], n: usize, dt: f64) -> (Outputs, u8, f64) {
         let out = outputs(vehicle, &self.cache[self.current].suspension, &self.x, r[n]);
         let (s, id) = self.policy.decide(n, &out);
         if s != self.cache[self.current].suspension {
@@ -269,13 +255,21 @@ impl<'p> Run<'p> {
                 }
             };
         }
-        h.sprung_accel.push(out.sprung_accel);
-        h.unsprung_accel.push(out.unsprung_accel);
-        h.suspension_deflection.push(out.suspension_deflection);
-        h.tire_deflection.push(out.tire_deflection);
-        h.state.push(id);
-        h.ks.push(s.ks());
         self.cache[self.current].step(&mut self.x, r[n], r[n + 1]);
+        (out, id, s.ks())
+    }
+}
+
+impl History {
+    /// Appends one sample.
+    #[inline(always)]
+    fn push(&mut self, out: &Outputs, id: u8, ks: f64) {
+        self.sprung_accel.push(out.sprung_accel);
+        self.unsprung_accel.push(out.unsprung_accel);
+        self.suspension_deflection.push(out.suspension_deflection);
+        self.tire_deflection.push(out.tire_deflection);
+        self.state.push(id);
+        self.ks.push(ks);
     }
 }
 
@@ -313,8 +307,10 @@ pub fn simulate_histories_lockstep(
         if k % every == 0 {
             observe(k as f64 * dt);
         }
-        ra.advance(vehicle, r, k, dt, &mut ha);
-        rb.advance(vehicle, r, k, dt, &mut hb);
+        let (oa, ia, ka) = ra.advance(vehicle, r, k, dt);
+        let (ob, ib, kb) = rb.advance(vehicle, r, k, dt);
+        ha.push(&oa, ia, ka);
+        hb.push(&ob, ib, kb);
     }
     Ok([ha, hb])
 }
@@ -354,12 +350,7 @@ pub fn simulate_history_observed(
             countdown = every;
         }
         countdown -= 1;
-        h.sprung_accel.push(o.sprung_accel);
-        h.unsprung_accel.push(o.unsprung_accel);
-        h.suspension_deflection.push(o.suspension_deflection);
-        h.tire_deflection.push(o.tire_deflection);
-        h.state.push(id);
-        h.ks.push(ks);
+        h.push(o, id, ks);
     })?;
     Ok(h)
 }
