@@ -1013,6 +1013,14 @@ fn show_status_and_gc() {
         o.status.success() && s.contains("stage: tables") && s.contains("improvement_pct"),
         "{s}"
     );
+    // Two seeds: tables.md gives means without the meaningless interval.
+    let md = std::fs::read_to_string(dir.path().join("data/experiments/quick/tables.md")).unwrap();
+    assert!(
+        md.contains("(2 road seeds; too few for a 95 % interval: means only)")
+            && md.contains("(no interval)")
+            && !md.contains("road seeds; mean [95 % CI]"),
+        "{md}"
+    );
     // Other outputs are described, not called corrupt; node labels and
     // stage names resolve or say what to give instead.
     let o = run_in(dir.path(), &["show", "data/experiments/quick/tables.md"]);

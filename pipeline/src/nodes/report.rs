@@ -12,6 +12,11 @@ use crate::table::Table;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 
+/// Road seeds below which `tables.md` shows means without an interval:
+/// with two seeds the 95 % t interval is ±12.7 s/√2 wide (it reaches below
+/// zero for RMS values), with one it does not exist.
+const MIN_SEEDS_FOR_CI: i64 = 3;
+
 /// The stage.
 pub struct Report;
 
@@ -32,7 +37,7 @@ pub struct Params {
 impl Stage for Report {
     const NAME: &'static str = "report";
     // 2: Tables 4-x in the thesis' layout.
-    const VERSION: u32 = 2;
+    const VERSION: u32 = 3;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str = "tables.md: every table in the thesis' numbering";
     const COLUMNS: &'static [(&'static str, &'static str)] =
@@ -288,9 +293,17 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         (0..t4.num_rows())
             .find(|&i| c[i] == gc && m[i] == gm && p[i] == gp && s[i] == susp && me[i] == metric)
     };
+    // Fewer than three seeds: the t interval (12.7 s/√2 for two, none for
+    // one) says nothing, so the cell shows the mean alone.
     let cell = |i: Option<usize>| {
-        i.map(|i| format!("{:.4} [{:.4}, {:.4}]", mean[i], lo[i], hi[i]))
-            .unwrap_or_else(|| "–".into())
+        i.map(|i| {
+            if n[i] < MIN_SEEDS_FOR_CI {
+                format!("{:.4}", mean[i])
+            } else {
+                format!("{:.4} [{:.4}, {:.4}]", mean[i], lo[i], hi[i])
+            }
+        })
+        .unwrap_or_else(|| "–".into())
     };
     for (gi, (gc, gm, gp)) in groups.iter().enumerate() {
         let num = published::thesis_course_number(gc).map(|cn| {
@@ -311,9 +324,14 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         let seeds = find(gc, *gm, gp, "passive", "sprung_accel_rms")
             .map(|i| n[i])
             .unwrap_or(0);
+        let how = if seeds < MIN_SEEDS_FOR_CI {
+            "too few for a 95 % interval: means only"
+        } else {
+            "mean [95 % CI]"
+        };
         let _ = writeln!(
             md,
-            "### {title} – {gc}, {gm} kg, {gp} ({seeds} road seeds; mean [95 % CI])\n"
+            "### {title} – {gc}, {gm} kg, {gp} ({seeds} road seeds; {how})\n"
         );
         let _ = writeln!(
             md,
@@ -328,6 +346,9 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         let imp_cell = |i: Option<usize>| {
             i.and_then(|i| {
                 imp[i].map(|v| {
+                    if n[i] < MIN_SEEDS_FOR_CI {
+                        return format!("{v:.2}");
+                    }
                     format!(
                         "{v:.2} [{:.2}, {:.2}]",
                         t4.opt_f64s("improvement_ci95_low")
@@ -417,10 +438,15 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         if me[i] == "class_state" {
             continue;
         }
+        let ci = if n[i] < MIN_SEEDS_FOR_CI {
+            format!("{:.2} (no interval)", mean[i])
+        } else {
+            format!("{:.2} [{:.2}, {:.2}]", mean[i], lo[i], hi[i])
+        };
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {:.2} [{:.2}, {:.2}] | {:.2} | {:.2} | {} |",
-            c[i], m[i], p[i], me[i], mean[i], lo[i], hi[i], mn[i], mx[i], n[i]
+            "| {} | {} | {} | {} | {ci} | {:.2} | {:.2} | {} |",
+            c[i], m[i], p[i], me[i], mn[i], mx[i], n[i]
         );
     }
     sections.push("controller");
