@@ -575,7 +575,7 @@ mod tests {
             ),
             (
                 "report",
-                "40cafa9dc8291be13bd4b5306f93b5c1398c91dafd40d8bc4d04bcab36f53700",
+                "7c9c2335d90cfe3e7942b9bb453b1afa002006622d8ae0684b4059d940060fef",
             ),
         ];
         let got: Vec<(String, String)> = pinned
