@@ -82,33 +82,42 @@ impl Stage for Pareto {
             );
         })
         .map_err(|e| NodeError::Other(e.to_string()))?;
-        let final_pop: std::collections::HashSet<Vec<u64>> = res
-            .population
-            .iter()
-            .map(|i| i.x.iter().map(|x| x.to_bits()).collect())
-            .collect();
-        let mut b = Table::builder()
-            .with_f64("ks", res.archive.iter().map(|i| i.x[0]).collect())
-            .with_f64("cs", res.archive.iter().map(|i| i.x[1]).collect());
-        for (j, c) in OBJ_COLS.iter().enumerate() {
+        let table = archive_table(&res, |f, j| {
             let sign = if j == 3 { -1.0 } else { 1.0 };
-            b = b.with_f64(c, res.archive.iter().map(|i| sign * i.f[j]).collect());
-        }
-        let table = b
-            .with_bool(
-                "in_final_population",
-                res.archive
-                    .iter()
-                    .map(|i| {
-                        final_pop.contains(&i.x.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
-                    })
-                    .collect(),
-            )
-            .with_i64(
-                "evaluations",
-                vec![res.evaluations as i64; res.archive.len()],
-            )
-            .build()?;
+            sign * f[j]
+        })?;
         Ok(Output::table(table))
     }
+}
+
+/// The archive of a GA run on the `(ks, cs)` design problem as the
+/// `pareto` table: `ks`, `cs`, the four raw objectives (`raw(f, j)` turns
+/// the GA's minimised objective vector into objective `j`'s raw value),
+/// whether each design is in the final population, and the evaluation
+/// count. Shared by `pareto`, `pneumatic_pareto` and `robust_pareto`.
+pub(crate) fn archive_table(
+    res: &stages::ga::Nsga2Result,
+    raw: impl Fn(&[f64], usize) -> f64,
+) -> Result<Table, NodeError> {
+    let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<u64>>();
+    let final_pop: std::collections::HashSet<Vec<u64>> =
+        res.population.iter().map(|i| bits(&i.x)).collect();
+    let mut b = Table::builder()
+        .with_f64("ks", res.archive.iter().map(|i| i.x[0]).collect())
+        .with_f64("cs", res.archive.iter().map(|i| i.x[1]).collect());
+    for (j, c) in OBJ_COLS.iter().enumerate() {
+        b = b.with_f64(c, res.archive.iter().map(|i| raw(&i.f, j)).collect());
+    }
+    Ok(b.with_bool(
+        "in_final_population",
+        res.archive
+            .iter()
+            .map(|i| final_pop.contains(&bits(&i.x)))
+            .collect(),
+    )
+    .with_i64(
+        "evaluations",
+        vec![res.evaluations as i64; res.archive.len()],
+    )
+    .build()?)
 }

@@ -23,12 +23,11 @@
 //! The normalising extremes are the `extremes` node of that mass (same
 //! box).
 
-use super::common::{DesignBoxP, OBJ_COLS, ObjectivesP, VehicleP, mass_tag};
+use super::common::{DesignBoxP, ObjectivesP, VehicleP, mass_tag};
 use super::pneumatic_schedule::scaled;
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, tagged};
-use crate::table::Table;
 use serde::{Deserialize, Serialize};
 use stages::design::DesignProblem;
 use stages::pneumatic::{FeasibleDesignProblem, SpringParams};
@@ -180,33 +179,10 @@ impl Stage for PneumaticPareto {
                 }
             )));
         }
-        let final_pop: std::collections::HashSet<Vec<u64>> = res
-            .population
-            .iter()
-            .map(|i| i.x.iter().map(|x| x.to_bits()).collect())
-            .collect();
-        let mut b = Table::builder()
-            .with_f64("ks", res.archive.iter().map(|i| i.x[0]).collect())
-            .with_f64("cs", res.archive.iter().map(|i| i.x[1]).collect());
-        for (j, c) in OBJ_COLS.iter().enumerate() {
+        let table = super::pareto::archive_table(&res, |f, j| {
             let sign = if j == 3 { -1.0 } else { 1.0 };
-            b = b.with_f64(c, res.archive.iter().map(|i| sign * i.f[j]).collect());
-        }
-        let table = b
-            .with_bool(
-                "in_final_population",
-                res.archive
-                    .iter()
-                    .map(|i| {
-                        final_pop.contains(&i.x.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
-                    })
-                    .collect(),
-            )
-            .with_i64(
-                "evaluations",
-                vec![res.evaluations as i64; res.archive.len()],
-            )
-            .build()?;
+            sign * f[j]
+        })?;
         Ok(Output::table(table))
     }
 }

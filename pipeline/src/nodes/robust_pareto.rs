@@ -20,7 +20,6 @@ use super::common::{DesignBoxP, ObjectivesP, VehicleP, extremes_from, mass_tag};
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, tagged};
-use crate::table::Table;
 use serde::{Deserialize, Serialize};
 use stages::robust::{RobustProblem, RobustSpec};
 
@@ -125,36 +124,12 @@ impl Stage for RobustPareto {
             );
         })
         .map_err(|e| NodeError::Other(e.to_string()))?;
-        let final_pop: std::collections::HashSet<Vec<u64>> = res
-            .population
-            .iter()
-            .map(|i| i.x.iter().map(|x| x.to_bits()).collect())
-            .collect();
-        let raw = |f: &[f64], j: usize| {
+        // The GA minimises normalised objectives (the natural frequency as
+        // 1 − n); the table holds raw values, as `pareto`'s does.
+        let table = super::pareto::archive_table(&res, |f, j| {
             let n = if j == 3 { 1.0 - f[3] } else { f[j] };
             ex.min[j] + n * (ex.max[j] - ex.min[j])
-        };
-        let mut b = Table::builder()
-            .with_f64("ks", res.archive.iter().map(|i| i.x[0]).collect())
-            .with_f64("cs", res.archive.iter().map(|i| i.x[1]).collect());
-        for (j, c) in super::common::OBJ_COLS.iter().enumerate() {
-            b = b.with_f64(c, res.archive.iter().map(|i| raw(&i.f, j)).collect());
-        }
-        let table = b
-            .with_bool(
-                "in_final_population",
-                res.archive
-                    .iter()
-                    .map(|i| {
-                        final_pop.contains(&i.x.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
-                    })
-                    .collect(),
-            )
-            .with_i64(
-                "evaluations",
-                vec![res.evaluations as i64; res.archive.len()],
-            )
-            .build()?;
+        })?;
         Ok(Output::table(table))
     }
 }
