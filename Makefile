@@ -115,6 +115,22 @@ events-readme: events
 	  '/<!-- events-headline:begin -->/ {print; while ((getline l < f) > 0) print l; skip=1; next} \
 	   /<!-- events-headline:end -->/ {skip=0} !skip' README.md > README.md.tmp && mv README.md.tmp README.md
 
+## Road estimators under sensor noise, speeds and loads
+## (experiments/road_estimation.yaml, 1,536 estimation runs); prints
+## data/experiments/road_estimation/estimation.md.
+road-estimation: build
+	$(SUSPLAB) run experiments/road_estimation.yaml
+	@cat data/experiments/road_estimation/estimation.md
+
+## The reduced benchmark the test suite runs (64 estimation runs).
+road-estimation-reduced: build
+	$(SUSPLAB) run experiments/road_estimation_reduced.yaml
+	@cat data/experiments/road_estimation_reduced/estimation.md
+
+## Robust designs against the nominal ones (experiments/robust_design.yaml).
+robust-design: build
+	$(SUSPLAB) run experiments/robust_design.yaml
+
 ## The reading notes' §7 criteria on the full reproduction's outputs.
 thesis-check: thesis
 	$(CARGO) test $(CARGO_FLAGS) --test tests -- --ignored thesis_check_full_run

@@ -3554,3 +3554,204 @@ fn half_car_lookup_refuses_bad_input() {
     }
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
+
+/// Every `make <target>` the README, ARCHITECTURE and the docs name is a
+/// target of the Makefile (a lost target is a broken instruction).
+#[test]
+fn documented_make_targets_exist() {
+    let makefile = std::fs::read_to_string(repo().join("Makefile")).unwrap();
+    let targets: std::collections::BTreeSet<&str> = makefile
+        .lines()
+        .filter(|l| !l.starts_with(['\t', '#', '.', ' ']))
+        .filter_map(|l| l.split_once(':').map(|(t, _)| t))
+        .flat_map(|t| t.split_whitespace())
+        .collect();
+    let mut docs = vec![repo().join("README.md"), repo().join("ARCHITECTURE.md")];
+    for e in std::fs::read_dir(repo().join("docs")).unwrap() {
+        docs.push(e.unwrap().path());
+    }
+    let mut missing = Vec::new();
+    for doc in &docs {
+        let text = std::fs::read_to_string(doc).unwrap();
+        for (i, _) in text.match_indices("make ") {
+            if i > 0 && text.as_bytes()[i - 1].is_ascii_alphanumeric() {
+                continue;
+            }
+            let before = &text[..i];
+            // Only code: `make x` in backticks or a line of a shell block.
+            let quoted = before.ends_with('`') || before.ends_with("\n") || before.ends_with("$ ");
+            if !quoted {
+                continue;
+            }
+            let name: String = text[i + 5..]
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '-' || *c == '_')
+                .collect();
+            if !name.is_empty() && !name.contains('=') && !targets.contains(name.as_str()) {
+                missing.push(format!("{}: make {name}", doc.display()));
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "targets named but not in the Makefile: {missing:#?}"
+    );
+}
+
+/// With no sensor noise and the experiment's own thresholds (derived or
+/// published, whichever it names), the `count_rule` road estimator in
+/// closed loop is the thesis' controller: on every shipped experiment that
+/// runs the controller (`evaluate` nodes), every course and mass, road
+/// seed 0, the same state runs as `evaluate`'s side output and
+/// bit-identical ride metrics and switch counts. Each experiment runs
+/// pruned to `evaluate` and `estimation_run`, with its `estimation`
+/// section replaced by the count rule behind an ideal sensor at the
+/// courses' own speeds, in one data folder (shared nodes run once).
+#[test]
+fn count_rule_is_the_controller_on_every_shipped_experiment() {
+    let dir = tempfile::tempdir().unwrap();
+    let exps = repo().join("experiments");
+    // The measured profile of the event courses is relative to the file.
+    std::os::unix::fs::symlink(exps.join("profiles"), dir.path().join("profiles")).unwrap();
+    let mut names: Vec<String> = std::fs::read_dir(&exps)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".yaml"))
+        .collect();
+    names.sort();
+    let mut checked: Vec<(String, usize, usize)> = Vec::new();
+    for file in &names {
+        let text = std::fs::read_to_string(exps.join(file)).unwrap();
+        let mut doc: serde_yaml_ng::Value = serde_yaml_ng::from_str(&text).unwrap();
+        let m = doc.as_mapping_mut().unwrap();
+        // Only experiments whose own targets reach the thesis' controller.
+        if let Some(t) = m.get("targets") {
+            let t: Vec<String> = serde_yaml_ng::from_value(t.clone()).unwrap();
+            let reaches = [
+                "evaluate",
+                "controller",
+                "tables",
+                "report",
+                "record",
+                "figures",
+            ];
+            if !t.iter().any(|x| reaches.contains(&x.as_str())) {
+                continue;
+            }
+        }
+        let name = m.get("name").unwrap().as_str().unwrap().to_string();
+        let y = |s: &str| serde_yaml_ng::from_str::<serde_yaml_ng::Value>(s).unwrap();
+        m.insert(y("targets"), y("[evaluate, estimation_run]"));
+        m.insert(
+            y("estimation"),
+            y("{loops: [closed], sensors: [{name: ideal}], estimators: [{name: thesis, kind: count_rule}], seeds: [0]}"),
+        );
+        let sweep = m
+            .entry(y("sweep"))
+            .or_insert_with(|| y("{}"))
+            .as_mapping_mut()
+            .unwrap();
+        sweep.insert(y("seed"), y("[0]"));
+        m.entry(y("outputs"))
+            .or_insert_with(|| y("{}"))
+            .as_mapping_mut()
+            .unwrap()
+            .insert(y("rrd_seeds"), y("[]"));
+        let variant = dir.path().join(file);
+        std::fs::write(&variant, serde_yaml_ng::to_string(&doc).unwrap()).unwrap();
+        let o = run_in(dir.path(), &["-q", "run", variant.to_str().unwrap()]);
+        assert!(o.status.success(), "{file}: {}", stderr(&o));
+        let out = dir.path().join("data/experiments").join(&name);
+        let read = |p: &Path| Lake::read_path(p).unwrap().0;
+        let mut runs = 0;
+        let mut values = 0;
+        // A field sweep publishes each variant in its own folder.
+        let mut roots = vec![out.clone()];
+        for e in std::fs::read_dir(&out).unwrap() {
+            let p = e.unwrap().path();
+            if p.join("states").is_dir() {
+                roots.push(p);
+            }
+        }
+        let states: Vec<(PathBuf, PathBuf)> = roots
+            .iter()
+            .filter(|r| r.join("states").is_dir())
+            .flat_map(|r| {
+                std::fs::read_dir(r.join("states"))
+                    .unwrap()
+                    .map(move |e| (r.clone(), e.unwrap().path()))
+            })
+            .collect();
+        for (out, path) in states {
+            let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
+            // evaluate's own runs are <mass>kg_<course>_s0; other stages'
+            // variants (another table's designs and thresholds, e.g. the
+            // pneumatic mass-scheduled table's) are prefixed and have no
+            // estimation twin.
+            if !stem.starts_with(|c: char| c.is_ascii_digit()) {
+                continue;
+            }
+            let a = read(&path);
+            let b = read(
+                &out.join("estimation_states")
+                    .join(format!("thesis_ideal_closed_own_{stem}.parquet")),
+            );
+            assert_eq!(
+                a.i64s("state").unwrap(),
+                b.i64s("state").unwrap(),
+                "{file}: {stem}"
+            );
+            assert_eq!(
+                a.f64s("t_start_s").unwrap(),
+                b.f64s("t_start_s").unwrap(),
+                "{file}: {stem}"
+            );
+            let ev = read(&out.join("evaluate").join(format!("{stem}.parquet")));
+            let run = read(
+                &out.join("estimation_run")
+                    .join(format!("thesis_ideal_closed_own_{stem}.parquet")),
+            );
+            let (ep, es, em, evv) = (
+                ev.strs("part").unwrap(),
+                ev.strs("suspension").unwrap(),
+                ev.strs("metric").unwrap(),
+                ev.f64s("value").unwrap(),
+            );
+            let (rp, rm, rv) = (
+                run.strs("part").unwrap(),
+                run.strs("metric").unwrap(),
+                run.opt_f64s("value").unwrap(),
+            );
+            for i in 0..ev.num_rows() {
+                if es[i] != "semi_active" || em[i] == "time_to_class_state_s" {
+                    continue;
+                }
+                let Some(j) = (0..run.num_rows()).find(|&j| rp[j] == ep[i] && rm[j] == em[i])
+                else {
+                    continue;
+                };
+                assert_eq!(
+                    rv[j].map(f64::to_bits),
+                    Some(evv[i].to_bits()),
+                    "{file}: {stem}: {} {}",
+                    ep[i],
+                    em[i]
+                );
+                values += 1;
+            }
+            runs += 1;
+        }
+        assert!(runs > 0, "{file}: no evaluate run");
+        checked.push((file.clone(), runs, values));
+    }
+    eprintln!("count rule against the controller: {checked:?}");
+    let files: Vec<&str> = checked.iter().map(|c| c.0.as_str()).collect();
+    for f in [
+        "thesis.yaml",
+        "thesis_lag.yaml",
+        "thesis_hysteresis.yaml",
+        "thesis_published.yaml",
+    ] {
+        assert!(files.contains(&f), "{f} was not checked: {files:?}");
+    }
+}

@@ -37,14 +37,31 @@ pub fn t975(dof: usize) -> f64 {
         + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * v * v)
 }
 
+/// Fewest samples for which a 95 % interval is reported. With two seeds
+/// `t_{0.975, 1}` = 12.71 makes an interval wider than most effects (and
+/// below zero for an RMS); with one there is no spread at all.
+pub const MIN_SEEDS_FOR_CI: i64 = 3;
+
 /// Half-width of the 95 % interval of a mean of `n` samples with sample
-/// standard deviation `sd`: `t_{0.975, n-1} sd / √n` (NaN for `n < 2`).
+/// standard deviation `sd`: `t_{0.975, n-1} sd / √n`; NaN for
+/// `n <` [`MIN_SEEDS_FOR_CI`] (tables that carry `n_seeds` write such
+/// intervals as null: see [`interval`]).
 pub fn ci95_half(sd: f64, n: i64) -> f64 {
-    if n > 1 {
+    if n >= MIN_SEEDS_FOR_CI {
         t975(n as usize - 1) * sd / (n as f64).sqrt()
     } else {
         f64::NAN
     }
+}
+
+/// The 95 % interval `mean ± ci95_half(sd, n)` as table cells: `None`
+/// (a null in Parquet, "not reported") for `n <` [`MIN_SEEDS_FOR_CI`].
+pub fn interval(mean: f64, sd: f64, n: i64) -> (Option<f64>, Option<f64>) {
+    if n < MIN_SEEDS_FOR_CI {
+        return (None, None);
+    }
+    let h = ci95_half(sd, n);
+    (Some(mean - h), Some(mean + h))
 }
 
 /// Aggregates the concatenated `evaluate` tables (module doc). `courses`
@@ -141,6 +158,7 @@ pub fn aggregate(
         stats.i64s("n")?,
     );
     let rows = stats.num_rows();
+    let mut implied_col: Vec<Option<f64>> = Vec::with_capacity(rows);
     let mut out = (
         vec![],
         vec![],
@@ -157,14 +175,14 @@ pub fn aggregate(
         vec![],
     );
     for i in 0..rows {
-        let half = ci95_half(sd[i], n[i]);
+        let ci = interval(mean[i], sd[i], n[i]);
         let (imp_mean, imp_lo, imp_hi) = match (
             s[i].as_str(),
             ilookup.get(&(c[i].clone(), m[i].to_bits(), p[i].clone(), me[i].clone())),
         ) {
             ("semi_active", Some(&(im, isd, inn))) => {
-                let h = ci95_half(isd, inn);
-                (Some(im), Some(im - h), Some(im + h))
+                let (lo, hi) = interval(im, isd, inn);
+                (Some(im), lo, hi)
             }
             _ => (None, None, None),
         };
@@ -173,10 +191,14 @@ pub fn aggregate(
             .and_then(|segs| published::thesis_course(segs));
         let col = published::TABLES_4_METRICS.iter().position(|x| *x == me[i]);
         let row = thesis.and_then(|tc| published::table_4(tc, m[i], &p[i]));
-        let (pubv, pubimp) = match (row, col) {
-            (Some(r), Some(j)) if s[i] == "passive" => (Some(r.4[j]), None),
-            (Some(r), Some(j)) => (Some(r.5[j]), Some(r.6[j])),
-            _ => (None, None),
+        let (pubv, pubimp, implied) = match (row, col) {
+            (Some(r), Some(j)) if s[i] == "passive" => (Some(r.4[j]), None, None),
+            (Some(r), Some(j)) => (
+                Some(r.5[j]),
+                Some(r.6[j]),
+                Some(published::implied_improvement(r.4[j], r.5[j]).0),
+            ),
+            _ => (None, None, None),
         };
         out.0.push(c[i].clone());
         out.1.push(m[i]);
@@ -184,13 +206,14 @@ pub fn aggregate(
         out.3.push(s[i].clone());
         out.4.push(me[i].clone());
         out.5.push(mean[i]);
-        out.6.push(mean[i] - half);
-        out.7.push(mean[i] + half);
+        out.6.push(ci.0);
+        out.7.push(ci.1);
         out.8.push(n[i]);
         out.9.push(imp_mean);
         out.10.push((imp_lo, imp_hi));
         out.11.push(pubv);
         out.12.push(pubimp);
+        implied_col.push(implied);
     }
     let units = units_of(all, &out.4)?;
     Ok(Table::builder()
@@ -200,8 +223,8 @@ pub fn aggregate(
         .with_str("suspension", out.3)
         .with_str("metric", out.4)
         .with_f64("mean", out.5)
-        .with_f64("ci95_low", out.6)
-        .with_f64("ci95_high", out.7)
+        .with_opt_f64("ci95_low", out.6)
+        .with_opt_f64("ci95_high", out.7)
         .with_i64("n_seeds", out.8)
         .with_opt_f64("improvement_pct", out.9)
         .with_opt_f64("improvement_ci95_low", out.10.iter().map(|x| x.0).collect())
@@ -211,6 +234,7 @@ pub fn aggregate(
         )
         .with_opt_f64("published", out.11)
         .with_opt_f64("published_improvement_pct", out.12)
+        .with_opt_f64("published_implied_improvement_pct", implied_col)
         .with_str("unit", units)
         .build()?)
 }
@@ -275,5 +299,21 @@ mod tests {
         assert_eq!(t975(19), 2.0930);
         assert!((t975(60) - 2.0003).abs() < 1e-4);
         assert!((t975(120) - 1.9799).abs() < 1e-4);
+    }
+
+    /// The interval by hand for three samples {1, 2, 6}: mean 3, sd
+    /// √7 = 2.6458, half-width t(2) · sd/√3 = 4.3027 · 1.5275 = 6.5725;
+    /// none for two samples or one.
+    #[test]
+    fn intervals_need_three_samples() {
+        let sd = 7f64.sqrt();
+        let h = ci95_half(sd, 3);
+        assert!((h - 4.3027 * sd / 3f64.sqrt()).abs() < 1e-12, "{h}");
+        let (lo, hi) = interval(3.0, sd, 3);
+        assert!((lo.unwrap() - (3.0 - h)).abs() < 1e-12);
+        assert!((hi.unwrap() - (3.0 + h)).abs() < 1e-12);
+        assert!(ci95_half(sd, 2).is_nan() && ci95_half(0.0, 1).is_nan());
+        assert_eq!(interval(3.0, sd, 2), (None, None));
+        assert_eq!(interval(3.0, 0.0, 1), (None, None));
     }
 }

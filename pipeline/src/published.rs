@@ -359,9 +359,66 @@ pub const TABLES_4: [Table4Row; 27] = [
     ),
 ];
 
+/// Half a unit of the last place the thesis prints its Tables 4-x RMS
+/// values to (four decimals: 0.0089, 2.6649).
+pub const TABLES_4_ROUNDING: f64 = 0.5e-4;
+
+/// The improvement \[%\] that a published passive and semi-active RMS
+/// value imply, `100 (p − s) / p`, and its range `[lo, hi]` over every
+/// pair of true values that rounds to them (each within
+/// [`TABLES_4_ROUNDING`]): the extremes of `100 (1 − s/p)` lie at the
+/// corners, `s` high with `p` low and `s` low with `p` high.
+pub fn implied_improvement(passive: f64, semi: f64) -> (f64, f64, f64) {
+    let r = TABLES_4_ROUNDING;
+    let f = |p: f64, s: f64| 100.0 * (p - s) / p;
+    let a = f(passive - r, semi + r);
+    let b = f(passive + r, semi - r);
+    (f(passive, semi), a.min(b), a.max(b))
+}
+
+/// Whether a published improvement \[%\] contradicts the published RMS
+/// values it was computed from: outside their rounding range
+/// ([`implied_improvement`]) widened by the 0.005 % the percentage itself
+/// is rounded to. Table 4-5's tire column is one: +2.25 % printed for
+/// 0.0089 m passive and 0.0091 m semi-active, which is −2.25 %.
+pub fn improvement_contradicts(passive: f64, semi: f64, published_pct: f64) -> bool {
+    let (_, lo, hi) = implied_improvement(passive, semi);
+    published_pct < lo - 0.005 || published_pct > hi + 0.005
+}
+
 /// The thesis course number a course *name* refers to (`course1`..`course3`).
 pub fn thesis_course_number(name: &str) -> Option<u32> {
     name.strip_prefix("course")
         .and_then(|n| n.parse().ok())
         .filter(|n| (1..=3).contains(n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Table 4-5's tire cell: 0.0089 → 0.0091 m is −2.25 % (−3.39 to
+    /// −1.12 % over values that round to them), printed +2.25 %: a
+    /// contradiction; Table 4-8's same values printed −2.25 % are not.
+    /// Over all 81 published cells it is the only one (each of the others
+    /// lies within its rounding range).
+    #[test]
+    fn contradicting_published_cells() {
+        let (v, lo, hi) = implied_improvement(0.0089, 0.0091);
+        assert!((v + 2.2472).abs() < 1e-4, "{v}");
+        assert!((lo + 100.0 * 0.0003 / 0.00885).abs() < 1e-9, "{lo}");
+        assert!((hi + 100.0 * 0.0001 / 0.00895).abs() < 1e-9, "{hi}");
+        assert!(improvement_contradicts(0.0089, 0.0091, 2.25));
+        assert!(!improvement_contradicts(0.0089, 0.0091, -2.25));
+        let found: Vec<(u32, usize)> = TABLES_4
+            .iter()
+            .flat_map(|r| {
+                (0..3)
+                    .filter(|&j| improvement_contradicts(r.4[j], r.5[j], r.6[j]))
+                    .map(move |j| (r.0, j))
+            })
+            .collect();
+        // (table, column: 0 accel, 1 suspension, 2 tire)
+        assert_eq!(found, [(5, 2)]);
+    }
 }

@@ -158,7 +158,13 @@ fn slurm_cmd(program: &str, args: &[String]) -> Result<String, ExecError> {
     Ok(String::from_utf8_lossy(&out.stdout).into_owned())
 }
 
-/// Job ids of jobs still known to the scheduler and not finished.
+/// How long [`wait`] goes on polling a scheduler that does not answer
+/// before it gives up \[s\]: three times Slurm's default `MessageTimeout`
+/// (10 s) over several polls, so one slow answer is not a failure.
+pub const UNANSWERED_LIMIT_S: u64 = 120;
+
+/// Job ids of jobs still known to the scheduler and not finished; an error
+/// when `squeue` does not answer (then nothing is known to have ended).
 fn live_jobs(ids: &[String]) -> Result<HashMap<String, String>, ExecError> {
     if ids.is_empty() {
         return Ok(HashMap::new());
@@ -172,8 +178,7 @@ fn live_jobs(ids: &[String]) -> Result<HashMap<String, String>, ExecError> {
             "-o".into(),
             "%i %T".into(),
         ],
-    )
-    .unwrap_or_default();
+    )?;
     Ok(out
         .lines()
         .filter_map(|l| l.split_once(' '))
@@ -378,6 +383,7 @@ fn wait(
     ids.extend(sub.publish.iter().map(|j| j.job_id.clone()));
     let mut ended: BTreeMap<String, (String, String)> = BTreeMap::new();
     let mut last = (usize::MAX, 0);
+    let mut answered = Instant::now();
     loop {
         if INTERRUPTED.load(Ordering::SeqCst) {
             return interrupted(sub);
@@ -387,7 +393,30 @@ fn wait(
             .filter(|i| !ended.contains_key(*i))
             .cloned()
             .collect();
-        let live = live_jobs(&pending)?;
+        let live = match live_jobs(&pending) {
+            Ok(live) => {
+                answered = Instant::now();
+                live
+            }
+            Err(e) if answered.elapsed() < Duration::from_secs(UNANSWERED_LIMIT_S) => {
+                if !opts.quiet {
+                    eprintln!("slurm: no answer yet ({e}); polling again");
+                }
+                std::thread::sleep(Duration::from_secs(2));
+                continue;
+            }
+            Err(e) => {
+                return Err(req(format!(
+                    "the scheduler has not answered for {UNANSWERED_LIMIT_S} s ({e}); {} of {} jobs \
+                     had not ended ({}): they may still run. Every node that finished is in the \
+                     lake; once `sinfo` answers, `susplab run --executor slurm` again submits only \
+                     what is missing",
+                    pending.len(),
+                    ids.len(),
+                    pending.join(",")
+                )));
+            }
+        };
         for id in &pending {
             if !live.contains_key(id) {
                 ended.insert(id.clone(), job_end(id));

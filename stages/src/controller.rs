@@ -252,16 +252,74 @@ impl Controller for LookupTable {
     }
 }
 
+/// The stiffness in force under an optional first-order lag towards the
+/// target design's stiffness, updated once per controller sample:
+/// `k⁺ = k + α (k_target − k)`, `α = 1 − exp(−T/τ)` with `T` the
+/// controller's sample period and `τ` the time constant \[s\] (the exact
+/// zero-order-hold step of `τ k̇ = k_target − k`). Within 0.5 N/m of the
+/// target the stiffness snaps to it, so the set of distinct settings (and
+/// the discretisation cache) stays finite. Without a lag the target applies
+/// at once. Shared by [`Switched`] and the road estimators' closed loop
+/// ([`crate::estimators::policy::EstimatorPolicy`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StiffnessLag {
+    alpha: Option<f64>,
+    ks_now: f64,
+}
+
+impl StiffnessLag {
+    /// Starts at `ks0` \[N/m\]; `tick` is the controller's sample period
+    /// \[s\], `stiffness_lag_s` the optional time constant \[s\].
+    pub fn new(ks0: f64, tick: f64, stiffness_lag_s: Option<f64>) -> Result<Self, ModelError> {
+        let alpha = match stiffness_lag_s {
+            Some(tau) => {
+                positive("stiffness lag time constant", "stiffness_lag_s", tau, "s")?;
+                Some(1.0 - (-tick / tau).exp())
+            }
+            None => None,
+        };
+        Ok(Self { alpha, ks_now: ks0 })
+    }
+
+    /// One controller sample towards `target` \[N/m\]; returns the
+    /// stiffness in force.
+    pub fn step(&mut self, target: f64) -> f64 {
+        self.ks_now = match self.alpha {
+            None => target,
+            Some(alpha) => {
+                let next = self.ks_now + alpha * (target - self.ks_now);
+                if (next - target).abs() < 0.5 {
+                    target
+                } else {
+                    next
+                }
+            }
+        };
+        self.ks_now
+    }
+
+    /// The stiffness in force \[N/m\].
+    pub fn ks(&self) -> f64 {
+        self.ks_now
+    }
+
+    /// The setting in force: the lagged stiffness with `target`'s damping
+    /// (the damper switches at once).
+    pub fn setting(&self, target: Suspension) -> Suspension {
+        Suspension::new(self.ks_now, target.cs()).unwrap_or(target)
+    }
+}
+
 /// A [`Policy`] that runs a [`Controller`] at its sample rate and applies
-/// its state's design, optionally with a first-order lag on stiffness.
+/// its state's design, optionally with a first-order lag on stiffness
+/// ([`StiffnessLag`]).
 #[derive(Debug, Clone)]
 pub struct Switched<C: Controller> {
     /// The controller.
     pub controller: C,
     designs: [Suspension; 4],
     decimation: usize,
-    lag: Option<(f64, f64)>,
-    ks_now: f64,
+    lag: StiffnessLag,
 }
 
 impl<C: Controller> Switched<C> {
@@ -274,27 +332,21 @@ impl<C: Controller> Switched<C> {
         stiffness_lag_s: Option<f64>,
     ) -> Result<Self, ModelError> {
         let decimation = (controller.sample_period() / dt).round().max(1.0) as usize;
-        let lag = match stiffness_lag_s {
-            Some(tau) => {
-                positive("stiffness lag time constant", "stiffness_lag_s", tau, "s")?;
-                let tick = decimation as f64 * dt;
-                Some((tau, 1.0 - (-tick / tau).exp()))
-            }
-            None => None,
-        };
-        let ks_now = designs[controller.state() - 1].ks();
+        let lag = StiffnessLag::new(
+            designs[controller.state() - 1].ks(),
+            decimation as f64 * dt,
+            stiffness_lag_s,
+        )?;
         Ok(Self {
             controller,
             designs,
             decimation,
             lag,
-            ks_now,
         })
     }
 
     fn setting(&self) -> Suspension {
-        let target = self.designs[self.controller.state() - 1];
-        Suspension::new(self.ks_now, target.cs()).unwrap_or(target)
+        self.lag.setting(self.designs[self.controller.state() - 1])
     }
 }
 
@@ -302,20 +354,7 @@ impl<C: Controller> Policy for Switched<C> {
     fn decide(&mut self, n: usize, out: &Outputs) -> (Suspension, u8) {
         if n.is_multiple_of(self.decimation) {
             let state = self.controller.update(out);
-            let target = self.designs[state - 1].ks();
-            self.ks_now = match self.lag {
-                None => target,
-                Some((_, alpha)) => {
-                    let next = self.ks_now + alpha * (target - self.ks_now);
-                    // Snap once within 0.5 N/m so the discretisation cache
-                    // stops growing.
-                    if (next - target).abs() < 0.5 {
-                        target
-                    } else {
-                        next
-                    }
-                }
-            };
+            self.lag.step(self.designs[state - 1].ks());
         }
         (self.setting(), self.controller.state() as u8)
     }

@@ -339,8 +339,7 @@ mod tests {
 
     /// Paired improvements against values worked by hand: baseline aw
     /// 1.0 and 2.0 on seeds 0 and 1, the law 0.9 and 1.5: per-seed
-    /// improvements 10 % and 25 %, mean 17.5 %, sd 10.607, interval
-    /// ± 12.706·10.607/√2 = ± 95.30.
+    /// improvements 10 % and 25 %, mean 17.5 %; two seeds give no interval.
     #[test]
     fn improvements_are_paired_per_seed() {
         let items = vec![
@@ -364,9 +363,9 @@ mod tests {
             .unwrap();
         let imp = t.opt_f64s("improvement_pct").unwrap()[row].unwrap();
         assert!((imp - 17.5).abs() < 1e-12, "{imp}");
-        let hi = t.opt_f64s("improvement_ci95_high").unwrap()[row].unwrap();
-        let half = 12.7062 * (2.0f64 * 7.5 * 7.5).sqrt() / 2f64.sqrt();
-        assert!((hi - imp - half).abs() < 1e-9, "{hi}");
+        // Two seeds: no interval (fewer than MIN_SEEDS_FOR_CI).
+        let hi = t.opt_f64s("improvement_ci95_high").unwrap()[row];
+        assert!(hi.is_none_or(f64::is_nan), "{hi:?}");
         assert_eq!(t.opt_f64s("baseline").unwrap()[row], Some(1.5));
         assert!((t.f64s("mean").unwrap()[row] - 1.2).abs() < 1e-12);
         assert_eq!(t.strs("law").unwrap()[row], "skyhook_on_off");

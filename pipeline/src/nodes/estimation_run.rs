@@ -8,7 +8,9 @@
 //! `road` node, the thesis' own where the segments are the same, so a
 //! `count_rule` run with an ideal sensor in closed loop drives exactly the
 //! road `evaluate` drives. The sensor's noise is seeded by the road seed:
-//! every estimator of one (sensor, seed) reads the same noise.
+//! every estimator of one (sensor, seed) reads the same noise. In closed
+//! loop the experiment's `controller.stiffness_lag_s`, if any, lags every
+//! estimator's stiffness changes as it lags the thesis' controller's.
 //!
 //! **Metrics** (the segment's *class state* is the controller state of
 //! its ISO 8608 class, `stages::evaluation::class_state`):
@@ -181,6 +183,12 @@ pub struct Params {
     pub seed: u64,
     /// Sprung mass \[kg\].
     pub mass_kg: f64,
+    /// The experiment's first-order lag on stiffness changes \[s\]
+    /// (`controller.stiffness_lag_s`), in closed loop only: the spring's
+    /// physics, whichever estimator picks the design. Absent when none, so
+    /// the keys of runs without a lag are as before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness_lag_s: Option<f64>,
 }
 
 /// Output columns and units.
@@ -359,6 +367,10 @@ pub fn params_of(exp: &Experiment, r: &Run) -> Params {
         speed_kmh: r.speed_kmh,
         seed: r.seed,
         mass_kg: r.mass_kg,
+        stiffness_lag_s: match r.loop_kind {
+            LoopKind::Closed => exp.controller.stiffness_lag_s,
+            LoopKind::Open => None,
+        },
     }
 }
 
@@ -399,7 +411,8 @@ pub fn simulate(
     let h = match p.open_state {
         None => {
             let mut pol =
-                EstimatorPolicy::closed_loop(est, sensor, p.seed, v, designs, speeds, prof.dt)?;
+                EstimatorPolicy::closed_loop(est, sensor, p.seed, v, designs, speeds, prof.dt)?
+                    .with_stiffness_lag(p.stiffness_lag_s)?;
             simulate_history(&v, &prof, &mut pol)?
         }
         Some(state) => {

@@ -575,7 +575,7 @@ mod tests {
             ),
             (
                 "report",
-                "7c9c2335d90cfe3e7942b9bb453b1afa002006622d8ae0684b4059d940060fef",
+                "aad2f5229732ad90035e9bb0fb12daa46eca299e5625bcd72e6d6bf550e2d667",
             ),
         ];
         let got: Vec<(String, String)> = pinned

@@ -319,7 +319,7 @@ mod tests {
 
     /// Paired deviations against values worked by hand: linear 1.0 and
     /// 2.0, pneumatic 1.1 and 2.4 on seeds 0 and 1: deviations 10 % and
-    /// 20 %, mean 15 %, sd 7.071, interval ± 12.706·7.071/√2 = ± 63.53.
+    /// 20 %, mean 15 %, sd 7.071; two seeds give no interval.
     #[test]
     fn deviations_are_paired_per_seed() {
         let items = vec![
@@ -332,9 +332,8 @@ mod tests {
         assert_eq!(t.num_rows(), 1);
         let d = t.f64s("deviation_pct").unwrap()[0];
         assert!((d - 15.0).abs() < 1e-9, "{d}");
-        let hi = t.f64s("deviation_ci95_high").unwrap()[0];
-        let half = 12.7062 * 50f64.sqrt() / 2f64.sqrt();
-        assert!((hi - d - half).abs() < 1e-9, "{hi}");
+        // Two seeds: no interval (fewer than MIN_SEEDS_FOR_CI).
+        assert!(t.f64s("deviation_ci95_high").unwrap()[0].is_nan());
         assert!((t.f64s("linear_mean").unwrap()[0] - 1.5).abs() < 1e-12);
         assert!((t.f64s("pneumatic_mean").unwrap()[0] - 1.75).abs() < 1e-12);
         assert_eq!(t.opt_f64s("damper_energy_j").unwrap()[0], None);

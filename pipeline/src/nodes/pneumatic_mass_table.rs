@@ -498,8 +498,7 @@ mod tests {
 
     /// Paired statistics by hand: passive 1.0 on both seeds, single 0.9 and
     /// 0.8, scheduled 0.81 and 0.76: improvements 10/20 % and 19/24 %, gains
-    /// 10/5 %; mean 7.5 %, sd 3.5355, half-width t(1) = 12.7062 · 3.5355/√2
-    /// = 31.766.
+    /// 10/5 %; mean 7.5 %; two seeds give no interval.
     #[test]
     fn paired_gain_by_hand() {
         let items = vec![
@@ -521,8 +520,8 @@ mod tests {
         assert!((col("single_improvement_pct") - 15.0).abs() < 1e-9);
         assert!((col("scheduled_improvement_pct") - 21.5).abs() < 1e-9);
         assert!((col("scheduled_gain_pct") - 7.5).abs() < 1e-9);
-        let half = 12.7062 * (12.5f64).sqrt() / 2f64.sqrt();
-        assert!((col("scheduled_gain_ci95_high") - (7.5 + half)).abs() < 1e-9);
+        // Two seeds: no interval (fewer than MIN_SEEDS_FOR_CI).
+        assert!(col("scheduled_gain_ci95_high").is_nan());
         assert!((col("scheduled_mean") - 0.785).abs() < 1e-12);
         assert_eq!(col("wrong_table_probability"), 0.0);
     }

@@ -36,8 +36,9 @@ pub struct Params {
 
 impl Stage for Report {
     const NAME: &'static str = "report";
-    // 2: Tables 4-x in the thesis' layout.
-    const VERSION: u32 = 3;
+    // 2: Tables 4-x in the thesis' layout. 3: means only below three seeds.
+    // 4: published cells their own row contradicts are marked.
+    const VERSION: u32 = 4;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str = "tables.md: every table in the thesis' numbering";
     const COLUMNS: &'static [(&'static str, &'static str)] =
@@ -274,8 +275,8 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
     );
     let (mean, lo, hi, n) = (
         t4.f64s("mean")?,
-        t4.f64s("ci95_low")?,
-        t4.f64s("ci95_high")?,
+        t4.opt_f64s("ci95_low")?,
+        t4.opt_f64s("ci95_high")?,
         t4.i64s("n_seeds")?,
     );
     let (imp, publ, pimp) = (
@@ -296,12 +297,11 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
     // Fewer than three seeds: the t interval (12.7 s/√2 for two, none for
     // one) says nothing, so the cell shows the mean alone.
     let cell = |i: Option<usize>| {
-        i.map(|i| {
-            if n[i] < MIN_SEEDS_FOR_CI {
-                format!("{:.4}", mean[i])
-            } else {
-                format!("{:.4} [{:.4}, {:.4}]", mean[i], lo[i], hi[i])
+        i.map(|i| match (lo[i], hi[i]) {
+            (Some(l), Some(h)) if n[i] >= MIN_SEEDS_FOR_CI => {
+                format!("{:.4} [{l:.4}, {h:.4}]", mean[i])
             }
+            _ => format!("{:.4}", mean[i]),
         })
         .unwrap_or_else(|| "–".into())
     };
@@ -383,7 +383,35 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         );
         if pas.iter().any(|i| i.and_then(|i| publ[i]).is_some()) {
             let pv = |i: Option<usize>| opt(i.and_then(|i| publ[i]), 4);
-            let pi = |i: Option<usize>| opt(i.and_then(|i| pimp[i]), 2);
+            // A published improvement its own RMS values contradict is
+            // marked, and a note under the table says what they imply.
+            let mut notes = Vec::new();
+            let contradiction = |j: usize| {
+                let (pa, se) = (pas[j]?, semi[j]?);
+                let (pp, ps, pi) = (publ[pa]?, publ[se]?, pimp[se]?);
+                published::improvement_contradicts(pp, ps, pi).then(|| {
+                    let (v, l, h) = published::implied_improvement(pp, ps);
+                    (pp, ps, pi, v, l, h)
+                })
+            };
+            let pi = |j: usize| {
+                let text = opt(semi[j].and_then(|i| pimp[i]), 2);
+                if contradiction(j).is_some() {
+                    format!("{text} ‡")
+                } else {
+                    text
+                }
+            };
+            for (j, name) in ["RMS sprung accel", "RMS suspension defl.", "RMS tire defl."]
+                .iter()
+                .enumerate()
+            {
+                if let Some((pp, ps, pi, v, l, h)) = contradiction(j) {
+                    notes.push(format!(
+                        "‡ The thesis prints {pi:+.2} % for {name}, but its own values ({pp} passive, {ps} semi-active) give {v:+.2} % ({l:+.2} to {h:+.2} % for any values that round to them): the published cell contradicts its row."
+                    ));
+                }
+            }
             let _ = writeln!(
                 md,
                 "| Passive (published) | {} | {} | {} | N/A | N/A | N/A |",
@@ -397,10 +425,13 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
                 pv(semi[0]),
                 pv(semi[1]),
                 pv(semi[2]),
-                pi(semi[0]),
-                pi(semi[1]),
-                pi(semi[2])
+                pi(0),
+                pi(1),
+                pi(2)
             );
+            if !notes.is_empty() {
+                let _ = writeln!(md, "\n{}", notes.join("\n"));
+            }
         }
         let _ = writeln!(md);
     }

@@ -47,21 +47,25 @@ fn is_yes(b: &bool) -> bool {
 
 /// Output columns and units (`mean`, `ci95_*`, `published` in the unit of
 /// the metric, given in `unit`; improvements in percent).
-pub const COLUMNS: [(&str, &str); 15] = [
+pub const COLUMNS: [(&str, &str); 16] = [
     ("course", "name"),
     ("mass_kg", "kg"),
     ("part", "segment_<i> or whole"),
     ("suspension", "passive or semi_active"),
     ("metric", "name"),
     ("mean", "unit"),
-    ("ci95_low", "unit"),
-    ("ci95_high", "unit"),
+    ("ci95_low", "unit (null: fewer than 3 seeds)"),
+    ("ci95_high", "unit (null: fewer than 3 seeds)"),
     ("n_seeds", "count"),
     ("improvement_pct", "%"),
-    ("improvement_ci95_low", "%"),
-    ("improvement_ci95_high", "%"),
+    ("improvement_ci95_low", "% (null: fewer than 3 seeds)"),
+    ("improvement_ci95_high", "% (null: fewer than 3 seeds)"),
     ("published", "unit (thesis value)"),
     ("published_improvement_pct", "% (thesis value)"),
+    (
+        "published_implied_improvement_pct",
+        "% (computed here from the published passive and semi-active values)",
+    ),
     ("unit", "unit of the metric"),
 ];
 
@@ -84,8 +88,9 @@ pub fn concatenated(inputs: &Inputs) -> Result<Table, NodeError> {
 
 impl Stage for Tables {
     const NAME: &'static str = "tables";
-    // 2: the primary table holds the thesis' three metrics only.
-    const VERSION: u32 = 2;
+    // 2: the primary table holds the thesis' three metrics only. 3: intervals
+    // null below three seeds; the improvement the published values imply.
+    const VERSION: u32 = 3;
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str = "Tables 4-4..4-30 with Monte Carlo intervals";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;

@@ -257,8 +257,9 @@ mod tests {
 
     /// Closed loop through the simulator: `EstimatorPolicy(CountRule)` with
     /// an ideal sensor against `Switched(LookupTable)` on a course that
-    /// visits A, D, C and B at two speeds: identical state histories and
-    /// bit-identical accelerations at every one of 160,000 steps.
+    /// visits A, D, C and B at two speeds, without and with hysteresis and
+    /// with a 2 s stiffness lag: identical state histories and bit-identical
+    /// stiffnesses and accelerations at every one of 160,000 steps.
     #[test]
     fn closed_loop_matches_switched_lookup_table() {
         let v = vehicle(454.5);
@@ -272,13 +273,13 @@ mod tests {
             ],
         };
         let p = synthesize(&course, 1e-3, Band::THESIS, 4).unwrap();
-        for h in [0.0, 0.1] {
+        for (h, lag) in [(0.0, None), (0.1, None), (0.0, Some(2.0))] {
             let s = LookupSettings {
                 hysteresis: h,
                 ..Default::default()
             };
             let lut = LookupTable::new(s, t).unwrap();
-            let mut sw = Switched::new(lut, designs(), 1e-3, None).unwrap();
+            let mut sw = Switched::new(lut, designs(), 1e-3, lag).unwrap();
             let reference = simulate_history(&v, &p, &mut sw).unwrap();
             let est = CountRule::new(s, t).unwrap();
             let speeds = SpeedSchedule::from_course(&course, &p).unwrap();
@@ -291,9 +292,23 @@ mod tests {
                 speeds,
                 1e-3,
             )
+            .unwrap()
+            .with_stiffness_lag(lag)
             .unwrap();
             let h2 = simulate_history(&v, &p, &mut pol).unwrap();
             assert_eq!(reference.state, h2.state);
+            assert!(
+                reference
+                    .ks
+                    .iter()
+                    .zip(&h2.ks)
+                    .all(|(a, b)| a.to_bits() == b.to_bits())
+            );
+            if lag.is_some() {
+                // The lag is really in force: some sample runs between designs.
+                let ends: Vec<f64> = designs().iter().map(|d| d.ks()).collect();
+                assert!(h2.ks.iter().any(|k| !ends.contains(k)));
+            }
             assert!(
                 reference
                     .unsprung_accel

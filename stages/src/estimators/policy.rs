@@ -15,13 +15,15 @@
 //!
 //! Either way the history's setting id is the estimator's state, so
 //! confusion matrices can be read off [`crate::sim::History::state`]. The
-//! switch is instantaneous (as in the thesis); the stiffness lag of
-//! [`crate::controller::Switched`] is not modelled here.
+//! switch is instantaneous (as in the thesis) unless
+//! [`EstimatorPolicy::with_stiffness_lag`] gives the stiffness the
+//! first-order lag of [`crate::controller::Switched`].
 //!
 //! With an ideal sensor and [`super::count_rule::CountRule`] this is the
 //! same loop as `Switched<LookupTable>`, step for step (tested there).
 
 use super::{Conditions, Estimate, RoadEstimator};
+use crate::controller::StiffnessLag;
 use crate::error::{ModelError, positive};
 use crate::road::{Course, Profile};
 use crate::sensors::{Sensor, SensorSpec};
@@ -88,6 +90,7 @@ pub struct EstimatorPolicy<E: RoadEstimator> {
     last: Estimate,
     estimates: Vec<Estimate>,
     record: bool,
+    lag: StiffnessLag,
 }
 
 impl<E: RoadEstimator> EstimatorPolicy<E> {
@@ -114,6 +117,11 @@ impl<E: RoadEstimator> EstimatorPolicy<E> {
             });
         }
         let last = estimator.estimate();
+        let lag = StiffnessLag::new(
+            fixed.unwrap_or(designs[last.state.clamp(1, 4) - 1]).ks(),
+            ts,
+            None,
+        )?;
         Ok(Self {
             estimator,
             sensor,
@@ -124,7 +132,19 @@ impl<E: RoadEstimator> EstimatorPolicy<E> {
             last,
             estimates: Vec::new(),
             record: false,
+            lag,
         })
+    }
+
+    /// A first-order lag of time constant `stiffness_lag_s` \[s\] on the
+    /// stiffness changes of the closed loop, stepped at every sensor sample
+    /// as [`crate::controller::Switched`] steps it at every controller
+    /// sample ([`StiffnessLag`]); the damping still switches at once. With
+    /// an ideal sensor at the controller's rate, `CountRule` under this lag
+    /// is `Switched<LookupTable>` with the same lag, step for step.
+    pub fn with_stiffness_lag(mut self, stiffness_lag_s: Option<f64>) -> Result<Self, ModelError> {
+        self.lag = StiffnessLag::new(self.lag.ks(), self.sensor.sample_period(), stiffness_lag_s)?;
+        Ok(self)
     }
 
     /// Closed loop: the estimator's state selects `designs[state - 1]`
@@ -180,9 +200,13 @@ impl<E: RoadEstimator> EstimatorPolicy<E> {
         &self.estimator
     }
 
-    fn applied(&self) -> Suspension {
+    fn target(&self) -> Suspension {
         self.fixed
             .unwrap_or(self.designs[self.last.state.clamp(1, 4) - 1])
+    }
+
+    fn applied(&self) -> Suspension {
+        self.lag.setting(self.target())
     }
 }
 
@@ -195,6 +219,7 @@ impl<E: RoadEstimator> Policy for EstimatorPolicy<E> {
                 speed: self.speeds.at(n),
             };
             self.last = self.estimator.update(r.value, &at);
+            self.lag.step(self.target().ks());
             if self.record {
                 self.estimates.push(self.last);
             }
