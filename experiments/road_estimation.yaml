@@ -36,7 +36,7 @@ sweep:
   seed: {count: 4}
 outputs:
   rrd_seeds: []
-targets: [estimation_summary, estimation_check, controller]
+targets: [estimation_summary, estimation_check, controllers]
 estimation:
   courses: [classes]
   speeds_kmh: [40, 70, 100, 130]

@@ -31,7 +31,7 @@ sweep:
   seed: [0, 1]
 outputs:
   rrd_seeds: []
-targets: [estimation_summary, estimation_check, controller]
+targets: [estimation_summary, estimation_check, controllers]
 estimation:
   speeds_kmh: [40, 100]
   loops: [closed, open]

@@ -267,7 +267,7 @@ fn cache_reuse_and_explained_invalidation() {
         stages.iter().all(|s| [
             "evaluate",
             "tables",
-            "controller",
+            "controllers",
             "record",
             "report",
             "figures",
@@ -1196,6 +1196,26 @@ fn thesis_failures(exp_dir: &Path, passive_tol: f64, last_digit: f64) -> Vec<Str
     }
     if evaluated == 0 {
         fails.push("no evaluate outputs".into());
+    }
+    // The lookup table's switches over the seeds: in `controllers.parquet`
+    // (entry `semi_active`), and no second table under another name.
+    if exp_dir.join("controller.parquet").exists() {
+        fails.push("a controller.parquet beside controllers.parquet".into());
+    }
+    match Lake::read_path(&exp_dir.join("controllers.parquet")) {
+        Ok((c, _, _)) => {
+            let (ctl, p, m) = (
+                c.strs("controller").unwrap(),
+                c.strs("part").unwrap(),
+                c.strs("metric").unwrap(),
+            );
+            if !(0..c.num_rows())
+                .any(|i| ctl[i] == "semi_active" && p[i] == "whole" && m[i] == "switches")
+            {
+                fails.push("controllers.parquet: no switch count of the lookup table".into());
+            }
+        }
+        Err(e) => fails.push(format!("controllers.parquet: {e}")),
     }
     fails
 }
@@ -3262,7 +3282,7 @@ fn estimation_experiments_validate_and_bad_inputs_are_located() {
 /// closed loop at the course's own speed, the count rule with the
 /// pipeline's thresholds reproduces the thesis' controller of the same
 /// experiment exactly: the same state runs as `evaluate`'s, the same
-/// switches as `controller`'s, and bit-identical ride metrics. In open
+/// switches as the thesis' lookup table in `controllers.parquet`, and bit-identical ride metrics. In open
 /// loop on stationary roads `rms_corrected` is unbiased within 5 % at
 /// every speed, mass and design of the benchmark.
 #[test]
@@ -3278,7 +3298,7 @@ fn reduced_estimation_benchmark() {
     );
     let out = dir.path().join("data/experiments/road_estimation_reduced");
     let read = |p: &str| Lake::read_path(&out.join(p)).unwrap().0;
-    let ctl = read("controller.parquet");
+    let ctl = read("controllers.parquet");
     let mut compared = 0;
     for m in ["454.5", "554.5"] {
         let mut switches = 0.0;
@@ -3330,15 +3350,21 @@ fn reduced_estimation_benchmark() {
                 .unwrap();
             switches += rv[j].unwrap();
         }
-        // The controller stage's mean switches over the seeds of that mass.
-        let (cm, cp, cme, cv) = (
+        // The thesis' lookup table's mean switches over the seeds of that mass.
+        let (cc, cm, cp, cme, cv) = (
+            ctl.strs("controller").unwrap(),
             ctl.f64s("mass_kg").unwrap(),
             ctl.strs("part").unwrap(),
             ctl.strs("metric").unwrap(),
             ctl.f64s("mean").unwrap(),
         );
         let i = (0..ctl.num_rows())
-            .find(|&i| cm[i].to_string() == m && cp[i] == "whole" && cme[i] == "switches")
+            .find(|&i| {
+                cc[i] == "semi_active"
+                    && cm[i].to_string() == m
+                    && cp[i] == "whole"
+                    && cme[i] == "switches"
+            })
             .expect("controller row");
         assert_eq!(cv[i], switches / 2.0, "{m} kg: controller switches");
     }
@@ -3553,4 +3579,233 @@ fn half_car_lookup_refuses_bad_input() {
         }
     }
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
+}
+
+// ------------------------------------------- one controllers.parquet (fold)
+
+/// Per (course, mass, part, metric) of the semi-active car's controller
+/// metrics in the `evaluate` runs of `out`: the per-seed values.
+fn thesis_controller_values(
+    out: &Path,
+) -> std::collections::BTreeMap<(String, u64, String, String), Vec<f64>> {
+    let mut by: std::collections::BTreeMap<(String, u64, String, String), Vec<f64>> =
+        Default::default();
+    for f in std::fs::read_dir(out.join("evaluate")).unwrap().flatten() {
+        let (t, _, _) = Lake::read_path(&f.path()).unwrap();
+        let (c, m, p, su, me, v) = (
+            t.strs("course").unwrap(),
+            t.f64s("mass_kg").unwrap(),
+            t.strs("part").unwrap(),
+            t.strs("suspension").unwrap(),
+            t.strs("metric").unwrap(),
+            t.f64s("value").unwrap(),
+        );
+        for i in 0..t.num_rows() {
+            if su[i] == "semi_active"
+                && ["switches", "time_to_class_state_s", "class_state"].contains(&me[i].as_str())
+            {
+                by.entry((c[i].clone(), m[i].to_bits(), p[i].clone(), me[i].clone()))
+                    .or_default()
+                    .push(v[i]);
+            }
+        }
+    }
+    by
+}
+
+/// The thesis pipeline's lookup table is published once, in
+/// `controllers.parquet` (no `controller.parquet`): entry `semi_active`,
+/// law `lookup_table`, no baseline. Its statistics are recomputed here from
+/// the `evaluate` per-seed rows: mean `Σx/n`; 95 % interval
+/// `± t_{0.975,1} s/√2` with `t = 12.706204736174707` (two seeds, sample
+/// `s`); `min` over the seeds with a value; `max` NaN when a seed never
+/// reached the state. Tolerance 1e-12 relative.
+#[test]
+fn thesis_lookup_table_is_published_in_controllers_parquet() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/quick");
+    assert!(!out.join("controller.parquet").exists());
+    let mut names = vec![];
+    let mut stack = vec![dir.path().join("data")];
+    while let Some(d) = stack.pop() {
+        for f in std::fs::read_dir(&d).unwrap().flatten() {
+            if f.path().is_dir() {
+                stack.push(f.path());
+            }
+            names.push(f.file_name().to_string_lossy().into_owned());
+        }
+    }
+    assert!(
+        !names
+            .iter()
+            .any(|n| n == "controller.parquet" || n == "controller")
+    );
+    let (t, _, _) = Lake::read_path(&out.join("controllers.parquet")).unwrap();
+    let (ctl, law, course, mass, part, metric) = (
+        t.strs("controller").unwrap(),
+        t.strs("law").unwrap(),
+        t.strs("course").unwrap(),
+        t.f64s("mass_kg").unwrap(),
+        t.strs("part").unwrap(),
+        t.strs("metric").unwrap(),
+    );
+    let (mean, lo, hi, mn, mx, n) = (
+        t.f64s("mean").unwrap(),
+        t.f64s("ci95_low").unwrap(),
+        t.f64s("ci95_high").unwrap(),
+        t.f64s("min").unwrap(),
+        t.f64s("max").unwrap(),
+        t.i64s("n_seeds").unwrap(),
+    );
+    let (base, imp, model, unit) = (
+        t.opt_f64s("baseline").unwrap(),
+        t.opt_f64s("improvement_pct").unwrap(),
+        t.strs("model").unwrap(),
+        t.strs("unit").unwrap(),
+    );
+    let want = thesis_controller_values(&out);
+    assert_eq!(t.num_rows(), want.len(), "one row per group, nothing else");
+    let close =
+        |a: f64, b: f64| (a.is_nan() && b.is_nan()) || (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+    let mut nan_max = 0;
+    for i in 0..t.num_rows() {
+        assert_eq!(
+            (ctl[i].as_str(), law[i].as_str()),
+            ("semi_active", "lookup_table")
+        );
+        assert_eq!(model[i], "quarter_car");
+        assert_eq!((base[i], imp[i]), (None, None), "no baseline");
+        let key = (
+            course[i].clone(),
+            mass[i].to_bits(),
+            part[i].clone(),
+            metric[i].clone(),
+        );
+        let xs = &want[&key];
+        assert_eq!(xs.len(), 2);
+        assert_eq!(n[i], 2);
+        let m = xs.iter().sum::<f64>() / 2.0;
+        let s = ((xs[0] - m).powi(2) + (xs[1] - m).powi(2)).sqrt();
+        let half = 12.706204736174707 * s / 2f64.sqrt();
+        assert!(close(mean[i], m), "{key:?}: mean {} vs {m}", mean[i]);
+        assert!(close(lo[i], m - half) && close(hi[i], m + half), "{key:?}");
+        let finite: Vec<f64> = xs.iter().copied().filter(|x| !x.is_nan()).collect();
+        let want_min = finite.iter().copied().fold(f64::NAN, f64::min);
+        let want_max = if finite.len() < xs.len() {
+            f64::NAN
+        } else {
+            finite.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        };
+        assert!(
+            close(mn[i], want_min),
+            "{key:?}: min {} vs {want_min}",
+            mn[i]
+        );
+        assert!(
+            close(mx[i], want_max),
+            "{key:?}: max {} vs {want_max}",
+            mx[i]
+        );
+        nan_max += mx[i].is_nan() as usize;
+        let u = match metric[i].as_str() {
+            "switches" => "count",
+            "time_to_class_state_s" => "s",
+            _ => "state 1..4",
+        };
+        assert_eq!(unit[i], u);
+    }
+    eprintln!(
+        "thesis lookup-table rows: {}, max NaN: {nan_max}",
+        t.num_rows()
+    );
+    let md = std::fs::read_to_string(out.join("tables.md")).unwrap();
+    assert!(md.contains("## Controller behaviour"), "{md}");
+    assert!(!md.contains("## Controllers against the baseline"), "{md}");
+    assert!(
+        !out.join("controllers.md").exists(),
+        "no laws, no controllers.md"
+    );
+}
+
+/// An experiment with the thesis pipeline and a `controllers:` section has
+/// one `controllers.parquet` with both row sets; the `lookup_table` law
+/// carries the thesis rows' metrics, and with the default (ideal) hardware
+/// it switches exactly as the thesis' semi-active car on the same roads.
+/// An entry may not take the thesis' entry name.
+#[test]
+fn thesis_and_laws_share_one_controllers_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "c.yaml", |t| {
+        t + "controllers:\n  laws:\n    - {name: base, law: passive, cs_ns_per_m: 3000}\n    - {name: table, law: lookup_table}\n"
+    });
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/quick");
+    assert!(!out.join("controller.parquet").exists());
+    let (t, _, _) = Lake::read_path(&out.join("controllers.parquet")).unwrap();
+    let (ctl, law, part, metric, mean) = (
+        t.strs("controller").unwrap(),
+        t.strs("law").unwrap(),
+        t.strs("part").unwrap(),
+        t.strs("metric").unwrap(),
+        t.f64s("mean").unwrap(),
+    );
+    let mut entries: Vec<(&str, &str)> = (0..t.num_rows())
+        .map(|i| (ctl[i].as_str(), law[i].as_str()))
+        .collect();
+    entries.dedup();
+    assert_eq!(
+        entries,
+        [
+            ("base", "passive"),
+            ("table", "lookup_table"),
+            ("semi_active", "lookup_table")
+        ]
+    );
+    let metrics_of = |c: &str| {
+        let mut m: Vec<(&str, &str)> = (0..t.num_rows())
+            .filter(|&i| ctl[i] == c)
+            .map(|i| (part[i].as_str(), metric[i].as_str()))
+            .filter(|(_, m)| ["switches", "time_to_class_state_s", "class_state"].contains(m))
+            .collect();
+        m.sort();
+        m
+    };
+    assert_eq!(metrics_of("table"), metrics_of("semi_active"));
+    assert!(metrics_of("base").is_empty(), "a passive law has no states");
+    for (p, m) in metrics_of("semi_active") {
+        let at = |c: &str| {
+            (0..t.num_rows())
+                .find(|&i| ctl[i] == c && part[i] == p && metric[i] == m)
+                .map(|i| mean[i])
+                .unwrap()
+        };
+        let (a, b) = (at("table"), at("semi_active"));
+        assert!(
+            a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+            "{p} {m}: {a} vs {b}"
+        );
+    }
+    let md = std::fs::read_to_string(out.join("controllers.md")).unwrap();
+    assert!(!md.contains("semi_active"), "{md}");
+    let tables = std::fs::read_to_string(out.join("tables.md")).unwrap();
+    assert!(
+        tables.contains("## Controller behaviour")
+            && tables.contains("## Controllers against the baseline")
+    );
+
+    let bad = write_quick_variant(dir.path(), "bad.yaml", |t| {
+        t + "controllers:\n  laws:\n    - {name: base, law: passive, cs_ns_per_m: 3000}\n    - {name: semi_active, law: lookup_table}\n"
+    });
+    let o = run_in(dir.path(), &["plan", bad.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("bad.yaml:") && e.contains("controllers.laws[1].name"),
+        "{e}"
+    );
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
 }

@@ -472,7 +472,7 @@ pub const FIELDS: &[Field] = &[
     f(
         "controllers.laws[].name",
         "name",
-        "entry name (a column value)",
+        "entry name (a column value; not semi_active, the thesis pipeline's lookup table in controllers.parquet)",
     ),
     f("controllers.laws[].law", "name", "which law"),
     f(

@@ -24,6 +24,11 @@ use stages::comparison::MetricOptions;
 use stages::hardware::{Channel, Damper, Hardware, Sensors, VelocityEstimate};
 use stages::laws::{LawSpec, LqrWeights};
 
+/// The entry name under which `controllers.parquet` holds the thesis
+/// pipeline's semi-active car (the `suspension` of its `evaluate` rows),
+/// so no entry of `controllers.laws` may take it.
+pub const THESIS_ENTRY: &str = "semi_active";
+
 /// The laws an entry may name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -912,6 +912,14 @@ impl Experiment {
                     format!("controller {name:?} is listed twice: give each entry its own name"),
                 ));
             }
+            if name == controllers::THESIS_ENTRY {
+                return Err((
+                    format!("{at}.name"),
+                    format!(
+                        "{name:?} names the thesis pipeline's lookup table in controllers.parquet: give this entry another name"
+                    ),
+                ));
+            }
             law.validate(&car, self.controller.lookup())
                 .map_err(|x| (controllers::field_of_symbol(&at, x.symbol), x.to_string()))?;
             if law.needs_lookup() && self.controller.stiffness_lag_s.is_some() {

@@ -2,7 +2,9 @@
 //! one road realisation (`stages::closed_loop` through the experiment's
 //! hardware), with the metrics of `stages::comparison` per part in the
 //! long schema, then per part the shock metrics of `stages::shock`
-//! ([`metric_list`]). One node per (controller, mass, course, seed), on the same
+//! ([`metric_list`]); a lookup law (`lookup_table`, `lookup_skyhook`) then
+//! adds the controller metrics of `evaluate` ([`lookup_rows`]). One node
+//! per (controller, mass, course, seed), on the same
 //! `road` nodes as `evaluate`, so every law is paired seed by seed with
 //! every other. The key holds the resolved law, not its name: renaming an
 //! entry recomputes nothing.
@@ -77,6 +79,52 @@ pub fn metric_list() -> Vec<(&'static str, &'static str)> {
         .chain(std::iter::once(&stages::shock::SETTLING_METRIC))
         .copied()
         .collect()
+}
+
+/// The controller metrics of a lookup law's run, as `evaluate` takes them
+/// for the thesis' semi-active car (`nodes::evaluate::CONTROLLER_METRICS`),
+/// in its row order: `switches` over the whole course, then per segment
+/// the time from the segment's start until the design in force is the
+/// segment's class state (`stages::evaluation::time_to_state` on
+/// `design + 1`, the law's state; NaN if never) \[s\], that class state
+/// (`class_state`, 1..4) and the switches within the segment (changes
+/// between consecutive samples, `stages::evaluation::switches`). The parts
+/// are the course's own, from its first sample: the settling time of the
+/// other metrics does not apply, so the numbers compare with `evaluate`'s.
+/// `(part, metric, value, unit)` rows.
+pub fn lookup_rows(
+    prof: &stages::road::Profile,
+    segments: &[SegmentP],
+    design: &[u8],
+) -> Vec<(String, &'static str, f64, &'static str)> {
+    let states: Vec<u8> = design.iter().map(|d| d + 1).collect();
+    let parts = evaluation::parts(prof);
+    let units = |name: &str| {
+        super::evaluate::CONTROLLER_METRICS
+            .iter()
+            .find(|m| m.0 == name)
+            .map_or("", |m| m.1)
+    };
+    let mut out = vec![(
+        "whole".to_string(),
+        "switches",
+        evaluation::switches(&states) as f64,
+        units("switches"),
+    )];
+    for (part, seg) in parts.iter().zip(segments) {
+        let target = evaluation::class_state(seg.s0);
+        let end = part.end.min(states.len());
+        let slice = &states[part.start.min(end)..end];
+        let t = evaluation::time_to_state(slice, target, prof.dt).unwrap_or(f64::NAN);
+        for (name, x) in [
+            ("time_to_class_state_s", t),
+            ("class_state", target as f64),
+            ("switches", evaluation::switches(slice) as f64),
+        ] {
+            out.push((part.name.clone(), name, x, units(name)));
+        }
+    }
+    out
 }
 
 /// The variant of controller `name` on mass `m`, course `c`, seed `s`.
@@ -191,8 +239,9 @@ pub fn runs(exp: &Experiment) -> Result<Vec<Run>, FieldError> {
 impl Stage for ControlRun {
     const NAME: &'static str = "control_run";
     // 2: the shock metrics of `stages::shock` per part (and the settling
-    // time of event parts) after the law metrics.
-    const VERSION: u32 = 2;
+    // time of event parts) after the law metrics. 3: the lookup laws'
+    // switches, time to the class state and class state ([`lookup_rows`]).
+    const VERSION: u32 = 3;
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str =
         "one control law over one road: comfort, road holding, damper activity, shocks per part";
@@ -231,6 +280,11 @@ impl Stage for ControlRun {
             while let Some((sp, name, x, u)) = pending.take_if(|r| r.0 == pt.name) {
                 row(&sp, name, x, u);
                 pending = shock.next();
+            }
+        }
+        if p.law.needs_lookup() {
+            for (pt, name, x, u) in lookup_rows(&prof, &p.segments, &h.design) {
+                row(&pt, name, x, u);
             }
         }
         let n = part.len();

@@ -1,26 +1,49 @@
 //! `controllers`: every control law of `controllers.laws` against the
-//! baseline entry, aggregated over the road seeds. One node per
-//! experiment, `controllers.parquet`, one row per (controller, course,
-//! mass, part, metric).
+//! baseline entry, and the thesis pipeline's lookup table, aggregated over
+//! the road seeds. One node per experiment, `controllers.parquet`, one row
+//! per (controller, course, mass, part, metric): the one table of what a
+//! controller did.
 //!
 //! For each group the seeds give `x_1..x_n`: `mean`, its 95 % interval
-//! `x̄ ± t_{0.975,n-1} s/√n` (`ci95_low`, `ci95_high`; NaN for one seed)
-//! and `n_seeds`; `baseline` is the baseline entry's mean of the same
-//! group; `improvement_pct` is the mean over seeds of the per-seed paired
-//! `100 (b_i - x_i) / b_i` (`b_i` the baseline on the same road), with its
-//! own 95 % interval — null where the baseline value is 0 (counts of a
-//! passive damper). For the metrics of [`HIGHER_IS_BETTER`] (the minimum
+//! `x̄ ± t_{0.975,n-1} s/√n` (`ci95_low`, `ci95_high`; NaN for one seed),
+//! `min` and `max` over the seeds, and `n_seeds`; `baseline` is the
+//! baseline entry's mean of the same group; `improvement_pct` is the mean
+//! over seeds of the per-seed paired `100 (b_i - x_i) / b_i` (`b_i` the
+//! baseline on the same road), with its own 95 % interval — null where the
+//! baseline value is 0 (counts of a passive damper) or where there is no
+//! baseline. For the metrics of [`HIGHER_IS_BETTER`] (the minimum
 //! tyre load) it is `100 (x_i - b_i) / |b_i|`, so a positive improvement
 //! is better than the baseline for every metric. The group-by runs in polars (`Table::group_stats`), as
 //! for the thesis tables (`crate::montecarlo`). `comfort` is the
 //! ISO 2631-1 Annex C band of the mean weighted RMS (indicative, vertical
 //! axis only), on `sprung_accel_weighted_rms` rows.
+//!
+//! **The thesis' lookup table.** Where the experiment runs the thesis
+//! pipeline ([`thesis_rows`]), the semi-active car of every `evaluate` run
+//! joins as the entry [`THESIS_ENTRY`] (law `lookup_table`) with the
+//! controller metrics of `evaluate` (`nodes::evaluate::CONTROLLER_METRICS`:
+//! state switches per part, the time from a segment's start to the
+//! segment's class state, the class state itself). Its rows have no
+//! baseline: the passive car has no states to compare. The lookup laws of
+//! `controllers.laws` carry the same three metrics (`control_run`), so one
+//! law has one set of metric names wherever it ran.
+//!
+//! **Why `min` and `max` columns** (and not an `n_reached` metric): the
+//! time to the class state is NaN on a seed whose run never reaches the
+//! state. A NaN `max` says exactly that, `min` says how fast the best seed
+//! was, and both are worth having for every other metric too (the worst
+//! seed's comfort, the largest switch count), in the same row as the mean
+//! they qualify. A count metric would say how many seeds reached the state
+//! but would be a second row for one question, and only for one metric.
+//! `min` leaves NaN seeds out (NaN when every seed is NaN); `max` is NaN
+//! as soon as one seed is.
 
+use super::evaluate::CONTROLLER_METRICS;
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
 use crate::montecarlo::ci95_half;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress};
-use crate::table::Table;
+use crate::table::{Column, ColumnData, Table};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -37,8 +60,15 @@ pub struct Params {
     pub baseline: String,
 }
 
+/// The entry name of the thesis pipeline's semi-active car (the
+/// `suspension` of its `evaluate` rows); reserved in `controllers.laws`.
+pub use crate::experiment::controllers::THESIS_ENTRY;
+
+/// The law of [`THESIS_ENTRY`].
+pub const THESIS_LAW: &str = "lookup_table";
+
 /// Output columns and units.
-pub const COLUMNS: [(&str, &str); 17] = [
+pub const COLUMNS: [(&str, &str); 19] = [
     ("controller", "entry name"),
     ("law", "law of the entry"),
     ("course", "name"),
@@ -48,6 +78,11 @@ pub const COLUMNS: [(&str, &str); 17] = [
     ("mean", "see unit"),
     ("ci95_low", "see unit"),
     ("ci95_high", "see unit"),
+    ("min", "see unit; over the seeds with a value"),
+    (
+        "max",
+        "see unit; NaN: some seed has none (e.g. never reached the state)",
+    ),
     ("n_seeds", "count"),
     ("baseline", "the baseline entry's mean, see unit"),
     ("improvement_pct", "%"),
@@ -61,16 +96,22 @@ pub const COLUMNS: [(&str, &str); 17] = [
 impl Stage for Controllers {
     const NAME: &'static str = "controllers";
     // 2: improvements of higher-is-better metrics (minimum tyre load) have
-    // the sign of "better".
-    const VERSION: u32 = 2;
+    // the sign of "better". 3: `min` and `max` over the seeds; the thesis
+    // pipeline's lookup table as the entry `semi_active` (what was
+    // `controller.parquet`); the lookup laws' time to the class state.
+    const VERSION: u32 = 3;
     const KIND: Kind = Kind::Compute;
-    const ABOUT: &'static str =
-        "every control law against the baseline: means, intervals, paired improvements";
+    const ABOUT: &'static str = "every control law against the baseline, and the thesis' lookup table: means, intervals, extremes, paired improvements";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
-        if exp.controllers.laws.is_empty() {
+        let thesis = if thesis_rows(exp) {
+            super::tables::evaluate_inputs(dag)
+        } else {
+            vec![]
+        };
+        if exp.controllers.laws.is_empty() && thesis.is_empty() {
             return Ok(());
         }
         let laws = exp
@@ -86,11 +127,16 @@ impl Stage for Controllers {
             );
             inputs.push((format!("run@{}@{v}", r.name), node));
         }
+        let mut entries: Vec<(String, String)> = laws
+            .iter()
+            .map(|(n, l)| (n.clone(), l.law_name().to_string()))
+            .collect();
+        if !thesis.is_empty() {
+            entries.push((THESIS_ENTRY.into(), THESIS_LAW.into()));
+        }
+        inputs.extend(thesis);
         let p = Params {
-            entries: laws
-                .iter()
-                .map(|(n, l)| (n.clone(), l.law_name().to_string()))
-                .collect(),
+            entries,
             baseline: exp.controller_baseline().unwrap_or_default(),
         };
         dag.add::<Controllers>("", &p, inputs)?;
@@ -100,6 +146,53 @@ impl Stage for Controllers {
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
         Ok(Output::table(summarise(&p, inputs)?))
     }
+}
+
+/// Whether the thesis pipeline's lookup table joins the table: always
+/// without a `controllers:` section (the table is then the thesis' alone)
+/// or without `targets`; with both, only where a target is a thesis stage
+/// that runs `evaluate` anyway (`evaluate`, `tables`). So
+/// `targets: [controllers]` over a controllers section keeps the thesis'
+/// 2 × mass × course × seed runs out, as it keeps its design stages out.
+pub fn thesis_rows(exp: &Experiment) -> bool {
+    exp.controllers.laws.is_empty()
+        || exp.targets.is_empty()
+        || exp
+            .targets
+            .iter()
+            .any(|t| t == super::evaluate::Evaluate::NAME || t == super::tables::Tables::NAME)
+}
+
+/// The rows of `t` (a `controllers` table) whose `controller` is, or (with
+/// `keep = false`) is not, [`THESIS_ENTRY`], in their order.
+pub fn rows_of_thesis(t: &Table, keep: bool) -> Result<Table, NodeError> {
+    let mask: Vec<bool> = t
+        .strs("controller")?
+        .iter()
+        .map(|c| (c == THESIS_ENTRY) == keep)
+        .collect();
+    let pick = |d: &ColumnData| -> ColumnData {
+        fn sel<T: Clone>(v: &[T], mask: &[bool]) -> Vec<T> {
+            v.iter()
+                .zip(mask)
+                .filter(|(_, k)| **k)
+                .map(|(x, _)| x.clone())
+                .collect()
+        }
+        match d {
+            ColumnData::F64(v) => ColumnData::F64(sel(v, &mask)),
+            ColumnData::OptF64(v) => ColumnData::OptF64(sel(v, &mask)),
+            ColumnData::I64(v) => ColumnData::I64(sel(v, &mask)),
+            ColumnData::Bool(v) => ColumnData::Bool(sel(v, &mask)),
+            ColumnData::Str(v) => ColumnData::Str(sel(v, &mask)),
+        }
+    };
+    Ok(Table::from_columns(
+        t.columns()
+            .iter()
+            .map(|c| Column::new(c.name.clone(), pick(&c.data)))
+            .collect(),
+    )?)
 }
 
 /// Metrics where a larger value is better: their improvement is
@@ -153,6 +246,49 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
             ));
         }
     }
+    // The thesis pipeline's semi-active car: its controller metrics.
+    let thesis_metrics: Vec<&str> = CONTROLLER_METRICS.iter().map(|m| m.0).collect();
+    for (_, t) in inputs.all("evaluate") {
+        let (c, m, s, pt, su, me, v, u) = (
+            t.strs("course")?,
+            t.f64s("mass_kg")?,
+            t.i64s("seed")?,
+            t.strs("part")?,
+            t.strs("suspension")?,
+            t.strs("metric")?,
+            t.f64s("value")?,
+            t.strs("unit")?,
+        );
+        for i in 0..t.num_rows() {
+            if su[i] != THESIS_ENTRY || !thesis_metrics.contains(&me[i].as_str()) {
+                continue;
+            }
+            units.entry(me[i].clone()).or_insert_with(|| u[i].clone());
+            rows.push((
+                THESIS_ENTRY.to_string(),
+                c[i].clone(),
+                m[i].to_bits(),
+                s[i],
+                pt[i].clone(),
+                me[i].clone(),
+                v[i],
+            ));
+        }
+    }
+    // Extremes over the seeds: `min` of the values there are, `max` NaN
+    // as soon as one seed is NaN (module doc).
+    let mut extremes: BTreeMap<Key, (f64, f64)> = BTreeMap::new();
+    for (n, c, m, _, pt, me, v) in &rows {
+        let e = extremes
+            .entry((n.clone(), c.clone(), *m, pt.clone(), me.clone()))
+            .or_insert((f64::NAN, f64::NEG_INFINITY));
+        e.0 = e.0.min(*v);
+        e.1 = if v.is_nan() || e.1.is_nan() {
+            f64::NAN
+        } else {
+            e.1.max(*v)
+        };
+    }
     let (mut ic, mut icourse, mut imass, mut ipart, mut imetric, mut ival) =
         (vec![], vec![], vec![], vec![], vec![], vec![]);
     for (n, c, m, s, pt, me, v) in &rows {
@@ -162,7 +298,8 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
         part.push(pt.clone());
         metric.push(me.clone());
         value.push(*v);
-        if let Some(&b) = base.get(&(c.clone(), *m, *s, pt.clone(), me.clone()))
+        if n != THESIS_ENTRY
+            && let Some(&b) = base.get(&(c.clone(), *m, *s, pt.clone(), me.clone()))
             && b != 0.0
         {
             ic.push(n.clone());
@@ -250,6 +387,7 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
             k.4.clone(),
         );
         let imp = ilookup.get(&k).copied();
+        let (mn, mx) = extremes.get(&k).copied().unwrap_or((f64::NAN, f64::NAN));
         out.controller.push(k.0.clone());
         out.law
             .push(law_of.get(k.0.as_str()).copied().unwrap_or("").to_string());
@@ -267,7 +405,13 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
         out.lo.push(mean - half);
         out.hi.push(mean + half);
         out.n.push(n);
-        out.baseline.push(means.get(&bkey).copied());
+        out.min.push(mn);
+        out.max.push(mx);
+        out.baseline.push(if k.0 == THESIS_ENTRY {
+            None
+        } else {
+            means.get(&bkey).copied()
+        });
         out.imp.push(imp.map(|x| x.0));
         out.imp_lo.push(imp.map(|x| x.0 - x.1));
         out.imp_hi.push(imp.map(|x| x.0 + x.1));
@@ -283,6 +427,8 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
         .with_f64("mean", out.mean)
         .with_f64("ci95_low", out.lo)
         .with_f64("ci95_high", out.hi)
+        .with_f64("min", out.min)
+        .with_f64("max", out.max)
         .with_i64("n_seeds", out.n)
         .with_opt_f64("baseline", out.baseline)
         .with_opt_f64("improvement_pct", out.imp)
@@ -305,6 +451,8 @@ struct Out {
     mean: Vec<f64>,
     lo: Vec<f64>,
     hi: Vec<f64>,
+    min: Vec<f64>,
+    max: Vec<f64>,
     n: Vec<i64>,
     baseline: Vec<Option<f64>>,
     imp: Vec<Option<f64>>,
@@ -379,5 +527,84 @@ mod tests {
         assert_eq!(t.f64s("mean").unwrap()[row], 4.0);
         // File order: the baseline's rows first.
         assert_eq!(ctl[0], "base");
+        // Extremes over the two seeds.
+        assert_eq!(t.f64s("min").unwrap()[row], 3.0);
+        assert_eq!(t.f64s("max").unwrap()[row], 5.0);
+    }
+
+    /// An `evaluate` table of one seed: the semi-active car's switches
+    /// over the whole course and its time to the class state on segment 1,
+    /// and a passive row that must stay out.
+    fn evaluate_table(seed: i64, switches: f64, time_s: f64) -> Table {
+        Table::builder()
+            .with_f64("mass_kg", vec![504.5; 3])
+            .with_str("course", vec!["c".to_string(); 3])
+            .with_i64("seed", vec![seed; 3])
+            .with_str("part", ["whole", "segment_1", "whole"])
+            .with_str("suspension", ["semi_active", "semi_active", "passive"])
+            .with_str(
+                "metric",
+                ["switches", "time_to_class_state_s", "sprung_accel_rms"],
+            )
+            .with_f64("value", vec![switches, time_s, 1.0])
+            .with_str("model", vec!["quarter_car".to_string(); 3])
+            .with_str("unit", ["count", "s", "m/s²"])
+            .build()
+            .unwrap()
+    }
+
+    /// The thesis' lookup table beside a law: its rows come last, without
+    /// a baseline; by hand: switches {4, 8} → mean 6, min 4, max 8; time
+    /// to the class state {2.5, never} → min 2.5, max NaN, mean NaN.
+    #[test]
+    fn thesis_rows_join_with_extremes() {
+        let items = vec![
+            ("run@base@a".to_string(), run_table(0, 1.0, 0.0)),
+            ("run@base@b".to_string(), run_table(1, 2.0, 0.0)),
+            ("evaluate@a".to_string(), evaluate_table(0, 4.0, 2.5)),
+            ("evaluate@b".to_string(), evaluate_table(1, 8.0, f64::NAN)),
+        ];
+        let p = Params {
+            entries: vec![
+                ("base".into(), "passive".into()),
+                (THESIS_ENTRY.into(), THESIS_LAW.into()),
+            ],
+            baseline: "base".into(),
+        };
+        let t = summarise(&p, &Inputs::new(&items)).unwrap();
+        let ctl = t.strs("controller").unwrap();
+        let met = t.strs("metric").unwrap();
+        let thesis: Vec<usize> = (0..t.num_rows())
+            .filter(|&i| ctl[i] == THESIS_ENTRY)
+            .collect();
+        assert_eq!(thesis.len(), 2, "passive evaluate rows stay out");
+        assert!(
+            thesis.iter().all(|&i| i >= t.num_rows() - 2),
+            "after the laws"
+        );
+        let (mean, mn, mx) = (
+            t.f64s("mean").unwrap(),
+            t.f64s("min").unwrap(),
+            t.f64s("max").unwrap(),
+        );
+        let sw = *thesis.iter().find(|&&i| met[i] == "switches").unwrap();
+        assert_eq!((mean[sw], mn[sw], mx[sw]), (6.0, 4.0, 8.0));
+        assert_eq!(t.strs("law").unwrap()[sw], "lookup_table");
+        assert_eq!(t.strs("unit").unwrap()[sw], "count");
+        assert_eq!(t.opt_f64s("baseline").unwrap()[sw], None);
+        assert_eq!(t.opt_f64s("improvement_pct").unwrap()[sw], None);
+        let tt = *thesis
+            .iter()
+            .find(|&&i| met[i] == "time_to_class_state_s")
+            .unwrap();
+        assert_eq!(mn[tt], 2.5);
+        assert!(mx[tt].is_nan() && mean[tt].is_nan());
+        assert_eq!(t.i64s("n_seeds").unwrap()[tt], 2);
+        // Split again by entry.
+        assert_eq!(rows_of_thesis(&t, true).unwrap().num_rows(), 2);
+        assert_eq!(
+            rows_of_thesis(&t, false).unwrap().num_rows(),
+            t.num_rows() - 2
+        );
     }
 }

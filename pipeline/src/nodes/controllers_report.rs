@@ -48,9 +48,14 @@ impl Stage for ControllersReport {
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
+        // Without a `controllers:` section the table is the thesis' lookup
+        // table alone, which `tables.md` shows.
         let Some(c) = dag.find("controllers", "") else {
             return Ok(());
         };
+        if exp.controllers.laws.is_empty() {
+            return Ok(());
+        }
         let laws = exp
             .controller_laws()
             .map_err(|(f, m)| FieldError::new(f, m))?;
@@ -136,7 +141,10 @@ struct Row {
 struct Rows(Vec<Row>);
 
 impl Rows {
+    /// The rows of the laws of `controllers.laws` (the thesis' lookup
+    /// table's rows are `tables.md`'s).
     fn of(t: &Table) -> Result<Self, NodeError> {
+        let t = &super::controllers::rows_of_thesis(t, false)?;
         let (c, l, co, m, pt, me) = (
             t.strs("controller")?,
             t.strs("law")?,

@@ -58,6 +58,9 @@ impl Stage for EventsReport {
         let Some(c) = dag.find("controllers", "") else {
             return Ok(());
         };
+        if exp.controllers.laws.is_empty() {
+            return Ok(());
+        }
         let courses: Vec<String> = exp
             .sweep
             .course
@@ -130,7 +133,9 @@ struct Rows {
 }
 
 impl Rows {
+    /// The laws' rows (the thesis' lookup table carries no shock metrics).
     fn of(t: &Table) -> Result<Self, NodeError> {
+        let t = &super::controllers::rows_of_thesis(t, false)?;
         let (ctl, course, mass, part, metric, mean, imp) = (
             t.strs("controller")?,
             t.strs("course")?,

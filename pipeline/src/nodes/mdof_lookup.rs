@@ -2,7 +2,7 @@
 //! seeds, each classification against the passive car on the same roads.
 //! The aggregation is the controllers comparison's (`nodes::controllers`):
 //! per (controller, course, part, metric) the mean over seeds with its 95 %
-//! Student-t interval, and the paired improvement `100 (b_i − x_i)/b_i`
+//! Student-t interval, the minimum and maximum over the seeds, and the paired improvement `100 (b_i − x_i)/b_i`
 //! over the seeds (`b_i` the passive car on road `i`) with its own
 //! interval; counts and shares that the passive car does not have
 //! (switches, disagreement) get a mean and interval but no improvement.
@@ -29,7 +29,8 @@ pub struct Params {
 
 impl Stage for MdofLookup {
     const NAME: &'static str = "mdof_lookup";
-    const VERSION: u32 = 1;
+    // 2: `min` and `max` over the seeds (the controllers summary's columns).
+    const VERSION: u32 = 2;
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str = "half-car lookup table, once and per axle, against the passive car: means, intervals, paired improvements";
     const COLUMNS: &'static [(&'static str, &'static str)] = &SUMMARY_COLUMNS;

@@ -13,9 +13,8 @@
 //! | `thresholds` | compute | 1 | selection | Tables 3-7, 3-8 |
 //! | `evaluate` | compute | mass × course × seed | road, selection, thresholds | per-run RMS metrics, passive and semi-active |
 //! | `tables` | compute | 1 | evaluate@run | Tables 4-4..4-30 with Monte Carlo intervals |
-//! | `controller` | compute | 1 | evaluate@run | switches and time to the class state |
 //! | `control_run` | compute | controller × mass × course × seed | road (selection, thresholds for the lookup laws) | one law's metrics per part |
-//! | `controllers` | compute | 1 | run@controller@run | every law against the baseline: means, intervals, paired improvements |
+//! | `controllers` | compute | 1 | run@controller@run, evaluate@run | every law against the baseline, and the thesis' lookup table (switches, time to the class state): means, intervals, extremes, paired improvements |
 //! | `pneumatic_schedule` | compute | 1 | selection | chamber pressures, ride height, stiffness check per design × mass × volume factor |
 //! | `pneumatic_transitions` | compute | 1 | selection | flow-limited switch between every pair of designs, best-fit lag |
 //! | `pneumatic_run` | compute | volume factor × mass × course × seed | road, selection, thresholds | passive and semi-active on the pneumatic spring: metrics per part, switch records |
@@ -24,7 +23,7 @@
 //! | `pneumatic_mass_table` | compute | 1 | single@run, load@run (adds `evaluate` variants) | mass-scheduled lookup table against the single-mass one, paired intervals |
 //! | `figures` | presentation | 1 | pareto@m, grid@m, extremes@m (selection, tables) | Figs. 3-5..3-8, Monte Carlo improvements per course |
 //! | `record` | presentation | mass × course × recorded seed | road, selection, thresholds | time histories: Parquet, `.rrd`, figures |
-//! | `report` | presentation | 1 | tables, controller, selection, thresholds, invariance, extremes@m, ga_quality@m | `tables.md` |
+//! | `report` | presentation | 1 | tables, controllers, selection, thresholds, invariance, extremes@m, ga_quality@m | `tables.md` |
 //! | `controllers_report` | presentation | 1 | controllers | `controllers.md`, trade-off figures |
 //! | `control_record` | presentation | mass × course × recorded seed | road (selection, thresholds) | every controller's time histories: Parquet, `.rrd` |
 //! | `mdof_search` | compute | model × method × seed | — | half/full-car archive of non-dominated designs (NSGA-II or scrambled Sobol') |
@@ -57,7 +56,6 @@
 pub mod common;
 pub mod control_record;
 pub mod control_run;
-pub mod controller;
 pub mod controllers;
 pub mod controllers_report;
 pub mod estimation_check;
@@ -106,7 +104,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 43] = [
+pub static STAGES: [StageEntry; 42] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -117,7 +115,6 @@ pub static STAGES: [StageEntry; 43] = [
     entry::<thresholds::Thresholds>(),
     entry::<evaluate::Evaluate>(),
     entry::<tables::Tables>(),
-    entry::<controller::Controller>(),
     entry::<control_run::ControlRun>(),
     entry::<controllers::Controllers>(),
     entry::<variants::Variants>(),
@@ -427,11 +424,12 @@ mod tests {
     fn controllers_leave_the_thesis_keys_alone() {
         let a = dag("name: t\n");
         let b = dag(&format!("name: t\n{CONTROLLERS}"));
-        // (The report and its page show the controllers too: their keys move.)
+        // (`controllers.parquet` gains the laws' rows beside the thesis'
+        // lookup table; the report and its page show them: their keys move.)
         for n in a
             .nodes
             .iter()
-            .filter(|n| !matches!(n.stage.name, "html" | "report"))
+            .filter(|n| !matches!(n.stage.name, "html" | "report" | "controllers"))
         {
             let j = b.by_label(&n.label).unwrap();
             assert_eq!(b.nodes[j].key, n.key, "{}", n.label);
@@ -518,7 +516,7 @@ mod tests {
                 "road"
                     | "evaluate"
                     | "tables"
-                    | "controller"
+                    | "controllers"
                     | "record"
                     | "report"
                     | "figures"
@@ -575,7 +573,7 @@ mod tests {
             ),
             (
                 "report",
-                "7c9c2335d90cfe3e7942b9bb453b1afa002006622d8ae0684b4059d940060fef",
+                "2728c2f6cbd3619014e4bbc96f9baf4b91ab14ead832ee6a5be1da5f9426a415",
             ),
         ];
         let got: Vec<(String, String)> = pinned

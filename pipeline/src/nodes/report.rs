@@ -48,16 +48,10 @@ impl Stage for Report {
         if dag.find("tables", "").is_none() {
             return Ok(());
         }
-        let mut inputs: Vec<(String, usize)> = [
-            "tables",
-            "controller",
-            "selection",
-            "thresholds",
-            "invariance",
-        ]
-        .iter()
-        .map(|s| (s.to_string(), dag.get(s, "")))
-        .collect();
+        let mut inputs: Vec<(String, usize)> = ["tables", "selection", "thresholds", "invariance"]
+            .iter()
+            .map(|s| (s.to_string(), dag.get(s, "")))
+            .collect();
         if let Some(c) = dag.find("controllers", "") {
             inputs.push(("controllers".into(), c));
         }
@@ -406,8 +400,13 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
     }
     sections.push("4-x");
 
-    // Controller behaviour.
-    let ctl = inputs.one("controller")?;
+    // Controller behaviour: the thesis' lookup table's rows of
+    // `controllers.parquet`.
+    let Ok(all) = inputs.one("controllers") else {
+        let table = Table::builder().with_str("section", sections).build()?;
+        return Ok(Output::table(table).with("tables.md", Side::Text(md)));
+    };
+    let ctl = &super::controllers::rows_of_thesis(all, true)?;
     let _ = writeln!(
         md,
         "## Controller behaviour (semi-active runs, over the road seeds)\n"
@@ -450,9 +449,9 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         );
     }
     sections.push("controller");
-    if let Ok(t) = inputs.one("controllers") {
+    if super::controllers::rows_of_thesis(all, false)?.num_rows() > 0 {
         md.push('\n');
-        md.push_str(&super::controllers_report::section(t)?);
+        md.push_str(&super::controllers_report::section(all)?);
         sections.push("controllers");
     }
     let table = Table::builder().with_str("section", sections).build()?;
