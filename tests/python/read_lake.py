@@ -11,7 +11,11 @@ and with pandas (pyarrow engine). For each file the script checks that
 * both libraries read it and agree on the row count and the column names;
 * its Parquet key-value metadata has ``susplab.experiment``,
   ``susplab.stage``, ``susplab.key`` and ``susplab.params``, and
-  ``susplab.params`` is valid JSON.
+  ``susplab.params`` is valid JSON;
+* no file is called ``controller.parquet`` (the thesis pipeline's lookup
+  table is in ``controllers.parquet``), and a ``controllers`` table has the
+  long schema of ``CONTROLLERS_COLUMNS`` with the thesis' entry
+  ``semi_active`` of law ``lookup_table`` and without a baseline.
 
 It prints one line per file, then a summary line ``N passed, M failed``. The
 exit status is 0 only when at least one file was found and none failed; a
@@ -41,6 +45,26 @@ REQUIRED_KEYS = (
     b"susplab.params",
 )
 
+# The columns every `controllers` table has, in order.
+CONTROLLERS_COLUMNS = [
+    "controller", "law", "course", "mass_kg", "part", "metric", "mean",
+    "ci95_low", "ci95_high", "min", "max", "n_seeds", "baseline",
+    "improvement_pct", "improvement_ci95_low", "improvement_ci95_high",
+    "comfort", "model", "unit",
+]
+
+
+def check_controllers(df_pd) -> None:
+    """Raises unless `df_pd` is a `controllers` table (module doc)."""
+    cols = [str(c) for c in df_pd.columns]
+    if cols != CONTROLLERS_COLUMNS:
+        raise RuntimeError(f"controllers columns {cols}, expected {CONTROLLERS_COLUMNS}")
+    thesis = df_pd[df_pd["controller"] == "semi_active"]
+    if not (thesis["law"] == "lookup_table").all():
+        raise RuntimeError("semi_active rows of a law other than lookup_table")
+    if not thesis["baseline"].isna().all():
+        raise RuntimeError("semi_active rows with a baseline")
+
 
 def find_files(experiments: Path) -> list[Path]:
     """All *.parquet files below `experiments`, following symlinks, sorted."""
@@ -64,6 +88,8 @@ def check_file(path: Path, pl, pd, pq) -> str:
     """Returns a one-line description; raises on any failure."""
     if not path.is_file():
         raise RuntimeError("not a regular file (dangling symlink?)")
+    if path.name == "controller.parquet":
+        raise RuntimeError("controller.parquet: its rows are in controllers.parquet")
 
     meta = pq.read_metadata(path).metadata or {}
     missing = [k.decode() for k in REQUIRED_KEYS if k not in meta]
@@ -85,6 +111,8 @@ def check_file(path: Path, pl, pd, pq) -> str:
         raise RuntimeError(f"polars sees columns {cols_pl} but pandas {cols_pd}")
 
     stage = meta[b"susplab.stage"].decode("utf-8", "replace")
+    if stage == "controllers":
+        check_controllers(df_pd)
     key = meta[b"susplab.key"].decode("utf-8", "replace")
     return f"stage={stage} key={key[:12]} rows={rows_pl} cols={len(cols_pl)}"
 
@@ -130,14 +158,16 @@ def self_test() -> int:
         (exp / "linked.parquet").symlink_to(lake_file)
         write(exp / "nested" / "no_meta.parquet", None, with_meta=False)
         write(exp / "bad_params.parquet", "{not json")
+        write(exp / "controller.parquet", '{"speed": 20}')
 
         code, lines = run(root)
         checks.append(("mixed dir fails", code == 1))
-        checks.append(("mixed dir summary", lines[-1:] == ["2 passed, 2 failed"]))
-        checks.append(("one line per file", len(lines) == 5))
+        checks.append(("mixed dir summary", lines[-1:] == ["2 passed, 3 failed"]))
+        checks.append(("one line per file", len(lines) == 6))
 
         (exp / "nested" / "no_meta.parquet").unlink()
         (exp / "bad_params.parquet").unlink()
+        (exp / "controller.parquet").unlink()
         code, lines = run(root)
         checks.append(("good dir passes", code == 0))
         checks.append(("good dir summary", lines[-1:] == ["2 passed, 0 failed"]))

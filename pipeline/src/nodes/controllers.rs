@@ -532,6 +532,31 @@ mod tests {
         assert_eq!(t.f64s("max").unwrap()[row], 5.0);
     }
 
+    /// Which rows the node reads: the thesis' runs without a section, both
+    /// without targets or with a thesis target, the laws' alone under
+    /// `targets: [controllers]`.
+    #[test]
+    fn the_thesis_rows_join_where_the_thesis_pipeline_runs() {
+        let laws = "controllers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n    - {name: s, law: skyhook_on_off}\n";
+        let roles = |text: &str| -> (usize, usize) {
+            let exp = Experiment::parse(text, std::path::Path::new("t.yaml")).unwrap();
+            let d = crate::nodes::build(&exp).unwrap();
+            let n = &d.nodes[d.by_label("controllers").unwrap()];
+            let count = |r: &str| n.inputs.iter().filter(|(x, _)| x.starts_with(r)).count();
+            (count("evaluate@"), count("run@"))
+        };
+        assert_eq!(roles("name: t\n"), (180, 0));
+        assert_eq!(roles(&format!("name: t\n{laws}")), (180, 2 * 3 * 3 * 20));
+        assert_eq!(
+            roles(&format!("name: t\ntargets: [controllers]\n{laws}")),
+            (0, 2 * 3 * 3 * 20)
+        );
+        assert_eq!(
+            roles(&format!("name: t\ntargets: [tables, controllers]\n{laws}")),
+            (180, 2 * 3 * 3 * 20)
+        );
+    }
+
     /// An `evaluate` table of one seed: the semi-active car's switches
     /// over the whole course and its time to the class state on segment 1,
     /// and a passive row that must stay out.

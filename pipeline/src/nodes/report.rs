@@ -45,10 +45,19 @@ impl Stage for Report {
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
-        if dag.find("tables", "").is_none() {
+        // Every table it renders must be in the DAG (targets may prune some,
+        // e.g. `targets: [tables]` keeps no `invariance` or `ga_quality`).
+        let singles = ["tables", "selection", "thresholds", "invariance"];
+        let per_mass_ok = ["extremes", "ga_quality"].iter().all(|s| {
+            exp.sweep
+                .mass_kg
+                .iter()
+                .all(|&m| dag.find(s, &mass_tag(m)).is_some())
+        });
+        if !per_mass_ok || singles.iter().any(|s| dag.find(s, "").is_none()) {
             return Ok(());
         }
-        let mut inputs: Vec<(String, usize)> = ["tables", "selection", "thresholds", "invariance"]
+        let mut inputs: Vec<(String, usize)> = singles
             .iter()
             .map(|s| (s.to_string(), dag.get(s, "")))
             .collect();
