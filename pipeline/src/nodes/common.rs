@@ -333,3 +333,9 @@ pub fn thresholds_from(t: &Table) -> Result<Thresholds, NodeError> {
     }
     Ok(Thresholds::new(th)?)
 }
+
+/// An interval column read back as numbers: null cells ("not reported",
+/// fewer than three seeds) as NaN, for renderers that test `is_finite`.
+pub fn nan_for_null(col: &[Option<f64>]) -> Vec<f64> {
+    col.iter().map(|x| x.unwrap_or(f64::NAN)).collect()
+}

@@ -6,6 +6,7 @@
 //! and `controllers.md`, the table of improvements with intervals. A
 //! presentation stage.
 
+use super::common::nan_for_null;
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
 use crate::plot::{Figure, PALETTE, Panel, Series, Style};
@@ -48,9 +49,14 @@ impl Stage for ControllersReport {
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
+        // Without a `controllers:` section the table is the thesis' lookup
+        // table alone, which `tables.md` shows.
         let Some(c) = dag.find("controllers", "") else {
             return Ok(());
         };
+        if exp.controllers.laws.is_empty() {
+            return Ok(());
+        }
         let laws = exp
             .controller_laws()
             .map_err(|(f, m)| FieldError::new(f, m))?;
@@ -136,7 +142,10 @@ struct Row {
 struct Rows(Vec<Row>);
 
 impl Rows {
+    /// The rows of the laws of `controllers.laws` (the thesis' lookup
+    /// table's rows are `tables.md`'s).
     fn of(t: &Table) -> Result<Self, NodeError> {
+        let t = &super::controllers::rows_of_thesis(t, false)?;
         let (c, l, co, m, pt, me) = (
             t.strs("controller")?,
             t.strs("law")?,
@@ -147,8 +156,8 @@ impl Rows {
         );
         let (mean, lo, hi, n) = (
             t.f64s("mean")?,
-            t.f64s("ci95_low")?,
-            t.f64s("ci95_high")?,
+            &nan_for_null(t.opt_f64s("ci95_low")?),
+            &nan_for_null(t.opt_f64s("ci95_high")?),
             t.i64s("n_seeds")?,
         );
         let (imp, ilo, ihi) = (

@@ -6,6 +6,7 @@
 //! the class state, the rear's lag behind a front switch). Every number is
 //! read from the `mdof_lookup_design` and `mdof_lookup` tables of the run.
 
+use super::common::nan_for_null;
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
@@ -82,8 +83,8 @@ pub fn markdown(design: &Table, summary: &Table) -> Result<String, NodeError> {
     );
     let (mean, lo, hi, n) = (
         summary.f64s("mean")?,
-        summary.f64s("ci95_low")?,
-        summary.f64s("ci95_high")?,
+        &nan_for_null(summary.opt_f64s("ci95_low")?),
+        &nan_for_null(summary.opt_f64s("ci95_high")?),
         summary.i64s("n_seeds")?,
     );
     let (imp, ilo, ihi) = (

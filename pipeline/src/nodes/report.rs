@@ -2,7 +2,7 @@
 //! run's own lake tables, with published values in labelled columns. A
 //! presentation stage: nothing reads it but a person.
 
-use super::common::mass_tag;
+use super::common::{mass_tag, nan_for_null};
 use super::invariance::per_mass;
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
@@ -46,19 +46,22 @@ impl Stage for Report {
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
-        if dag.find("tables", "").is_none() {
+        // Every table it renders must be in the DAG (targets may prune some,
+        // e.g. `targets: [tables]` keeps no `invariance` or `ga_quality`).
+        let singles = ["tables", "selection", "thresholds", "invariance"];
+        let per_mass_ok = ["extremes", "ga_quality"].iter().all(|s| {
+            exp.sweep
+                .mass_kg
+                .iter()
+                .all(|&m| dag.find(s, &mass_tag(m)).is_some())
+        });
+        if !per_mass_ok || singles.iter().any(|s| dag.find(s, "").is_none()) {
             return Ok(());
         }
-        let mut inputs: Vec<(String, usize)> = [
-            "tables",
-            "controller",
-            "selection",
-            "thresholds",
-            "invariance",
-        ]
-        .iter()
-        .map(|s| (s.to_string(), dag.get(s, "")))
-        .collect();
+        let mut inputs: Vec<(String, usize)> = singles
+            .iter()
+            .map(|s| (s.to_string(), dag.get(s, "")))
+            .collect();
         if let Some(c) = dag.find("controllers", "") {
             inputs.push(("controllers".into(), c));
         }
@@ -437,8 +440,13 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
     }
     sections.push("4-x");
 
-    // Controller behaviour.
-    let ctl = inputs.one("controller")?;
+    // Controller behaviour: the thesis' lookup table's rows of
+    // `controllers.parquet`.
+    let Ok(all) = inputs.one("controllers") else {
+        let table = Table::builder().with_str("section", sections).build()?;
+        return Ok(Output::table(table).with("tables.md", Side::Text(md)));
+    };
+    let ctl = &super::controllers::rows_of_thesis(all, true)?;
     let _ = writeln!(
         md,
         "## Controller behaviour (semi-active runs, over the road seeds)\n"
@@ -459,8 +467,8 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
     );
     let (mean, lo, hi, mn, mx, n) = (
         ctl.f64s("mean")?,
-        ctl.f64s("ci95_low")?,
-        ctl.f64s("ci95_high")?,
+        &nan_for_null(ctl.opt_f64s("ci95_low")?),
+        &nan_for_null(ctl.opt_f64s("ci95_high")?),
         ctl.f64s("min")?,
         ctl.f64s("max")?,
         ctl.i64s("n_seeds")?,
@@ -481,9 +489,9 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         );
     }
     sections.push("controller");
-    if let Ok(t) = inputs.one("controllers") {
+    if super::controllers::rows_of_thesis(all, false)?.num_rows() > 0 {
         md.push('\n');
-        md.push_str(&super::controllers_report::section(t)?);
+        md.push_str(&super::controllers_report::section(all)?);
         sections.push("controllers");
     }
     let table = Table::builder().with_str("section", sections).build()?;
