@@ -11,7 +11,11 @@
 # selection rules from the NSGA-II archive, per-axle thresholds; the road
 # classified once on the front wheel (the rear switched a wheelbase later)
 # or per axle, against the passive car on the thesis' three courses over
-# the 20 road seeds of sweep.seed.
+# the 20 road seeds of sweep.seed. The rear damper as a clipped LQR of
+# the rear corner (springs classified once), without (rear_lqr) and with
+# (preview) the front axle's road over the wheelbase as preview, paired
+# with each other on the same roads (stages::vehicles::preview; the
+# rear_lqr settings are the defaults, written out).
 name: half_car
 description: Half car, 4-variable design problem; NSGA-II against scrambled Sobol' at 10 000 evaluations.
 targets: [mdof_quality, mdof_lookup]
@@ -27,5 +31,6 @@ vehicle_model:
     hv_samples: 200000
     reference: 1.1
   lookup:
-    modes: [once, per_axle]
+    modes: [once, per_axle, rear_lqr, preview]
     record_seeds: [0]
+    rear_lqr: {q_accel: 1, q_tire: 1.0e5, q_stroke: 0, r: 1.0e-6, damper_ns_per_m: [300, 4500], preview_points: 28}

@@ -3554,3 +3554,141 @@ fn half_car_lookup_refuses_bad_input() {
     }
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
+
+// ------------------------------------------------- the rear axle's preview law on the half car
+
+/// The rear law with and without preview on the thesis' three courses,
+/// reduced (NSGA-II 24 × 6 archive, two road seeds, one recorded): the
+/// summary pairs `rear_lqr` and `preview` with the passive car and, as
+/// `preview_vs_rear_lqr`, the preview with its twin on the same roads
+/// (`n_seeds` 2, an improvement with its interval on every course and
+/// ride metric); the mean commanded rear coefficient lies in the default
+/// range [300, 4500] N·s/m; `half_car_lookup.md` has the preview line per
+/// course; the recording holds the rear coefficient of both laws. The
+/// paired improvements are printed (the sign is a result, not asserted).
+#[test]
+fn half_car_preview_reduced_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("hp.yaml");
+    std::fs::write(
+        &p,
+        "name: hp\ntargets: [mdof_lookup]\nobjectives: {nodes: 400}\n\
+         sweep: {mass_kg: [504.5], seed: [0, 1]}\n\
+         vehicle_model:\n  kind: half_car\n  search: {methods: [nsga2], seeds: [1], population: 24, generations: 6}\n  quality: {bounds_samples: 256, hv_samples: 2000}\n  lookup: {modes: [rear_lqr, preview], record_seeds: [0]}\n",
+    )
+    .unwrap();
+    let o = run_in(dir.path(), &["-q", "run", p.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/hp");
+    let (t, _, _) = Lake::read_path(&out.join("mdof_lookup.parquet")).unwrap();
+    let (ctl, course, part, met) = (
+        t.strs("controller").unwrap(),
+        t.strs("course").unwrap(),
+        t.strs("part").unwrap(),
+        t.strs("metric").unwrap(),
+    );
+    let (mean, n, imp, lo, hi) = (
+        t.f64s("mean").unwrap(),
+        t.i64s("n_seeds").unwrap(),
+        t.opt_f64s("improvement_pct").unwrap(),
+        t.opt_f64s("improvement_ci95_low").unwrap(),
+        t.opt_f64s("improvement_ci95_high").unwrap(),
+    );
+    let row = |c: &str, co: &str, m: &str| {
+        (0..t.num_rows())
+            .find(|&i| ctl[i] == c && course[i] == co && part[i] == "whole" && met[i] == m)
+            .unwrap_or_else(|| panic!("{c} {co} {m}"))
+    };
+    for co in ["course1", "course2", "course3"] {
+        for c in ["rear_lqr", "preview"] {
+            let i = row(c, co, "vibration_total_value");
+            assert_eq!(n[i], 2);
+            assert!(imp[i].is_some(), "{c} {co}");
+            let i = row(c, co, "rear_damping_mean");
+            assert!((300.0..=4500.0).contains(&mean[i]), "{c} {co}: {}", mean[i]);
+        }
+        for m in [
+            "vibration_total_value",
+            "pitch_accel_we_rms",
+            "rear_suspension_deflection_rms",
+            "rear_dynamic_load_coefficient",
+        ] {
+            let i = row("preview_vs_rear_lqr", co, m);
+            assert_eq!(n[i], 2);
+            let (x, a, b) = (imp[i].unwrap(), lo[i].unwrap(), hi[i].unwrap());
+            assert!(a <= x && x <= b && x.is_finite(), "{co} {m}");
+            eprintln!("preview vs rear_lqr {co} {m}: {x:+.2} [{a:+.2}, {b:+.2}] %");
+        }
+    }
+    let md = std::fs::read_to_string(out.join("half_car_lookup.md")).unwrap();
+    assert_eq!(
+        md.matches("Preview against its no-preview twin").count(),
+        3,
+        "{md}"
+    );
+    let rows =
+        susplab::recording::rrd_row_counts(&out.join("rrd/half_car_course1_s0.rrd")).unwrap();
+    for e in [
+        "rear_damping/preview",
+        "rear_damping/rear_lqr",
+        "bounce/passive",
+    ] {
+        assert!(rows.keys().any(|k| k.contains(e)), "{e}: {rows:?}");
+    }
+}
+
+/// The rear law's bad values are one line naming file:line:column and the
+/// field, exit 2, before anything runs: a force weight of 0, a negative
+/// tyre weight, a damper range upside down, settings without a rear mode.
+#[test]
+fn half_car_preview_refuses_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &str, &[&str]); 4] = [
+        (
+            "r.yaml",
+            "  lookup:\n    modes: [preview]\n    rear_lqr:\n      r: 0\n",
+            &["r.yaml:9:7", "vehicle_model.lookup.rear_lqr.r", "> 0"],
+        ),
+        (
+            "q.yaml",
+            "  lookup:\n    modes: [rear_lqr]\n    rear_lqr: {q_tire: -1}\n",
+            &["q.yaml:", "vehicle_model.lookup.rear_lqr.q_tire", ">= 0"],
+        ),
+        (
+            "c.yaml",
+            "  lookup:\n    modes: [preview]\n    rear_lqr: {damper_ns_per_m: [3000, 300]}\n",
+            &[
+                "c.yaml:",
+                "vehicle_model.lookup.rear_lqr.damper_ns_per_m",
+                "c_min",
+            ],
+        ),
+        (
+            "m.yaml",
+            "  lookup:\n    modes: [once]\n    rear_lqr: {r: 1.0e-6}\n",
+            &[
+                "m.yaml:8:5",
+                "vehicle_model.lookup.rear_lqr",
+                "lookup.modes",
+            ],
+        ),
+    ];
+    for (name, body, expect) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(
+            &p,
+            format!(
+                "name: x\ntargets: [mdof_lookup]\nsweep: {{seed: [0]}}\nvehicle_model:\n  kind: half_car\n{body}"
+            ),
+        )
+        .unwrap();
+        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
+        for x in expect {
+            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
+        }
+    }
+    assert!(!dir.path().join("data/lake").exists(), "nothing ran");
+}

@@ -649,7 +649,7 @@ pub const FIELDS: &[Field] = &[
     f(
         "vehicle_model.lookup.modes",
         "names",
-        "once (one classifier on the front wheel, the rear switched a wheelbase later), per_axle (one classifier per axle), or both",
+        "once (one classifier on the front wheel, the rear switched a wheelbase later), per_axle (one classifier per axle), rear_lqr (once, the rear damper a clipped LQR of the rear corner), preview (as rear_lqr plus the front axle's road over the wheelbase as preview), or several",
     ),
     f(
         "vehicle_model.lookup.archive_seed",
@@ -660,6 +660,41 @@ pub const FIELDS: &[Field] = &[
         "vehicle_model.lookup.record_seeds",
         "seeds",
         "road seeds whose runs are recorded as .rrd (body bounce, pitch, wheels, axle states); none by default",
+    ),
+    f(
+        "vehicle_model.lookup.rear_lqr",
+        "section",
+        "the rear damper law of modes rear_lqr and preview (stages::vehicles::preview): LQR weights of the rear corner, damper range, previewed stretches; absent: these defaults",
+    ),
+    f(
+        "vehicle_model.lookup.rear_lqr.q_accel",
+        "1/(m/s²)²",
+        "LQR weight on the rear body-point acceleration squared (>= 0)",
+    ),
+    f(
+        "vehicle_model.lookup.rear_lqr.q_tire",
+        "1/m²",
+        "LQR weight on the rear tyre deflection squared (>= 0)",
+    ),
+    f(
+        "vehicle_model.lookup.rear_lqr.q_stroke",
+        "1/m²",
+        "LQR weight on the rear stroke squared (>= 0)",
+    ),
+    f(
+        "vehicle_model.lookup.rear_lqr.r",
+        "1/N²",
+        "LQR weight on the controllable force squared (> 0)",
+    ),
+    f(
+        "vehicle_model.lookup.rear_lqr.damper_ns_per_m",
+        "N·s/m",
+        "rear damper range [c_min, c_max], 0 <= c_min < c_max; the car is discretised at c_min and the rest enters as a held force",
+    ),
+    f(
+        "vehicle_model.lookup.rear_lqr.preview_points",
+        "count",
+        "stretches of the previewed wheelbase in the feedforward sum (1..=1000; 28 is 0.1 m on 2.8 m)",
     ),
     f(
         "pneumatic",

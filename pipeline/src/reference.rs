@@ -304,6 +304,18 @@ mod tests {
         for p in ["", ".modes", ".archive_seed", ".record_seeds"] {
             have.push(format!("vehicle_model.lookup{p}"));
         }
+        // Its rear law, absent by default too.
+        for p in [
+            "",
+            ".q_accel",
+            ".q_tire",
+            ".q_stroke",
+            ".r",
+            ".damper_ns_per_m",
+            ".preview_points",
+        ] {
+            have.push(format!("vehicle_model.lookup.rear_lqr{p}"));
+        }
         have.push("sweep.seed.start".into());
         // The field sweep is skipped when empty (every shipped experiment
         // but the studies); its entries are user paths.

@@ -26,6 +26,7 @@ pub mod robust;
 pub mod variants;
 pub use controllers::{ControllerEntry, ControllersSpec, LawKind};
 pub mod pneumatic;
+pub mod preview;
 pub mod vehicle_model;
 use stages::laws::LawSpec;
 pub use variants::{SweepMode, Variant};

@@ -242,6 +242,10 @@ pub struct LookupSpec {
     /// Road seeds whose runs are recorded (`.rrd` of the body motion and
     /// wheels); none by default.
     pub record_seeds: Vec<u64>,
+    /// The rear damper law of the `rear_lqr` and `preview` modes (absent:
+    /// its defaults, [`super::preview::RearLqrSpec`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rear_lqr: Option<super::preview::RearLqrSpec>,
 }
 
 impl Default for LookupSpec {
@@ -250,6 +254,7 @@ impl Default for LookupSpec {
             modes: vec![Classification::Once, Classification::PerAxle],
             archive_seed: None,
             record_seeds: vec![],
+            rear_lqr: None,
         }
     }
 }
@@ -488,8 +493,18 @@ impl VehicleModelSpec {
         if m.is_empty() || m.len() != l.modes.len() || m.contains(&Classification::Passive) {
             return Err((
                 format!("{at}.modes"),
-                "list once, per_axle or both, each once (the passive car always runs as the baseline)".into(),
+                "list once, per_axle, rear_lqr, preview or several, each once (the passive car always runs as the baseline)".into(),
             ));
+        }
+        let rear = [Classification::RearLqr, Classification::Preview];
+        if let Some(r) = &l.rear_lqr {
+            if !m.iter().any(|x| rear.contains(x)) {
+                return Err((
+                    format!("{at}.rear_lqr"),
+                    "the rear law runs in modes rear_lqr and preview: add one to lookup.modes or remove rear_lqr".into(),
+                ));
+            }
+            r.validate(&format!("{at}.rear_lqr"))?;
         }
         if !self.search.methods.contains(&SearchMethod::Nsga2) {
             return Err((

@@ -6,7 +6,10 @@
 //! over the seeds (`b_i` the passive car on road `i`) with its own
 //! interval; counts and shares that the passive car does not have
 //! (switches, disagreement) get a mean and interval but no improvement.
-//! One node per experiment, `model` = `half_car`.
+//! One node per experiment, `model` = `half_car`. With both rear laws
+//! (`rear_lqr`, `preview`) the preview is also paired with its no-preview
+//! twin on the same roads: rows with controller `preview_vs_rear_lqr`
+//! (baseline and improvement against `rear_lqr`).
 
 use super::controllers::{COLUMNS as SUMMARY_COLUMNS, Params as Summary, summarise};
 use super::mdof_lookup_run::{modes, variant};
@@ -27,11 +30,49 @@ pub struct Params {
     pub controllers: Vec<String>,
 }
 
+/// The `law` column value of controller `c`.
+fn law_of(c: &str) -> String {
+    match c {
+        "passive" => c.to_string(),
+        "rear_lqr" | "preview" => format!("lookup_once_{c}"),
+        _ => format!("lookup_{c}"),
+    }
+}
+
+/// The `preview` rows of `pair` (paired against `rear_lqr`), renamed
+/// `preview_vs_rear_lqr`.
+fn preview_rows(pair: &Table) -> Result<Table, NodeError> {
+    let keep: Vec<usize> = {
+        let c = pair.strs("controller")?;
+        (0..pair.num_rows())
+            .filter(|&i| c[i] == "preview")
+            .collect()
+    };
+    let cols = pair
+        .columns()
+        .iter()
+        .map(|c| {
+            let data = match &c.data {
+                ColumnData::Str(_) if c.name == "controller" => {
+                    ColumnData::Str(vec!["preview_vs_rear_lqr".into(); keep.len()])
+                }
+                ColumnData::Str(v) => ColumnData::Str(keep.iter().map(|&i| v[i].clone()).collect()),
+                ColumnData::F64(v) => ColumnData::F64(keep.iter().map(|&i| v[i]).collect()),
+                ColumnData::OptF64(v) => ColumnData::OptF64(keep.iter().map(|&i| v[i]).collect()),
+                ColumnData::I64(v) => ColumnData::I64(keep.iter().map(|&i| v[i]).collect()),
+                ColumnData::Bool(v) => ColumnData::Bool(keep.iter().map(|&i| v[i]).collect()),
+            };
+            Column::new(c.name.clone(), data)
+        })
+        .collect();
+    Ok(Table::from_columns(cols)?)
+}
+
 impl Stage for MdofLookup {
     const NAME: &'static str = "mdof_lookup";
     const VERSION: u32 = 1;
     const KIND: Kind = Kind::Compute;
-    const ABOUT: &'static str = "half-car lookup table, once and per axle, against the passive car: means, intervals, paired improvements";
+    const ABOUT: &'static str = "half-car lookup table, once and per axle, and the rear laws (rear_lqr, preview), against the passive car, and preview against rear_lqr: means, intervals, paired improvements";
     const COLUMNS: &'static [(&'static str, &'static str)] = &SUMMARY_COLUMNS;
     type Params = Params;
 
@@ -64,18 +105,23 @@ impl Stage for MdofLookup {
             entries: p
                 .controllers
                 .iter()
-                .map(|c| {
-                    let law = if c == "passive" {
-                        c.clone()
-                    } else {
-                        format!("lookup_{c}")
-                    };
-                    (c.clone(), law)
-                })
+                .map(|c| (c.clone(), law_of(c)))
                 .collect(),
             baseline: p.controllers.first().cloned().unwrap_or_default(),
         };
-        let t = summarise(&s, inputs)?;
+        let mut t = summarise(&s, inputs)?;
+        let has = |c: &str| p.controllers.iter().any(|x| x == c);
+        if has("rear_lqr") && has("preview") {
+            let twin = Summary {
+                entries: vec![
+                    ("rear_lqr".into(), law_of("rear_lqr")),
+                    ("preview".into(), law_of("preview")),
+                ],
+                baseline: "rear_lqr".into(),
+            };
+            let pair = summarise(&twin, inputs)?;
+            t.append(&preview_rows(&pair)?)?;
+        }
         let cols = t
             .into_columns()
             .into_iter()

@@ -7,8 +7,9 @@
 //! and one rerun recording with an entity per signal and controller, so the
 //! viewer overlays the classifications of a signal: body bounce and pitch,
 //! seat acceleration, per axle wheel hop (the wheel's displacement), the
-//! suspension deflection and the axle's controller state. A presentation
-//! stage.
+//! suspension deflection and the axle's controller state; for the rear
+//! laws (`rear_lqr`, `preview`) also the commanded rear damper coefficient
+//! (`<controller>__rear_damping`, N·s/m). A presentation stage.
 
 use super::mdof_lookup_run::{self, inputs_of, modes, params_of, simulate_run};
 use crate::dag::{DagBuilder, Stage};
@@ -101,6 +102,7 @@ impl Stage for MdofLookupRecord {
         let mut series = vec![];
         let mut time = vec![];
         let mut stepped = vec![];
+        let mut damped = vec![];
         for (i, run) in p.runs.iter().enumerate() {
             let (_, prof, r) = simulate_run(run, inputs)?;
             let h = &r.history;
@@ -152,6 +154,12 @@ impl Stage for MdofLookupRecord {
                 b = b.with_f64(&format!("{name}__{sig}"), values.clone());
                 series.push(Series::new(format!("{sig}/{name}"), values));
             }
+            if !r.rear_damping.is_empty() {
+                let c = pick(&r.rear_damping);
+                b = b.with_f64(&format!("{name}__rear_damping"), c.clone());
+                series.push(Series::new(format!("rear_damping/{name}"), c));
+                damped.push(format!("rear_damping/{name}"));
+            }
             stepped.push(format!("front_state/{name}"));
             stepped.push(format!("rear_state/{name}"));
         }
@@ -174,6 +182,9 @@ impl Stage for MdofLookupRecord {
                 )
             })
             .collect();
+        if !damped.is_empty() {
+            views.push(View::new("rear_damping", damped));
+        }
         views.push(View::new("road", ["road/front", "road/rear"]));
         Ok(Output::table(b.build()?).with(
             "half_car.rrd",

@@ -3,7 +3,9 @@
 //! then per course (whole course) each classification's paired
 //! improvement over the passive car with its 95 % interval, and the
 //! controller's behaviour (switches per axle, axle disagreement, time in
-//! the class state, the rear's lag behind a front switch). Every number is
+//! the class state, the rear's lag behind a front switch), and with both
+//! rear laws a line per course pairing the preview with its no-preview
+//! twin (`preview_vs_rear_lqr`). Every number is
 //! read from the `mdof_lookup_design` and `mdof_lookup` tables of the run.
 
 use crate::dag::{DagBuilder, Stage};
@@ -40,6 +42,18 @@ const BEHAVIOUR: [&str; 6] = [
     "front_class_state_share",
     "rear_class_state_share",
     "rear_lag_samples",
+];
+
+/// The controller value of the preview-against-twin rows.
+const PAIR: &str = "preview_vs_rear_lqr";
+
+/// The metrics of the preview line.
+const PAIRED: [(&str, &str); 5] = [
+    ("vibration_total_value", "vibration total value"),
+    ("pitch_accel_we_rms", "pitch `We`"),
+    ("rear_suspension_deflection_rms", "rear rattle"),
+    ("rear_dynamic_load_coefficient", "rear dynamic load"),
+    ("seat_accel_wk_rms", "seat `Wk`"),
 ];
 
 /// The Markdown (module doc).
@@ -97,7 +111,7 @@ pub fn markdown(design: &Table, summary: &Table) -> Result<String, NodeError> {
     courses.dedup();
     let mut ctls: Vec<&str> = vec![];
     for c in ctl {
-        if c != "passive" && !ctls.contains(&c.as_str()) {
+        if c != "passive" && c != PAIR && !ctls.contains(&c.as_str()) {
             ctls.push(c);
         }
     }
@@ -153,6 +167,31 @@ pub fn markdown(design: &Table, summary: &Table) -> Result<String, NodeError> {
                 })
                 .collect();
             let _ = writeln!(s, "| {m} | {} |", cells.join(" | "));
+        }
+        if find(PAIR, co, PAIRED[0].0).is_some() {
+            let cells: Vec<String> = PAIRED
+                .iter()
+                .filter_map(|(m, label)| {
+                    let i = find(PAIR, co, m)?;
+                    match (imp[i], ilo[i], ihi[i]) {
+                        (Some(x), Some(a), Some(b)) => {
+                            Some(format!("{label} {x:+.2} [{a:+.2}, {b:+.2}]"))
+                        }
+                        _ => None,
+                    }
+                })
+                .collect();
+            let coef = |c: &str| {
+                find(c, co, "rear_damping_mean")
+                    .map_or("–".to_string(), |i| format!("{:.0}", mean[i]))
+            };
+            let _ = writeln!(
+                s,
+                "\nPreview against its no-preview twin (`rear_lqr`), % (positive: the preview is better), paired by road seed, 95 % interval: {}. Mean rear coefficient \\[N·s/m\\]: rear_lqr {}, preview {}.",
+                cells.join("; "),
+                coef("rear_lqr"),
+                coef("preview")
+            );
         }
     }
     Ok(s)

@@ -7,7 +7,10 @@
 //! the whole course) the metrics of `stages::vehicles::axle_lookup::LOOKUP_METRICS`
 //! in the long schema. One node per (classification, course, seed), on the
 //! same `road` nodes as every other run, so the three are paired seed by
-//! seed.
+//! seed. The modes `rear_lqr` and `preview` run the lookup table classified
+//! once with the rear damper driven by the rear corner's clipped LQR,
+//! without or with the front axle's road as preview
+//! (`stages::vehicles::preview`).
 
 use super::common::SegmentP;
 use super::mdof_lookup_design::{half_car, lookup_from};
@@ -46,11 +49,15 @@ pub struct Params {
     pub segments: Vec<SegmentP>,
     /// Road seed.
     pub seed: u64,
+    /// The rear damper law (modes `rear_lqr`, `preview`; absent otherwise,
+    /// so the other runs keep their keys).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rear_law: Option<stages::vehicles::preview::RearLqr>,
 }
 
 /// Output columns and units.
 pub const COLUMNS: [(&str, &str); 9] = [
-    ("controller", "passive, once or per_axle"),
+    ("controller", "passive, once, per_axle, rear_lqr or preview"),
     ("mass_kg", "sprung mass of the whole vehicle, kg"),
     ("course", "name"),
     ("seed", "road seed"),
@@ -97,6 +104,17 @@ pub fn params_of(
         course: course.to_string(),
         segments: super::common::segments_of(exp, course),
         seed,
+        rear_law: match mode {
+            Classification::RearLqr | Classification::Preview => {
+                let l = vm
+                    .lookup
+                    .as_ref()
+                    .and_then(|l| l.rear_lqr)
+                    .unwrap_or_default();
+                Some(l.law(mode == Classification::Preview))
+            }
+            _ => None,
+        },
     })
 }
 
@@ -155,7 +173,12 @@ pub fn simulate_run(
             }
         }
     };
-    let run = simulate(&car, &lookup, p.mode, &front, &rear, &speeds)?;
+    let run = match &p.rear_law {
+        Some(law) => {
+            stages::vehicles::preview::simulate(&car, &lookup, law, &front, &rear, &speeds)?
+        }
+        None => simulate(&car, &lookup, p.mode, &front, &rear, &speeds)?,
+    };
     Ok((car, prof, run))
 }
 
@@ -163,7 +186,7 @@ impl Stage for MdofLookupRun {
     const NAME: &'static str = "mdof_lookup_run";
     const VERSION: u32 = 1;
     const KIND: Kind = Kind::Compute;
-    const ABOUT: &'static str = "half car over one road: passive, lookup table classified once or per axle; metrics per part";
+    const ABOUT: &'static str = "half car over one road: passive, lookup table classified once or per axle, or once with the rear damper a clipped LQR without or with the front road as preview; metrics per part";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
     type Params = Params;
 
@@ -205,6 +228,16 @@ impl Stage for MdofLookupRun {
                 metric.push(name.to_string());
                 value.push(*x);
                 unit.push(u.to_string());
+            }
+        }
+        // The rear laws' mean commanded coefficient per part.
+        if !run.rear_damping.is_empty() {
+            for (pt, &(s, e)) in ps.iter().zip(&ranges) {
+                let c = &run.rear_damping[s.min(e)..e.min(run.rear_damping.len())];
+                part.push(pt.name.clone());
+                metric.push("rear_damping_mean".to_string());
+                value.push(c.iter().sum::<f64>() / c.len().max(1) as f64);
+                unit.push("N·s/m".to_string());
             }
         }
         let n = part.len();

@@ -118,7 +118,7 @@ pub struct ClippedLqr {
 
 /// The active quarter car's `(A, B, C, D)` on `x = [z_def, ż_s, y, ż_us]`,
 /// `o = [z̈_s, y, z_def]` (module doc).
-fn active_model(v: &Vehicle, ks: f64, c0: f64) -> [DMatrix<f64>; 4] {
+pub(crate) fn active_model(v: &Vehicle, ks: f64, c0: f64) -> [DMatrix<f64>; 4] {
     let (ms, mus, kt) = (v.ms(), v.mus(), v.kt());
     #[rustfmt::skip]
     let a = DMatrix::from_row_slice(4, 4, &[

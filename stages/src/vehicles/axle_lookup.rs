@@ -86,6 +86,12 @@ pub enum Classification {
     Once,
     /// One classifier per axle.
     PerAxle,
+    /// Classified `once`; the rear damper a clipped LQR of the rear corner
+    /// without preview ([`super::preview`]).
+    RearLqr,
+    /// Classified `once`; the rear damper the clipped LQR with the front
+    /// axle's road as preview ([`super::preview`]).
+    Preview,
 }
 
 impl Classification {
@@ -95,6 +101,8 @@ impl Classification {
             Classification::Passive => "passive",
             Classification::Once => "once",
             Classification::PerAxle => "per_axle",
+            Classification::RearLqr => "rear_lqr",
+            Classification::Preview => "preview",
         }
     }
 }
@@ -225,6 +233,9 @@ pub struct LookupRun {
     pub front_state: Vec<u8>,
     /// Rear axle state per sample.
     pub rear_state: Vec<u8>,
+    /// Rear damper coefficient commanded per sample \[N·s/m\] (the rear
+    /// laws of [`super::preview`]; empty otherwise).
+    pub rear_damping: Vec<f64>,
 }
 
 /// The controller of a run: settings, per-axle thresholds, designs.
@@ -243,7 +254,7 @@ pub struct AxleLookup {
 /// Distance driven \[m\] at every sample of a track with segment speeds
 /// `speeds` \[m/s\] (speed of a segment held over its steps, as
 /// [`Track::delayed`]).
-fn distances(track: &Track, speeds: &[f64]) -> Vec<f64> {
+pub(crate) fn distances(track: &Track, speeds: &[f64]) -> Vec<f64> {
     let n = track.steps();
     let segments = track.segment_starts.len().saturating_sub(1);
     let mut s = Vec::with_capacity(n + 1);
@@ -283,6 +294,17 @@ pub fn simulate(
             history,
             front_state: vec![0; n],
             rear_state: vec![0; n],
+            rear_damping: vec![],
+        });
+    }
+    if matches!(mode, Classification::RearLqr | Classification::Preview) {
+        return Err(ModelError {
+            quantity: "classification",
+            symbol: "mode",
+            value: f64::NAN,
+            unit: "",
+            allowed: "passive, once or per_axle (the rear laws run in vehicles::preview::simulate)"
+                .into(),
         });
     }
     let dt = check_tracks(&[front, rear])?;
@@ -331,6 +353,7 @@ pub fn simulate(
         history: HalfCarHistory::default(),
         front_state: Vec::with_capacity(n),
         rear_state: Vec::with_capacity(n),
+        rear_damping: vec![],
     };
     let dist = distances(front, speeds);
     let l = car.wheelbase();

@@ -164,6 +164,27 @@ impl Mdof {
         Discrete { ns, m, cols }
     }
 
+    /// The force-input column `Γ_F = ∫_0^h exp(A s) ds · [0; M⁻¹ g]` (2n
+    /// entries) at step `dt` \[s\] for a force held over the step with
+    /// generalised force `g` per newton (length n): the last column of
+    /// `exp([[A h, G h], [0, 0]])`, `G = [0; M⁻¹ g]` (as the quarter car's
+    /// [`crate::plant`]). `x⁺ = Φ x + Γ1 r[k] + Γ2 (r[k+1] − r[k]) + Γ_F F`.
+    pub fn force_column(&self, dt: f64, g: &[f64]) -> Vec<f64> {
+        let n = self.dofs();
+        let ns = 2 * n;
+        let mut big = DMatrix::<f64>::zeros(ns + 1, ns + 1);
+        for i in 0..n {
+            big[(i, n + i)] = dt;
+            for j in 0..n {
+                big[(n + i, j)] = -self.k[(i, j)] / self.mass[i] * dt;
+                big[(n + i, n + j)] = -self.c[(i, j)] / self.mass[i] * dt;
+            }
+            big[(n + i, ns)] = g[i] / self.mass[i] * dt;
+        }
+        let e = big.exp();
+        (0..ns).map(|i| e[(i, ns)]).collect()
+    }
+
     /// The stationary state `[q(0); q'(0)]` for inputs described by
     /// `spectra` (one per input, module doc). Harmonics that share one
     /// frequency grid are solved together, one LU per frequency.

@@ -14,6 +14,7 @@
 //! | [`halfcar`] | bounce, pitch and two wheels: parameters, fused frequency-domain kernel, time domain, body modes |
 //! | [`fullcar`] | bounce, pitch, roll and four wheels with anti-roll bars: symmetric/antisymmetric frequency-domain kernel, general cross-spectral evaluation, time domain |
 //! | [`axle_lookup`] | the lookup-table controller on both axles of the half car: per-axle designs from the 4-D archive, per-axle thresholds, classification once (rear a wheelbase later) or per axle |
+//! | [`preview`] | the rear axle's damper as a clipped LQR of the rear corner with the front axle's road as preview (and its no-preview twin); the rear damper's force-input path |
 //! | [`problems`] | the 4-variable half-car and 6-variable full-car design problems for [`crate::ga`] |
 //!
 //! Axes after ISO 8855: `x` forward, `y` left, `z` up; pitch `θ` positive
@@ -24,6 +25,7 @@ pub mod axle_lookup;
 pub mod fullcar;
 pub mod halfcar;
 pub mod mdof;
+pub mod preview;
 pub mod problems;
 pub mod spectral;
 pub mod track;
