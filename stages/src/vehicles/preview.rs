@@ -639,6 +639,77 @@ mod tests {
         }
     }
 
+    /// The no-preview run is the plain clipped LQR of the rear corner in
+    /// the quarter-car closed loop ([`crate::closed_loop`], ideal hardware,
+    /// the law at every step: another plant, stepping and law): on the
+    /// decoupled half car (`I_y = m a b`, so the rear body point moves as
+    /// the rear quarter car) with one design in every state, over 10 s of
+    /// class C road at 100 km/h, the rear stroke and tyre deflection agree
+    /// within 1e-6 of their RMS at every sample and the commanded
+    /// coefficients within 1e-6 relative on at least 99.9 % of the samples
+    /// (the clip jumps where the stroke rate changes sign).
+    #[test]
+    fn no_preview_run_is_the_quarter_car_clipped_lqr() {
+        let base = HalfCar::suv();
+        let car = base
+            .with_pitch_inertia(base.ms() * base.a() * base.b())
+            .unwrap();
+        let p = car.rear().suspension;
+        let lookup = AxleLookup {
+            settings: LookupSettings::default(),
+            front: Thresholds::new([[20.0, 10.0, 5.0]; 4]).unwrap(),
+            rear: Thresholds::new([[20.0, 10.0, 5.0]; 4]).unwrap(),
+            designs: AxleDesigns {
+                front: [car.front().suspension; 4],
+                rear: [p; 4],
+            },
+        };
+        let course = Course {
+            segments: vec![Segment::new(256e-6 / 4.0, 100.0, 10.0).unwrap()],
+        };
+        let (f, r) = tracks(&course, 1e-3, Band::THESIS, 6, car.wheelbase()).unwrap();
+        let law = RearLqr {
+            weights: weights(),
+            range: range(),
+            preview: false,
+            preview_points: 28,
+        };
+        let run = simulate(&car, &lookup, &law, &f, &r, &segment_speeds(&course)).unwrap();
+        let (_, mr) = car.sprung_shares();
+        let w = car.rear().wheel;
+        let v = Vehicle::new(mr, w.mus(), w.kt()).unwrap();
+        let mut q = plain_rear_lqr(&car, p.ks(), range(), weights()).unwrap();
+        let h = crate::closed_loop::simulate_law_history(
+            &v,
+            &r.to_profile(),
+            &mut q,
+            &crate::hardware::Hardware::IDEAL,
+        )
+        .unwrap();
+        let hr = &run.history.rear;
+        assert_eq!(
+            h.suspension_deflection.len(),
+            hr.suspension_deflection.len()
+        );
+        let (sd, st) = (rms(&h.suspension_deflection), rms(&h.tire_deflection));
+        let mut same = 0usize;
+        for k in 0..hr.suspension_deflection.len() {
+            assert!(
+                (hr.suspension_deflection[k] - h.suspension_deflection[k]).abs() < 1e-6 * sd,
+                "stroke {k}"
+            );
+            assert!(
+                (hr.tire_deflection[k] - h.tire_deflection[k]).abs() < 1e-6 * st,
+                "tyre {k}"
+            );
+            if (run.rear_damping[k] - h.damping[k]).abs() <= 1e-6 * h.damping[k] {
+                same += 1;
+            }
+        }
+        let share = same as f64 / hr.suspension_deflection.len() as f64;
+        assert!(share >= 0.999, "{share}");
+    }
+
     /// The previewed samples are the rear wheel's road: at 28 m/s and 1 ms
     /// the wheelbase of 2.8 m is 100 steps, so with 25 stretches the point
     /// `j` at step `k` is where the rear wheel is at step `k + 4j`; the
