@@ -48,8 +48,9 @@ const BEHAVIOUR: [&str; 6] = [
 const PAIR: &str = "preview_vs_rear_lqr";
 
 /// The metrics of the preview line.
-const PAIRED: [(&str, &str); 5] = [
+const PAIRED: [(&str, &str); 6] = [
     ("vibration_total_value", "vibration total value"),
+    ("rear_body_accel_rms", "rear body-point acceleration"),
     ("pitch_accel_we_rms", "pitch `We`"),
     ("rear_suspension_deflection_rms", "rear rattle"),
     ("rear_dynamic_load_coefficient", "rear dynamic load"),

@@ -184,7 +184,10 @@ pub fn simulate_run(
 
 impl Stage for MdofLookupRun {
     const NAME: &'static str = "mdof_lookup_run";
-    const VERSION: u32 = 1;
+    // 2: the rear-law modes (rear_lqr, preview) and their rows
+    // rear_damping_mean and rear_body_accel_rms; the other modes' rows are
+    // unchanged.
+    const VERSION: u32 = 2;
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str = "half car over one road: passive, lookup table classified once or per axle, or once with the rear damper a clipped LQR without or with the front road as preview; metrics per part";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
@@ -230,14 +233,27 @@ impl Stage for MdofLookupRun {
                 unit.push(u.to_string());
             }
         }
-        // The rear laws' mean commanded coefficient per part.
+        // The rear laws' mean commanded coefficient and the RMS body
+        // acceleration at the rear point (the acceleration their cost
+        // weights) per part.
         if !run.rear_damping.is_empty() {
+            let acc = &run.history.rear.body_accel;
             for (pt, &(s, e)) in ps.iter().zip(&ranges) {
                 let c = &run.rear_damping[s.min(e)..e.min(run.rear_damping.len())];
-                part.push(pt.name.clone());
-                metric.push("rear_damping_mean".to_string());
-                value.push(c.iter().sum::<f64>() / c.len().max(1) as f64);
-                unit.push("N·s/m".to_string());
+                let a = &acc[s.min(e)..e.min(acc.len())];
+                for (m, v, u) in [
+                    (
+                        "rear_damping_mean",
+                        c.iter().sum::<f64>() / c.len().max(1) as f64,
+                        "N·s/m",
+                    ),
+                    ("rear_body_accel_rms", stages::sim::rms(a), "m/s²"),
+                ] {
+                    part.push(pt.name.clone());
+                    metric.push(m.to_string());
+                    value.push(v);
+                    unit.push(u.to_string());
+                }
             }
         }
         let n = part.len();
