@@ -4013,10 +4013,11 @@ fn thesis_and_laws_share_one_controllers_table() {
 // ------------------------------------------------- the rear axle's preview law on the half car
 
 /// The rear law with and without preview on the thesis' three courses,
-/// reduced (NSGA-II 24 × 6 archive, two road seeds, one recorded): the
+/// reduced (NSGA-II 24 × 6 archive, three road seeds — the fewest with
+/// an interval — one recorded): the
 /// summary pairs `rear_lqr` and `preview` with the passive car and, as
 /// `preview_vs_rear_lqr`, the preview with its twin on the same roads
-/// (`n_seeds` 2, an improvement with its interval on every course and
+/// (`n_seeds` 3, an improvement with its interval on every course and
 /// ride metric); the mean commanded rear coefficient lies in the default
 /// range [300, 4500] N·s/m; `half_car_lookup.md` has the preview line per
 /// course; the recording holds the rear coefficient of both laws. The
@@ -4028,7 +4029,7 @@ fn half_car_preview_reduced_run() {
     std::fs::write(
         &p,
         "name: hp\ntargets: [mdof_lookup]\nobjectives: {nodes: 400}\n\
-         sweep: {mass_kg: [504.5], seed: [0, 1]}\n\
+         sweep: {mass_kg: [504.5], seed: [0, 1, 2]}\n\
          vehicle_model:\n  kind: half_car\n  search: {methods: [nsga2], seeds: [1], population: 24, generations: 6}\n  quality: {bounds_samples: 256, hv_samples: 2000}\n  lookup: {modes: [rear_lqr, preview], record_seeds: [0]}\n",
     )
     .unwrap();
@@ -4057,7 +4058,7 @@ fn half_car_preview_reduced_run() {
     for co in ["course1", "course2", "course3"] {
         for c in ["rear_lqr", "preview"] {
             let i = row(c, co, "vibration_total_value");
-            assert_eq!(n[i], 2);
+            assert_eq!(n[i], 3);
             assert!(imp[i].is_some(), "{c} {co}");
             let i = row(c, co, "rear_damping_mean");
             assert!((300.0..=4500.0).contains(&mean[i]), "{c} {co}: {}", mean[i]);
@@ -4069,7 +4070,7 @@ fn half_car_preview_reduced_run() {
             "rear_dynamic_load_coefficient",
         ] {
             let i = row("preview_vs_rear_lqr", co, m);
-            assert_eq!(n[i], 2);
+            assert_eq!(n[i], 3);
             let (x, a, b) = (imp[i].unwrap(), lo[i].unwrap(), hi[i].unwrap());
             assert!(a <= x && x <= b && x.is_finite(), "{co} {m}");
             eprintln!("preview vs rear_lqr {co} {m}: {x:+.2} [{a:+.2}, {b:+.2}] %");
