@@ -51,6 +51,19 @@ fn counts(o: &Output) -> (usize, usize) {
     (nums[0], nums[1])
 }
 
+/// `plan FILE` refuses the file before anything runs: exit 2 and one
+/// line of stderr holding every string of `expect` (a location, a field,
+/// a limit).
+fn assert_refused(dir: &Path, file: &Path, name: &str, expect: &[&str]) {
+    let o = run_in(dir, &["plan", file.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{name}: {e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
+    for x in expect {
+        assert!(e.contains(x), "{name}: expected {x:?} in {e}");
+    }
+}
+
 fn lake_files(data: &Path) -> Vec<PathBuf> {
     let mut out = vec![];
     let Ok(stages) = std::fs::read_dir(data.join("lake")) else {
@@ -2552,13 +2565,7 @@ fn vehicle_model_refuses_bad_input() {
     for (name, body, expect) in cases {
         let p = dir.path().join(name);
         std::fs::write(&p, format!("{head}{body}")).unwrap();
-        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
-        let e = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
-        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
-        for x in expect {
-            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
-        }
+        assert_refused(dir.path(), &p, name, expect);
     }
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
@@ -3266,13 +3273,7 @@ fn estimation_experiments_validate_and_bad_inputs_are_located() {
     for (name, text, expect) in cases {
         let p = dir.path().join(name);
         std::fs::write(&p, text).unwrap();
-        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
-        let e = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
-        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
-        for x in expect {
-            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
-        }
+        assert_refused(dir.path(), &p, name, expect);
     }
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
@@ -3407,13 +3408,7 @@ fn robust_designs_validate_and_run() {
     for (name, text, expect) in cases {
         let p = dir.path().join(name);
         std::fs::write(&p, text).unwrap();
-        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
-        let e = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
-        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
-        for x in expect {
-            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
-        }
+        assert_refused(dir.path(), &p, name, expect);
     }
     let exp = write_quick_variant(dir.path(), "r.yaml", |t| {
         t + "targets: [robust_evaluate, thresholds]\nrobust:\n  mass_kg: 504.5\n  stochastic:\n    ms: {relative_normal: {sd: 0.08}}\n    cs: {relative_uniform: {half_width: 0.15}}\n  samples: 4\n  population: 200\n"
@@ -3570,13 +3565,7 @@ fn half_car_lookup_refuses_bad_input() {
             ),
         )
         .unwrap();
-        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
-        let e = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
-        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
-        for x in expect {
-            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
-        }
+        assert_refused(dir.path(), &p, name, expect);
     }
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
@@ -4138,13 +4127,7 @@ fn half_car_preview_refuses_bad_input() {
             ),
         )
         .unwrap();
-        let o = run_in(dir.path(), &["plan", p.to_str().unwrap()]);
-        let e = stderr(&o);
-        assert_eq!(o.status.code(), Some(2), "{name}: {e}");
-        assert_eq!(e.trim_end().lines().count(), 1, "{name}: one line: {e}");
-        for x in expect {
-            assert!(e.contains(x), "{name}: expected {x:?} in {e}");
-        }
+        assert_refused(dir.path(), &p, name, expect);
     }
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
