@@ -4131,3 +4131,72 @@ fn half_car_preview_refuses_bad_input() {
     }
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
+
+// ------------------------------------------------- the full car's recording
+
+/// The full car's time histories: on a course of two segments (one seed)
+/// the recording holds bounce, pitch, roll, their accelerations and the
+/// seat beside every wheel's signals, in Parquet and in a decodable `.rrd`.
+/// The documented car is laterally symmetric, so on fully correlated tracks
+/// it does not roll (|roll| below 1e-12 rad while the body bounces by
+/// millimetres), and on the exponential coherence model it does.
+#[test]
+fn full_car_records_body_motion_and_wheels() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut roll_rms = vec![];
+    for (name, coherence) in [
+        ("fc_full", "{model: full}"),
+        ("fc_exp", "{model: exponential, rho: 2.0}"),
+    ] {
+        let p = dir.path().join(format!("{name}.yaml"));
+        std::fs::write(
+            &p,
+            format!(
+                "name: {name}\ntargets: [mdof_bounds]\ncourses:\n  two:\n    - {{s0: 16.0e-6, speed_kmh: 72, duration_s: 10}}\n    - {{s0: 64.0e-6, speed_kmh: 50, duration_s: 10}}\nsweep: {{course: [two], seed: [0]}}\nvehicle_model:\n  kind: full_car\n  coherence: {coherence}\n  quality: {{bounds_samples: 64, hv_samples: 1000}}\n"
+            ),
+        )
+        .unwrap();
+        let o = run_in(dir.path(), &["-q", "run", p.to_str().unwrap()]);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let out = dir.path().join("data/experiments").join(name);
+        let (t, _, _) = Lake::read_path(&out.join("full_car/timehistory/two_s0.parquet")).unwrap();
+        assert_eq!(t.num_rows(), 2000, "20 s at 100 Hz");
+        for c in [
+            "time_s",
+            "road_LF_m",
+            "road_RR_m",
+            "bounce",
+            "pitch",
+            "roll",
+        ] {
+            assert!(t.column(c).is_some(), "{name}: {c}");
+        }
+        for w in ["LF", "RF", "LR", "RR"] {
+            for s in ["suspension_deflection", "tire_deflection", "unsprung_accel"] {
+                assert!(t.column(&format!("{w}__{s}")).is_some(), "{name}: {w} {s}");
+            }
+        }
+        let rms = |c: &str| {
+            let v = t.f64s(c).unwrap();
+            (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+        };
+        assert!(rms("bounce") > 1e-3, "{name}: bounce {}", rms("bounce"));
+        roll_rms.push(rms("roll"));
+        let rows =
+            susplab::recording::rrd_row_counts(&out.join("rrd/full_car_two_s0.rrd")).unwrap();
+        for e in [
+            "body/roll",
+            "body/seat_accel",
+            "tire_deflection/LF",
+            "road/RR",
+        ] {
+            assert!(rows.keys().any(|k| k.contains(e)), "{name}: {e}: {rows:?}");
+        }
+    }
+    assert!(roll_rms[0] < 1e-12, "full coherence: roll {}", roll_rms[0]);
+    assert!(
+        roll_rms[1] > 1e-4,
+        "exponential coherence: roll {}",
+        roll_rms[1]
+    );
+}

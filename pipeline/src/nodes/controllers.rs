@@ -89,7 +89,7 @@ pub const COLUMNS: [(&str, &str); 19] = [
     ("improvement_ci95_low", "% (null: fewer than 3 seeds)"),
     ("improvement_ci95_high", "% (null: fewer than 3 seeds)"),
     ("comfort", "ISO 2631-1 band (indicative)"),
-    ("model", "quarter_car"),
+    ("model", "quarter_car (half_car in mdof_lookup)"),
     ("unit", "unit of mean"),
 ];
 

@@ -33,6 +33,7 @@
 //! | `mdof_lookup_run` | compute | classification × course × seed | road (mdof_lookup_design) | half car passive, classified once or per axle: metrics per part |
 //! | `mdof_lookup` | compute | 1 | run@classification@run | each classification against the passive car: means, intervals, paired improvements |
 //! | `mdof_lookup_record` | presentation | course × recorded seed | road (mdof_lookup_design) | half car body motion, wheel hop and axle states of every classification: Parquet, `.rrd` |
+//! | `full_car_record` | presentation | course × recorded seed (full car) | — | the passive full car's bounce, pitch and roll beside the four wheels on two coherent tracks: Parquet, `.rrd` |
 //! | `mdof_lookup_report` | presentation | 1 | mdof_lookup_design, mdof_lookup | `half_car_lookup.md` |
 //! | `mdof_report` | presentation | model | mdof_bounds, mdof_quality | `<model>.md` |
 //! | `pneumatic_report` | presentation | 1 | pneumatic_schedule, pneumatic_transitions, pneumatic_deviation, pneumatic_mass_table, designs@table | `pneumatic.md` |
@@ -67,6 +68,7 @@ pub mod events;
 pub mod events_report;
 pub mod extremes;
 pub mod figures;
+pub mod full_car_record;
 pub mod ga_quality;
 pub mod grid;
 pub mod html;
@@ -104,7 +106,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 42] = [
+pub static STAGES: [StageEntry; 43] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -142,6 +144,7 @@ pub static STAGES: [StageEntry; 42] = [
     entry::<control_record::ControlRecord>(),
     entry::<mdof_report::MdofReport>(),
     entry::<mdof_lookup_record::MdofLookupRecord>(),
+    entry::<full_car_record::FullCarRecord>(),
     entry::<mdof_lookup_report::MdofLookupReport>(),
     entry::<pneumatic_report::PneumaticReport>(),
     entry::<events_report::EventsReport>(),
@@ -343,9 +346,10 @@ mod tests {
         let d = dag(&format!(
             "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000]\n{CONTROLLERS}vehicle_model: {{kind: half_car, lookup: {{record_seeds: [0]}}}}\npneumatic: {{ga: {{}}}}\n{ESTIMATION}"
         ));
-        // `events_report` expands only over a course with an event.
+        // `events_report` expands only over a course with an event,
+        // `full_car_record` only for the full car.
         let e = dag(&format!(
-            "name: t\ncourses: {{b: [{{event: bump, height_m: 0.05, length_m: 2, speed_kmh: 30, duration_s: 3}}]}}\nsweep: {{course: [b]}}\n{CONTROLLERS}"
+            "name: t\ncourses: {{b: [{{event: bump, height_m: 0.05, length_m: 2, speed_kmh: 30, duration_s: 3}}]}}\nsweep: {{course: [b]}}\n{CONTROLLERS}vehicle_model: {{kind: full_car}}\n"
         ));
         for (i, s) in STAGES.iter().enumerate() {
             assert!(
