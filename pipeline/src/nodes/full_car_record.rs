@@ -14,9 +14,10 @@
 //! (`full_car/timehistory/<course>_s<seed>.parquet`: `time_s`, the four
 //! tracks' elevations `road_<wheel>_m`, then the [`BODY_SIGNALS`] and per
 //! wheel (`LF`, `RF`, `LR`, `RR`) the [`WHEEL_SIGNALS`]) and one rerun
-//! recording (`rrd/full_car_<course>_s<seed>.rrd`): a panel each for the body's displacements (bounce, pitch,
-//! roll), its accelerations, and per signal the four wheels overlaid, the
-//! roads beneath. A presentation stage; it reads no other node.
+//! recording (`rrd/full_car_<course>_s<seed>.rrd`): panels of one unit
+//! each for the body's bounce, pitch and roll, its accelerations, per wheel
+//! signal the four wheels overlaid, and the roads beneath. A presentation
+//! stage; it reads no other node.
 
 use super::common::{SegmentP, course, segments_of};
 use crate::dag::{DagBuilder, Stage};
@@ -172,11 +173,17 @@ impl Stage for FullCarRecord {
                 .map(|n| format!("body/{n}"))
                 .collect::<Vec<_>>()
         };
+        // Panels share a unit: metres apart from radians.
         let mut views = vec![
-            View::new("body motion", body_view(&["bounce", "pitch", "roll"])),
+            View::new("bounce (m)", body_view(&["bounce"])),
+            View::new("pitch and roll (rad)", body_view(&["pitch", "roll"])),
             View::new(
-                "body accelerations",
-                body_view(&["bounce_accel", "pitch_accel", "roll_accel", "seat_accel"]),
+                "bounce and seat acceleration (m/s²)",
+                body_view(&["bounce_accel", "seat_accel"]),
+            ),
+            View::new(
+                "pitch and roll acceleration (rad/s²)",
+                body_view(&["pitch_accel", "roll_accel"]),
             ),
         ];
         for (name, _) in WHEEL_SIGNALS {
