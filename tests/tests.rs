@@ -479,8 +479,8 @@ fn failures_do_not_stop_independent_branches() {
         "invariance",
     ] {
         assert!(
-            plan.lines().any(|l| l.starts_with("  cached")
-                && l.trim_end().split_whitespace().nth(2) == Some(done)),
+            plan.lines()
+                .any(|l| l.starts_with("  cached") && l.split_whitespace().nth(2) == Some(done)),
             "{done} cached:\n{plan}"
         );
     }

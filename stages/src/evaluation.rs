@@ -108,6 +108,9 @@ fn metrics_with_wk(h: &History, wk: &[f64], parts: &[Part]) -> Vec<[f64; 5]> {
             let (a, b) = (p.start, p.end);
             let s: [&[f64]; 5] = std::array::from_fn(|j| &sig[j][a..b]);
             let mut acc = [0.0f64; 5];
+            // Index loops keep the summation order of every metric (sample
+            // by sample), on which the results' bits depend.
+            #[allow(clippy::needless_range_loop)]
             for i in 0..b - a {
                 for j in 0..5 {
                     let v = s[j][i];
@@ -313,10 +316,12 @@ mod tests {
                 r(&h.tire_deflection),
                 r(&h.unsprung_accel),
             ];
+            #[allow(clippy::needless_range_loop)]
             for j in 0..5 {
                 assert_eq!(m[k][j].to_bits(), want[j].to_bits(), "part {k} metric {j}");
             }
         }
+        #[allow(clippy::needless_range_loop)]
         for j in 0..5 {
             let ms = (m[0][j].powi(2) * 3000.0 + m[1][j].powi(2) * 2000.0) / 5000.0;
             assert!((ms.sqrt() / m[2][j] - 1.0).abs() < 1e-12, "metric {j}");

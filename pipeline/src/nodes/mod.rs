@@ -459,9 +459,9 @@ mod tests {
     /// else; without a lookup law no design stage runs.
     #[test]
     fn targets_prune_the_dag() {
-        let d = dag(&format!(
-            "name: t\ntargets: [controllers]\ncontrollers:\n  laws:\n    - {{name: p, law: passive, cs_ns_per_m: 3000}}\n    - {{name: s, law: skyhook_on_off}}\n"
-        ));
+        let d = dag(
+            "name: t\ntargets: [controllers]\ncontrollers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n    - {name: s, law: skyhook_on_off}\n",
+        );
         let mut stages: Vec<&str> = d.nodes.iter().map(|n| n.stage.name).collect();
         stages.dedup();
         assert_eq!(
