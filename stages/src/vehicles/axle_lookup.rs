@@ -381,30 +381,10 @@ pub fn simulate(
         }
         out.front_state.push(sf as u8);
         if mode == Classification::Once {
-            let target = dist[k] - l;
-            sr = if target < 0.0 {
-                s0
-            } else {
-                while j < k && dist[j + 1] <= target {
-                    j += 1;
-                }
-                out.front_state[j] as usize
-            };
+            sr = state_a_wheelbase_back(&dist, k, l, s0, &out.front_state, &mut j);
         }
         out.rear_state.push(sr as u8);
-        h.bounce.push(x[0]);
-        h.pitch.push(x[1]);
-        h.bounce_accel.push(acc[0]);
-        h.pitch_accel.push(acc[1]);
-        h.seat_accel.push(acc[0] - xs * acc[1]);
-        h.front.body_accel.push(acc[0] - a * acc[1]);
-        h.rear.body_accel.push(acc[0] + b * acc[1]);
-        h.front.suspension_deflection.push(x[0] - a * x[1] - x[2]);
-        h.rear.suspension_deflection.push(x[0] + b * x[1] - x[3]);
-        h.front.tire_deflection.push(x[2] - r0[0]);
-        h.rear.tire_deflection.push(x[3] - r0[1]);
-        h.front.unsprung_accel.push(acc[2]);
-        h.rear.unsprung_accel.push(acc[3]);
+        h.push(&x, &acc, &r0, a, b, xs);
         cur = mode_of(&mut modes, sf, sr);
         let m = modes[cur].as_ref().unwrap_or_else(|| unreachable!());
         m.disc.step(&x, &r0, &r1, &mut next);
@@ -501,6 +481,29 @@ pub fn part_metrics(
             ]
         })
         .collect()
+}
+
+/// The front axle's state where the rear wheel is at sample `k`: the
+/// state of the last sample `j` with `dist[j] <= dist[k] − l` (`dist` the
+/// distance driven \[m\], `l` the wheelbase), or `initial` before the rear
+/// reaches the start. `j` is the search's cursor, carried from sample to
+/// sample (the distance never decreases).
+pub(crate) fn state_a_wheelbase_back(
+    dist: &[f64],
+    k: usize,
+    l: f64,
+    initial: usize,
+    front: &[u8],
+    j: &mut usize,
+) -> usize {
+    let target = dist[k] - l;
+    if target < 0.0 {
+        return initial;
+    }
+    while *j < k && dist[*j + 1] <= target {
+        *j += 1;
+    }
+    front[*j] as usize
 }
 
 #[cfg(test)]

@@ -823,6 +823,28 @@ pub struct HalfCarHistory {
 }
 
 impl HalfCarHistory {
+    /// Appends one sample: `x` the displacements (bounce, pitch, front and
+    /// rear wheel), `acc` their accelerations, `r` the road under the front
+    /// and rear wheel \[m\]; `a`, `b` the axle distances from the CG and
+    /// `xs` the seat's distance ahead of it \[m\].
+    pub(crate) fn push(&mut self, x: &[f64], acc: &[f64], r: &[f64], a: f64, b: f64, xs: f64) {
+        self.bounce.push(x[0]);
+        self.pitch.push(x[1]);
+        self.bounce_accel.push(acc[0]);
+        self.pitch_accel.push(acc[1]);
+        self.seat_accel.push(acc[0] - xs * acc[1]);
+        self.front.body_accel.push(acc[0] - a * acc[1]);
+        self.rear.body_accel.push(acc[0] + b * acc[1]);
+        self.front
+            .suspension_deflection
+            .push(x[0] - a * x[1] - x[2]);
+        self.rear.suspension_deflection.push(x[0] + b * x[1] - x[3]);
+        self.front.tire_deflection.push(x[2] - r[0]);
+        self.rear.tire_deflection.push(x[3] - r[1]);
+        self.front.unsprung_accel.push(acc[2]);
+        self.rear.unsprung_accel.push(acc[3]);
+    }
+
     /// RMS metrics of the histories (the time-domain twin of
     /// [`HalfCarGrid::evaluate`]); filtered signals skip `settle` samples.
     pub fn metrics(&self, car: &HalfCar, settle: usize) -> HalfCarMetrics {
@@ -882,19 +904,7 @@ pub fn simulate(car: &HalfCar, front: &Track, rear: &Track) -> Result<HalfCarHis
         rear: AxleHistory::with_capacity(n),
     };
     run(&model, dt, &[front, rear], |_, x, acc, r| {
-        h.bounce.push(x[0]);
-        h.pitch.push(x[1]);
-        h.bounce_accel.push(acc[0]);
-        h.pitch_accel.push(acc[1]);
-        h.seat_accel.push(acc[0] - xs * acc[1]);
-        h.front.body_accel.push(acc[0] - a * acc[1]);
-        h.rear.body_accel.push(acc[0] + b * acc[1]);
-        h.front.suspension_deflection.push(x[0] - a * x[1] - x[2]);
-        h.rear.suspension_deflection.push(x[0] + b * x[1] - x[3]);
-        h.front.tire_deflection.push(x[2] - r[0]);
-        h.rear.tire_deflection.push(x[3] - r[1]);
-        h.front.unsprung_accel.push(acc[2]);
-        h.rear.unsprung_accel.push(acc[3]);
+        h.push(x, acc, r, a, b, xs);
     });
     Ok(h)
 }

@@ -388,29 +388,9 @@ pub fn simulate(
             });
         }
         out.front_state.push(sf as u8);
-        let target = dist[k] - l;
-        sr = if target < 0.0 {
-            s0
-        } else {
-            while j < k && dist[j + 1] <= target {
-                j += 1;
-            }
-            out.front_state[j] as usize
-        };
+        sr = super::axle_lookup::state_a_wheelbase_back(&dist, k, l, s0, &out.front_state, &mut j);
         out.rear_state.push(sr as u8);
-        h.bounce.push(x[0]);
-        h.pitch.push(x[1]);
-        h.bounce_accel.push(acc[0]);
-        h.pitch_accel.push(acc[1]);
-        h.seat_accel.push(acc[0] - xs * acc[1]);
-        h.front.body_accel.push(acc[0] - a * acc[1]);
-        h.rear.body_accel.push(acc[0] + b * acc[1]);
-        h.front.suspension_deflection.push(x[0] - a * x[1] - x[2]);
-        h.rear.suspension_deflection.push(x[0] + b * x[1] - x[3]);
-        h.front.tire_deflection.push(x[2] - r0[0]);
-        h.rear.tire_deflection.push(x[3] - r0[1]);
-        h.front.unsprung_accel.push(acc[2]);
-        h.rear.unsprung_accel.push(acc[3]);
+        h.push(&x, &acc, &r0, a, b, xs);
         cur = mode_of(&mut modes, sf, sr);
         let corner_x = [x[0] + b * x[1] - x[3], x[4] + b * x[5], x[3] - r0[1], x[7]];
         let ff = if law.preview {
