@@ -1,0 +1,484 @@
+//! The lake and the cache: reuse and invalidation, crashes, concurrent runs, claims, identical bytes, readers in other languages.
+
+use crate::support::*;
+
+/// A second run recomputes nothing and rewrites no lake file; changing one
+/// parameter recomputes exactly the nodes downstream of it, and `plan` says
+/// why.
+#[test]
+fn cache_reuse_and_explained_invalidation() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    let o = run_in(dir.path(), &["run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (computed, cached) = counts(&o);
+    assert_eq!(cached, 0);
+    let before: Vec<(PathBuf, std::time::SystemTime)> = lake_files(&dir.path().join("data"))
+        .into_iter()
+        .map(|p| (p.clone(), p.metadata().unwrap().modified().unwrap()))
+        .collect();
+    let o = run_in(dir.path(), &["run", exp.to_str().unwrap()]);
+    assert_eq!(counts(&o), (0, computed));
+    for (p, t) in &before {
+        assert_eq!(
+            p.metadata().unwrap().modified().unwrap(),
+            *t,
+            "{} rewritten",
+            p.display()
+        );
+    }
+
+    // Change the controller's count rule: only evaluate, the aggregates and
+    // the recordings (which re-simulate) depend on it.
+    let exp2 = write_quick_variant(dir.path(), "q.yaml", |t| {
+        t + "controller:\n  count_rule: 300\n"
+    });
+    let o = run_in(dir.path(), &["plan", exp2.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let plan: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let stale: Vec<&Value> = plan["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|n| !n["cached"].as_bool().unwrap())
+        .collect();
+    let stages: Vec<&str> = stale.iter().map(|n| n["stage"].as_str().unwrap()).collect();
+    assert!(
+        stages.iter().all(|s| [
+            "evaluate",
+            "tables",
+            "controllers",
+            "record",
+            "report",
+            "figures",
+            "html"
+        ]
+        .contains(s)),
+        "{stages:?}"
+    );
+    assert_eq!(stages.iter().filter(|s| **s == "evaluate").count(), 2);
+    let why = stale.iter().find(|n| n["stage"] == "evaluate").unwrap()["reasons"].to_string();
+    assert!(
+        why.contains("parameter controller.count_rule changed 335 → 300"),
+        "{why}"
+    );
+    let why = stale.iter().find(|n| n["stage"] == "tables").unwrap()["reasons"].to_string();
+    assert!(
+        why.contains("input evaluate@") && why.contains("changed"),
+        "{why}"
+    );
+    let o = run_in(dir.path(), &["run", exp2.to_str().unwrap()]);
+    assert_eq!(counts(&o).0, stale.len(), "{}", stderr(&o));
+}
+
+/// Starts `susplab run` on `exp` in `dir`, held at the test pause point
+/// after `after` finished nodes; returns the child and the release file.
+fn run_paused(dir: &Path, exp: &Path, after: usize, jobs: &str) -> (std::process::Child, PathBuf) {
+    let release = dir.join(format!("release-{after}"));
+    let child = bin()
+        .current_dir(dir)
+        .env("SUSPLAB_TEST_PAUSE_AFTER", after.to_string())
+        .env("SUSPLAB_TEST_PAUSE_FILE", &release)
+        .args([
+            "--data",
+            "data",
+            "-q",
+            "run",
+            exp.to_str().unwrap(),
+            "--jobs",
+            jobs,
+        ])
+        .spawn()
+        .unwrap();
+    let mut marker = release.clone().into_os_string();
+    marker.push(".paused");
+    let t0 = std::time::Instant::now();
+    while !Path::new(&marker).exists() {
+        assert!(
+            t0.elapsed().as_secs() < 120,
+            "the run never reached its pause point"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    (child, release)
+}
+
+/// `kill -9` midway, then a rerun: it completes, reuses every node finished
+/// before the kill, and no lake file is partial. The run is held at a pause
+/// point, so the kill always hits a running process (no race).
+#[test]
+fn kill_nine_midway_loses_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "k.yaml", |t| {
+        t.replace("seed: [0, 1]", "seed: {count: 6}")
+    });
+    let data = dir.path().join("data");
+    let (mut child, _release) = run_paused(dir.path(), &exp, 5, "2");
+    unsafe {
+        libc_kill(child.id() as i32, 9);
+    }
+    let status = child.wait().unwrap();
+    assert!(!status.success(), "killed while paused");
+    let mut finished = 0;
+    for p in lake_files(&data) {
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        if name.starts_with('.') {
+            continue; // a temporary file, never under a final name
+        }
+        if name.ends_with(".parquet") {
+            Lake::read_path(&p).unwrap_or_else(|e| panic!("partial file under a final name: {e}"));
+            if name.len() == 64 + ".parquet".len() {
+                finished += 1;
+            }
+        }
+    }
+    assert!(finished >= 5, "{finished} nodes finished before the kill");
+    let o = run_in(dir.path(), &["run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, cached) = counts(&o);
+    assert_eq!(cached, finished, "every finished node is reused");
+    // The killed run's claims were taken over at once (same host, dead pid).
+}
+
+/// `gc` while the thesis experiment (two seeds) is running: nothing the
+/// run made or will make is deleted, an unrelated orphan is, and the run
+/// finishes with results identical to an undisturbed run.
+#[test]
+fn gc_during_a_running_experiment() {
+    let thesis = |d: &Path| {
+        let text = std::fs::read_to_string(repo().join("experiments/thesis.yaml")).unwrap();
+        let p = d.join("thesis.yaml");
+        std::fs::write(&p, text.replace("seed: {count: 20}", "seed: {count: 2}")).unwrap();
+        p
+    };
+    let quiet = tempfile::tempdir().unwrap();
+    let exp = thesis(quiet.path());
+    let o = run_in(quiet.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    let dir = tempfile::tempdir().unwrap();
+    let exp = thesis(dir.path());
+    std::fs::create_dir_all(dir.path().join("data/lake/road")).unwrap();
+    let orphan = dir
+        .path()
+        .join("data/lake/road")
+        .join(format!("{}.parquet", "0".repeat(64)));
+    std::fs::write(&orphan, b"x").unwrap();
+    let (mut child, release) = run_paused(dir.path(), &exp, 12, "2");
+    let o = run_in(dir.path(), &["gc"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let gc_out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(!orphan.exists(), "the orphan is collected: {gc_out}");
+    assert!(
+        gc_out.contains("freed 1 files"),
+        "only the orphan goes: {gc_out}"
+    );
+    std::fs::write(&release, b"").unwrap();
+    assert!(child.wait().unwrap().success());
+    let name = "thesis";
+    let a = content_hashes(&quiet.path().join("data/experiments").join(name));
+    let b = content_hashes(&dir.path().join("data/experiments").join(name));
+    assert!(a.len() > 20, "{} tables", a.len());
+    assert_eq!(a, b);
+}
+
+/// A node that fails does not stop independent branches: they finish and
+/// are cached; the run exits 1 and lists every failed and skipped node.
+#[test]
+fn failures_do_not_stop_independent_branches() {
+    let dir = tempfile::tempdir().unwrap();
+    // No design can keep RMS suspension deflection under 0.1 mm on road D.
+    let exp = write_quick_variant(dir.path(), "f.yaml", |t| {
+        t + "selection:\n  rules:\n    - {class: D, targets: [min, ignore, min, ignore], max_suspension_rms_m: 0.0001, combine: max}\n    - {class: C, targets: [ignore, ignore, min, !near 0.333], weights: [0, 0, 1, 1]}\n    - {class: B, targets: [!near 0.667, !near 0.333, min, !near 0.667], weights: [1, 0.5, 0.5, 1]}\n    - {class: A, targets: [max, min, ignore, max]}\n"
+    });
+    let o = run_in(dir.path(), &["run", exp.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains("selection: no design of the 504.5 kg Pareto set satisfies the class D rule"),
+        "{e}"
+    );
+    for skipped in [
+        "thresholds: skipped",
+        "evaluate/504.5kg_short_s0: skipped",
+        "tables: skipped",
+        "report: skipped",
+        // The Pareto figures mark the selected designs.
+        "figures: skipped",
+    ] {
+        assert!(e.contains(skipped), "{skipped} in {e}");
+    }
+    // The branches that do not need the selection finished and are cached.
+    let plan = String::from_utf8_lossy(
+        &run_in(dir.path(), &["plan", "--verbose", exp.to_str().unwrap()]).stdout,
+    )
+    .into_owned();
+    for done in [
+        "road/short_s0",
+        "road/short_s1",
+        "grid/504.5kg",
+        "pareto/504.5kg",
+        "ga_quality/504.5kg",
+        "invariance",
+    ] {
+        assert!(
+            plan.lines()
+                .any(|l| l.starts_with("  cached") && l.split_whitespace().nth(2) == Some(done)),
+            "{done} cached:\n{plan}"
+        );
+    }
+    let o = run_in(dir.path(), &["status"]);
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("quick: failed"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+}
+
+/// Same experiment, same seeds: byte-identical Parquet files (this writer
+/// puts no timestamps in them).
+#[test]
+fn same_inputs_same_bytes() {
+    let a = tempfile::tempdir().unwrap();
+    let b = tempfile::tempdir().unwrap();
+    for d in [&a, &b] {
+        let exp = write_quick_variant(d.path(), "q.yaml", |t| t);
+        assert!(
+            run_in(d.path(), &["-q", "run", exp.to_str().unwrap()])
+                .status
+                .success()
+        );
+    }
+    let fa = lake_files(&a.path().join("data"));
+    let fb = lake_files(&b.path().join("data"));
+    assert_eq!(fa.len(), fb.len());
+    let mut compared = 0;
+    for (x, y) in fa.iter().zip(&fb) {
+        assert_eq!(x.file_name(), y.file_name());
+        if x.extension().is_some_and(|e| e == "parquet" || e == "md") {
+            assert_eq!(
+                std::fs::read(x).unwrap(),
+                std::fs::read(y).unwrap(),
+                "{}",
+                x.display()
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared > 10);
+}
+
+/// The `.rrd` recordings decode back with rerun's own reader to the number
+/// of rows logged: 100 Hz over the 60 s quick course.
+#[test]
+fn recordings_decode_to_rows_logged() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    assert!(
+        run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let rrd = dir
+        .path()
+        .join("data/experiments/quick/rrd/504.5kg_short_s0.rrd");
+    let counts = susplab::recording::rrd_row_counts(&rrd).unwrap();
+    for e in [
+        "road/elevation",
+        "passive/sprung_accel",
+        "semi_active/sprung_accel",
+        "semi_active/controller_state",
+        "passive/tire_deflection",
+    ] {
+        assert_eq!(counts.get(e).copied(), Some(6000), "{e}: {counts:?}");
+    }
+    // Named after the run; one panel per signal with both cars, the road last.
+    let layout = susplab::recording::rrd_layout(&rrd).unwrap();
+    assert_eq!(layout.recording_name.as_deref(), Some("504.5kg_short_s0"));
+    let titles: Vec<&str> = layout.views.iter().map(|v| v.title.as_str()).collect();
+    assert_eq!(titles[0], "sprung_accel");
+    assert_eq!(
+        layout.views[0].series,
+        ["passive/sprung_accel", "semi_active/sprung_accel"]
+    );
+    assert_eq!(titles.last(), Some(&"road"));
+    assert!(layout.linked_time_axes);
+}
+
+/// Python readers: every stable name reads with polars and pandas
+/// (pyarrow), provenance included. Needs `pip install polars pandas
+/// pyarrow` (done by `.ci/run`).
+#[test]
+fn python_reads_the_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    assert!(
+        run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let o = Command::new("python3")
+        .arg(repo().join("tests/python/read_lake.py"))
+        .arg(dir.path().join("data"))
+        .output()
+        .expect("python3 on PATH");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{out}\n{}", stderr(&o));
+    assert!(out.contains(" passed, 0 failed"), "{out}");
+}
+
+/// `run --node` (what a batch job runs) keeps its claim alive while its
+/// node runs: held at the test pause point for six leases, the claim is
+/// still live, then the node finishes and its claim is gone.
+#[test]
+fn run_node_renews_its_claim_while_it_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    let release = Release(dir.path().join("release"));
+    let mut child = bin()
+        .current_dir(dir.path())
+        .env("SUSPLAB_LEASE_S", "0.5")
+        .env("SUSPLAB_TEST_PAUSE_NODE", "grid/504.5kg")
+        .env("SUSPLAB_TEST_PAUSE_FILE", &release.0)
+        .args(["--data", "data", "-q", "run", exp.to_str().unwrap()])
+        .args(["--node", "grid/504.5kg"])
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while !dir.path().join("release.paused").exists() {
+        assert!(t0.elapsed().as_secs() < 60, "never paused");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    std::thread::sleep(std::time::Duration::from_secs(3));
+    let claims: Vec<PathBuf> = std::fs::read_dir(dir.path().join("data/claims"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "claim"))
+        .collect();
+    assert_eq!(claims.len(), 1, "{claims:?}");
+    let info: Value = serde_json::from_slice(&std::fs::read(&claims[0]).unwrap()).unwrap();
+    let now_ms = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_millis() as u64;
+    assert!(
+        info["expires_unix_ms"].as_u64().unwrap() > now_ms,
+        "lease lapsed while the node ran: {info}"
+    );
+    drop(release);
+    assert!(child.wait().unwrap().success());
+    assert!(!claims[0].exists(), "claim released");
+}
+
+/// A truncated lake file is reported by `plan` and recomputed by `run`;
+/// `run --node KEY` recomputes exactly one node whose inputs are present.
+#[test]
+fn corrupt_files_are_recomputed_and_single_nodes_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    assert!(
+        run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let plan: Value = serde_json::from_slice(
+        &run_in(dir.path(), &["plan", exp.to_str().unwrap(), "--json"]).stdout,
+    )
+    .unwrap();
+    let node = |stage: &str| {
+        plan["nodes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|n| n["stage"] == stage)
+            .unwrap()
+            .clone()
+    };
+    let road = node("road");
+    let path = dir
+        .path()
+        .join("data/lake/road")
+        .join(format!("{}.parquet", road["key"].as_str().unwrap()));
+    let bytes = std::fs::read(&path).unwrap();
+    std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
+    let o = run_in(dir.path(), &["plan", "--verbose", exp.to_str().unwrap()]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.contains("corrupt"), "{s}");
+    let o = run_in(dir.path(), &["run", exp.to_str().unwrap()]);
+    assert_eq!(counts(&o).0, 1, "{}", stderr(&o));
+    Lake::read_path(&path).unwrap();
+    assert_eq!(
+        std::fs::read(&path).unwrap(),
+        bytes,
+        "recomputed bytes equal the original"
+    );
+
+    let eval = node("evaluate");
+    let key = eval["key"].as_str().unwrap();
+    let epath = dir
+        .path()
+        .join("data/lake/evaluate")
+        .join(format!("{key}.parquet"));
+    std::fs::remove_file(&epath).unwrap();
+    let o = run_in(
+        dir.path(),
+        &["run", exp.to_str().unwrap(), "--node", &key[..16]],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(counts(&o).0, 1);
+    assert!(epath.exists());
+    let o = run_in(
+        dir.path(),
+        &["run", exp.to_str().unwrap(), "--node", "ffffffffffff"],
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("0 nodes match"));
+}
+
+/// Two runs of the same experiment at once on one data folder: both
+/// succeed, and every lake file is whole and identical to a lone run's.
+#[test]
+fn concurrent_runs_do_not_clobber() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    let spawn = || {
+        bin()
+            .current_dir(dir.path())
+            .args(["--data", "data", "-q", "run", exp.to_str().unwrap()])
+            .spawn()
+            .unwrap()
+    };
+    let (mut a, mut b) = (spawn(), spawn());
+    assert!(a.wait().unwrap().success() && b.wait().unwrap().success());
+    let lone = tempfile::tempdir().unwrap();
+    let exp2 = write_quick_variant(lone.path(), "q.yaml", |t| t);
+    assert!(
+        run_in(lone.path(), &["-q", "run", exp2.to_str().unwrap()])
+            .status
+            .success()
+    );
+    let (x, y) = (
+        lake_files(&dir.path().join("data")),
+        lake_files(&lone.path().join("data")),
+    );
+    assert_eq!(
+        x.iter().map(|p| p.file_name()).collect::<Vec<_>>(),
+        y.iter().map(|p| p.file_name()).collect::<Vec<_>>()
+    );
+    for (p, q) in x.iter().zip(&y) {
+        if p.extension().is_some_and(|e| e == "parquet") {
+            assert_eq!(
+                std::fs::read(p).unwrap(),
+                std::fs::read(q).unwrap(),
+                "{}",
+                p.display()
+            );
+        }
+    }
+}
+
+unsafe extern "C" {
+    #[link_name = "kill"]
+    fn libc_kill(pid: i32, sig: i32) -> i32;
+}
