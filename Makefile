@@ -135,14 +135,28 @@ robust-design: build
 thesis-check: thesis
 	$(CARGO) test $(CARGO_FLAGS) --test tests -- --ignored thesis_check_full_run
 
+## A build that recompiles nothing when nothing changed: a copy of the
+## checkout in a fresh `git init` repository (no packed-refs), built twice,
+## then once after an empty commit (tests/build/rebuild.sh; a few minutes).
+.PHONY: check-rebuild
+check-rebuild:
+	tests/build/rebuild.sh
+
 ## Timed checks kept out of the default suite.
 check-timing: build
 	$(CARGO) test $(CARGO_FLAGS) --test tests -- --ignored impossible_inputs_are_refused_in_under_a_second
 
-## Records the per-stage output digests of `quick` (tests/golden/) after a
-## deliberate change of a stage's output (bump its VERSION first).
+## Records the golden values of every study (tests/golden/values/, from
+## tests/golden/experiments/) after a deliberate change of a stage's output
+## (bump its VERSION first).
 golden: build
-	SUSPLAB_REFRESH_GOLDEN=1 $(CARGO) test $(CARGO_FLAGS) --test tests -- stage_outputs_match_their_versions
+	SUSPLAB_REFRESH_GOLDEN=1 $(CARGO) test $(CARGO_FLAGS) --test tests -- golden::
+
+## Every shipped experiment against a build of BASE (default 6494af3): the
+## published tables keep every row and value (tests/golden/all.sh).
+.PHONY: golden-all
+golden-all: build pydeps
+	tests/golden/all.sh
 
 ## The thesis as a person sees it: runs `thesis`, opens
 ## data/experiments/thesis/report.html in headless Chromium, saves a
@@ -188,9 +202,17 @@ pydeps:
 	@$(PYTHON) -c 'import polars, pandas, pyarrow' 2>/dev/null || \
 	  $(PYTHON) -m pip install --quiet --disable-pip-version-check polars pandas pyarrow
 
-## The whole test suite (unit, integration, Python readers).
+## The whole test suite (unit, integration, Python readers). Tests that
+## need a Slurm cluster or Chromium are listed as ignored, with the reason.
 test: pydeps
 	$(CARGO) test $(CARGO_FLAGS)
+
+## The tests that need what a plain machine lacks: the Slurm executor's
+## (a one-node cluster, `make slurm-up`) and the report in headless
+## Chromium (`make browserdeps`). Each fails when what it needs is missing.
+.PHONY: test-external
+test-external: pydeps
+	$(CARGO) test $(CARGO_FLAGS) --test tests -- --ignored slurm:: report_html_renders_in_chromium
 
 ## A one-node Slurm cluster on this machine (root; no systemd), for the
 ## Slurm executor and its tests; state in $SUSPLAB_SLURM_DIR (/tmp/susplab-slurm).

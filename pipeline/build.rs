@@ -5,11 +5,14 @@
 //!   node key's salt so that an upgrade that changes bits cannot reuse old
 //!   results;
 //! * `SUSPLAB_GIT_COMMIT`: the commit the binary was built from (provenance
-//!   in every lake file), read here rather than from the directory a run
-//!   happens to start in.
+//!   in every lake file), `<sha>-dirty` when the binary's sources differ
+//!   from it, empty outside a git checkout; read here rather than from the
+//!   directory a run happens to start in.
 
 use std::path::Path;
-use std::process::Command;
+
+#[path = "build/git.rs"]
+mod git;
 
 /// Crates whose floating-point results reach the lake.
 const NUMERIC: [&str; 6] = [
@@ -46,24 +49,18 @@ fn main() {
     );
     println!("cargo:rustc-env=SUSPLAB_NUMERIC_CRATES={}", found.join(","));
 
-    // The commit: HEAD, re-read whenever HEAD or a ref moves.
-    let git = root.join(".git");
-    for f in ["HEAD", "packed-refs"] {
-        println!("cargo:rerun-if-changed={}", git.join(f).display());
+    // The commit: see `git::commit` for what is watched and why.
+    let found = git::commit(&root);
+    for p in &found.watch {
+        println!("cargo:rerun-if-changed={}", p.display());
     }
-    if let Ok(head) = std::fs::read_to_string(git.join("HEAD"))
-        && let Some(r) = head.trim().strip_prefix("ref: ")
-    {
-        println!("cargo:rerun-if-changed={}", git.join(r).display());
-    }
-    let commit = Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .current_dir(&root)
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .filter(|s| s.len() == 40)
-        .unwrap_or_default();
+    let commit = found.commit;
     println!("cargo:rustc-env=SUSPLAB_GIT_COMMIT={commit}");
+    let version = std::env::var("CARGO_PKG_VERSION").expect("cargo sets CARGO_PKG_VERSION");
+    let line = if commit.is_empty() {
+        format!("{version} (no commit: built outside a git checkout)")
+    } else {
+        format!("{version} (commit {commit})")
+    };
+    println!("cargo:rustc-env=SUSPLAB_VERSION_LINE={line}");
 }

@@ -3,6 +3,7 @@
 //! `susplab` executable where the behaviour is the command line's.
 
 mod architecture;
+mod build_info;
 mod cli;
 mod controllers;
 mod golden;

@@ -16,7 +16,7 @@ use std::process::ExitCode;
 #[derive(Parser, Debug)]
 #[command(
     name = "susplab",
-    version,
+    version = env!("SUSPLAB_VERSION_LINE"),
     about = "Batch experiments for semi-active quarter-car suspensions",
     after_help = "Exit codes: 0 success, 1 a run failed (a node's error, I/O), 2 bad input (unknown flag, bad experiment file, value out of range)."
 )]
@@ -773,7 +773,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                 prov.key,
                 prov.input_keys.join(", "),
                 prov.susplab_version,
-                prov.git_commit.as_deref().unwrap_or("unknown"),
+                prov.git_commit.as_deref().unwrap_or("none recorded"),
                 prov.params_json
             );
             Ok(())

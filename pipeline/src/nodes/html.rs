@@ -626,7 +626,11 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         h,
         "<h2 id=\"provenance\">Provenance</h2>\n<table><tbody><tr><th>rendered by</th><td>susplab {}</td></tr><tr><th>commit</th><td><code>{}</code></td></tr><tr><th>experiment</th><td>{name}</td></tr><tr><th>nodes</th><td>{total}; every key is listed under “Files and node keys” and in manifest.json</td></tr></tbody></table>\n<p>Every number on this page was computed by the run; each lake file carries the same provenance in its Parquet metadata (<code>susplab show FILE</code>).</p>",
         env!("CARGO_PKG_VERSION"),
-        if commit.is_empty() { "unknown" } else { commit }
+        if commit.is_empty() {
+            "none (built outside a git checkout)"
+        } else {
+            commit
+        }
     );
     items.push(("provenance".into(), "version and commit".into()));
 
