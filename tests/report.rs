@@ -102,10 +102,10 @@ fn report_html_has_every_table_figure_and_file() {
 }
 
 /// Whether headless Chromium can be driven: Debian's chromium and
-/// chromium-driver and selenium for python3. Prints why a test skips; with
-/// `SUSPLAB_REQUIRE_BROWSER=1` (set by `.ci/run`) a missing piece fails the
-/// test instead.
-fn browser_ready(test: &str) -> bool {
+/// chromium-driver and selenium for python3; the test that needs them is
+/// ignored in the default run (with this reason) and run by
+/// `make test-external`, where a missing piece fails it.
+fn require_browser(test: &str) {
     let mut missing = vec![];
     for bin in ["/usr/bin/chromium", "/usr/bin/chromedriver"] {
         if !Path::new(bin).exists() {
@@ -119,29 +119,21 @@ fn browser_ready(test: &str) -> bool {
     if !selenium {
         missing.push("python3's selenium".into());
     }
-    if missing.is_empty() {
-        return true;
-    }
-    let why = format!("{} missing", missing.join(", "));
-    if std::env::var("SUSPLAB_REQUIRE_BROWSER").is_ok_and(|v| v == "1") {
+    if !missing.is_empty() {
         panic!(
-            "{test}: a browser is required but {why}; apt-get install chromium chromium-driver; pip install selenium"
+            "{test}: needs a browser but {} missing; make browserdeps (apt-get install chromium chromium-driver; pip install selenium)",
+            missing.join(", ")
         );
     }
-    eprintln!(
-        "SKIPPED {test}: {why} (apt-get install chromium chromium-driver; pip install selenium)"
-    );
-    false
 }
 
 /// `report.html` of `quick` in headless Chromium: no console error, no
 /// broken image, every inline SVG rendered; a screenshot in the scratch
 /// folder (tests/browser/check_report.py).
 #[test]
+#[ignore = "needs headless Chromium: make browserdeps, then make test-external"]
 fn report_html_renders_in_chromium() {
-    if !browser_ready("report_html_renders_in_chromium") {
-        return;
-    }
+    require_browser("report_html_renders_in_chromium");
     let dir = tempfile::tempdir().unwrap();
     let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
     let o = run_in(dir.path(), &["-q", "report", exp.to_str().unwrap()]);

@@ -2,10 +2,13 @@
 
 use crate::support::*;
 
-/// Whether the Slurm cluster (`make slurm-up`) answers. Prints why a test
-/// skips; with `SUSPLAB_REQUIRE_SLURM=1` (set by `.ci/run` once the cluster
-/// is up) a missing cluster fails the test instead.
-fn slurm_up(test: &str) -> bool {
+/// The Slurm tests are not in the default run: the runner lists them as
+/// ignored with the reason, and `make test-external` (which `.ci/run` calls
+/// after starting the cluster) runs them.
+///
+/// Fails the test unless the Slurm cluster (`make slurm-up`) answers: a
+/// Slurm test that runs must be able to check what it claims.
+fn require_slurm(test: &str) {
     // A node that is finishing another test's job reports `completing` for a
     // few seconds; it still takes work. A node in another state is asked
     // again for up to 30 s; a cluster that does not answer is not retried.
@@ -35,15 +38,10 @@ fn slurm_up(test: &str) -> bool {
         }
         std::thread::sleep(std::time::Duration::from_millis(500));
     };
-    match why {
-        None => true,
-        Some(why) if std::env::var("SUSPLAB_REQUIRE_SLURM").is_ok_and(|v| v == "1") => {
-            panic!("{test}: Slurm required but {why}; start it with `make slurm-up`")
-        }
-        Some(why) => {
-            eprintln!("SKIPPED {test}: {why}; start a one-node cluster with `make slurm-up`");
-            false
-        }
+    if let Some(why) = why {
+        panic!(
+            "{test}: needs a Slurm cluster but {why}; start a one-node cluster with `make slurm-up`"
+        )
     }
 }
 
@@ -71,10 +69,9 @@ fn node_count(dir: &Path, exp: &str) -> usize {
 /// `quick` through Slurm gives the same decoded results as a local run;
 /// `status` shows the jobs; a second submission submits nothing new.
 #[test]
+#[ignore = "needs a Slurm cluster: make slurm-up, then make test-external"]
 fn slurm_quick_matches_a_local_run() {
-    if !slurm_up("slurm_quick_matches_a_local_run") {
-        return;
-    }
+    require_slurm("slurm_quick_matches_a_local_run");
     let local = tempfile::tempdir().unwrap();
     let o = run_in(local.path(), &["-q", "run"]);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -117,10 +114,9 @@ fn slurm_quick_matches_a_local_run() {
 /// branches that do not need it complete; after fixing the input a
 /// re-submission finishes the experiment.
 #[test]
+#[ignore = "needs a Slurm cluster: make slurm-up, then make test-external"]
 fn slurm_failure_is_reported_and_resubmission_finishes() {
-    if !slurm_up("slurm_failure_is_reported_and_resubmission_finishes") {
-        return;
-    }
+    require_slurm("slurm_failure_is_reported_and_resubmission_finishes");
     let dir = tempfile::tempdir().unwrap();
     let exp = write_quick_variant(dir.path(), "f.yaml", |t| {
         t + "selection:\n  rules:\n    - {class: D, targets: [min, ignore, min, ignore], max_suspension_rms_m: 0.0001, combine: max}\n    - {class: C, targets: [ignore, ignore, min, !near 0.333], weights: [0, 0, 1, 1]}\n    - {class: B, targets: [!near 0.667, !near 0.333, min, !near 0.667], weights: [1, 0.5, 0.5, 1]}\n    - {class: A, targets: [max, min, ignore, max]}\n"
@@ -188,10 +184,9 @@ fn slurm_records(data: &Path, exp: &str) -> Vec<Value> {
 /// does not depend on it completes; a re-submission computes only what is
 /// missing and the results decode identical to a local run's.
 #[test]
+#[ignore = "needs a Slurm cluster: make slurm-up, then make test-external"]
 fn slurm_job_cancelled_mid_run_is_reported_and_resubmission_finishes() {
-    if !slurm_up("slurm_job_cancelled_mid_run_is_reported_and_resubmission_finishes") {
-        return;
-    }
+    require_slurm("slurm_job_cancelled_mid_run_is_reported_and_resubmission_finishes");
     let dir = tempfile::tempdir().unwrap();
     let exp = write_quick_variant(dir.path(), "quick.yaml", |t| t);
     let e = exp.to_str().unwrap();
@@ -282,10 +277,9 @@ fn slurm_job_cancelled_mid_run_is_reported_and_resubmission_finishes() {
 
 /// Two submissions of one experiment at once: every node is computed once.
 #[test]
+#[ignore = "needs a Slurm cluster: make slurm-up, then make test-external"]
 fn slurm_concurrent_submissions_compute_each_node_once() {
-    if !slurm_up("slurm_concurrent_submissions_compute_each_node_once") {
-        return;
-    }
+    require_slurm("slurm_concurrent_submissions_compute_each_node_once");
     let dir = tempfile::tempdir().unwrap();
     let exp = write_quick_variant(dir.path(), "quick.yaml", |t| t);
     let e = exp.to_str().unwrap();
@@ -343,13 +337,12 @@ fn slurm_concurrent_submissions_compute_each_node_once() {
 /// The thesis reproduction (268 nodes, 20 seeds) through Slurm gives the
 /// same decoded results, table by table, as a local run. About two minutes
 /// on the one-node cluster of a 2-core machine (README, "Overhead per
-/// node"); like the other Slurm tests it skips without a cluster, and fails
-/// without one under `SUSPLAB_REQUIRE_SLURM=1`.
+/// node"); like the other Slurm tests it is ignored in the default run and
+/// fails, run, without a cluster.
 #[test]
+#[ignore = "needs a Slurm cluster: make slurm-up, then make test-external"]
 fn slurm_thesis_matches_a_local_run() {
-    if !slurm_up("slurm_thesis_matches_a_local_run") {
-        return;
-    }
+    require_slurm("slurm_thesis_matches_a_local_run");
     let exp = repo().join("experiments/thesis.yaml");
     let e = exp.to_str().unwrap();
     let local = tempfile::tempdir().unwrap();

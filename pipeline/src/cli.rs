@@ -811,7 +811,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
         }
         Command::Docs { which } => {
             if which == "outputs" {
-                print!("{}", crate::reference::outputs_markdown());
+                print!("{}", crate::nodes::docs::outputs_markdown());
             } else {
                 print!("{}", crate::reference::markdown());
             }

@@ -59,6 +59,7 @@ pub mod control_record;
 pub mod control_run;
 pub mod controllers;
 pub mod controllers_report;
+pub mod docs;
 pub mod estimation_check;
 pub mod estimation_report;
 pub mod estimation_run;
