@@ -3,9 +3,9 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use stages::controller::{LookupSettings, Thresholds};
-use stages::estimators::count_rule::CountRule;
 use stages::estimators::psd_fit::{PsdFit, PsdFitSettings};
 use stages::estimators::rms_corrected::{RmsCorrected, RmsCorrectedSettings};
+use stages::estimators::table_rule::TableRule;
 use stages::estimators::{Conditions, RoadEstimator};
 use stages::freq::SpectralGrid;
 use stages::objectives::DesignSpace;
@@ -59,7 +59,7 @@ fn estimators(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("count_rule_100k", |b| {
         b.iter(|| {
-            let mut e = CountRule::new(LookupSettings::default(), t).unwrap();
+            let mut e = TableRule::new(LookupSettings::default(), t).unwrap();
             u.iter()
                 .map(|&x| e.update(Some(x), &at).state)
                 .sum::<usize>()

@@ -3,13 +3,13 @@
 //! ideal sensors and damper, the law at every step, on the reference car
 //! (400 / 50 kg, 20 kN/m, 250 kN/m, 300–3000 N·s/m) over 20 s of a class D
 //! road at 72 km/h, 2 kHz. Group `laws`: each law as an `AnyLaw` run by
-//! `AnyLaw::run` (one dispatch per run, the loop compiled for the law), the
+//! `closed_loop::run_any` (one dispatch per run, the loop compiled for the law), the
 //! way an experiment runner holds a law chosen at run time; group
 //! `laws_dyn`: the same laws through `&mut dyn Law` (a virtual call per
 //! step), for comparison. The plant and the law are built outside the timing.
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use stages::closed_loop::run;
+use stages::closed_loop::{run, run_any};
 use stages::controller::{LookupSettings, LookupTable, Thresholds};
 use stages::hardware::Hardware;
 use stages::laws::{
@@ -69,7 +69,7 @@ fn bench_law(g: &mut Group<'_>, name: &str, law: &AnyLaw, p: &Profile, dynamic: 
                     let l: &mut dyn Law = &mut l;
                     run(&mut plant, p, l, &Hardware::IDEAL, sink).unwrap();
                 } else {
-                    l.run(&mut plant, p, &Hardware::IDEAL, sink).unwrap();
+                    run_any(&mut plant, p, &mut l, &Hardware::IDEAL, sink).unwrap();
                 }
                 black_box(acc)
             },

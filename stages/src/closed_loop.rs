@@ -28,7 +28,7 @@
 
 use crate::error::ModelError;
 use crate::hardware::{Hardware, SensorSuite};
-use crate::laws::{AnyLaw, Law};
+use crate::laws::{AnyLaw, Law, LawVisitor};
 use crate::plant::{Command, QuarterCarPlant, QuarterPlant, QuarterSignals};
 use crate::road::Profile;
 use crate::vehicle::Vehicle;
@@ -182,6 +182,36 @@ where
     Ok(())
 }
 
+/// [`run`] for the law an [`AnyLaw`] holds, dispatched once
+/// ([`AnyLaw::visit`]): the loop is compiled for each law, its step fully
+/// inlined with the readings in registers.
+pub fn run_any<P: QuarterPlant>(
+    plant: &mut P,
+    profile: &Profile,
+    law: &mut AnyLaw,
+    hardware: &Hardware,
+    sink: impl FnMut(usize, &Sample),
+) -> Result<(), ModelError> {
+    struct Run<'a, P, S> {
+        plant: &'a mut P,
+        profile: &'a Profile,
+        hardware: &'a Hardware,
+        sink: S,
+    }
+    impl<P: QuarterPlant, S: FnMut(usize, &Sample)> LawVisitor for Run<'_, P, S> {
+        type Output = Result<(), ModelError>;
+        fn visit<L: Law>(self, law: &mut L) -> Self::Output {
+            run(self.plant, self.profile, law, self.hardware, self.sink)
+        }
+    }
+    law.visit(Run {
+        plant,
+        profile,
+        hardware,
+        sink,
+    })
+}
+
 /// Time histories of a closed-loop run, one entry per sample.
 #[derive(Debug, Clone, Default)]
 pub struct LawHistory {
@@ -251,7 +281,7 @@ pub fn simulate_law_history<L: Law + ?Sized>(
     Ok(h)
 }
 
-/// [`simulate_law_history`] for an [`AnyLaw`], through [`AnyLaw::run`]
+/// [`simulate_law_history`] for an [`AnyLaw`], through [`run_any`]
 /// (the loop compiled for the law held).
 pub fn simulate_any_history(
     vehicle: &Vehicle,
@@ -261,7 +291,7 @@ pub fn simulate_any_history(
 ) -> Result<LawHistory, ModelError> {
     let mut plant = QuarterCarPlant::new(*vehicle, &law.designs(), profile.dt)?;
     let mut h = LawHistory::with_capacity(profile.dt, profile.steps());
-    law.run(&mut plant, profile, hardware, |_, s| h.push(s))?;
+    run_any(&mut plant, profile, law, hardware, |_, s| h.push(s))?;
     Ok(h)
 }
 

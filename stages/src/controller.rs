@@ -198,19 +198,14 @@ impl LookupTable {
             }
         }
     }
-}
 
-impl Controller for LookupTable {
-    fn sample_period(&self) -> f64 {
-        1.0 / self.settings.sample_rate_hz
-    }
-
-    fn state(&self) -> usize {
-        self.state
-    }
-
-    fn update(&mut self, out: &Outputs) -> usize {
-        let u = out.unsprung_accel;
+    /// The Appendix C state machine, the one implementation of it (the
+    /// controller, [`crate::laws::LookupTableLaw`] and the road estimator
+    /// [`crate::estimators::table_rule::TableRule`] all step it): feeds one
+    /// unsprung-acceleration sample `u` \[m/s²\] and returns whether the
+    /// state was decided at this sample (the end of a deadband period; the
+    /// state may be unchanged). The new state is [`LookupTable::current`].
+    pub fn push(&mut self, u: f64) -> bool {
         let t = self.thr();
         self.window.push_back(u);
         for (count, thr) in self.above.iter_mut().zip(t) {
@@ -223,31 +218,57 @@ impl Controller for LookupTable {
             }
         }
         if self.window.len() < self.settings.window {
-            return self.state;
+            return false;
         }
         self.period += 1;
         for b in 0..3 {
             self.rougher[b] += (self.above[b] >= self.settings.count_rule) as usize;
         }
-        if self.period >= self.settings.deadband {
-            let need = self.settings.deadband;
-            let next = if self.rougher[0] >= need {
-                1
-            } else if self.rougher[1] >= need {
-                2
-            } else if self.rougher[2] >= need {
-                3
-            } else {
-                4
-            };
-            self.period = 0;
-            self.rougher = [0; 3];
-            if next != self.state {
-                self.state = next;
-                self.switches += 1;
-                self.recount();
-            }
+        if self.period < self.settings.deadband {
+            return false;
         }
+        let need = self.settings.deadband;
+        let next = if self.rougher[0] >= need {
+            1
+        } else if self.rougher[1] >= need {
+            2
+        } else if self.rougher[2] >= need {
+            3
+        } else {
+            4
+        };
+        self.period = 0;
+        self.rougher = [0; 3];
+        if next != self.state {
+            self.state = next;
+            self.switches += 1;
+            self.recount();
+        }
+        true
+    }
+
+    /// The current state, 1 = class D design … 4 = class A.
+    pub fn current(&self) -> usize {
+        self.state
+    }
+
+    /// The settings it was built with.
+    pub fn settings(&self) -> &LookupSettings {
+        &self.settings
+    }
+}
+
+impl Controller for LookupTable {
+    fn sample_period(&self) -> f64 {
+        1.0 / self.settings.sample_rate_hz
+    }
+
+    fn state(&self) -> usize {
+        self.state
+    }
+
+    fn update(&mut self, out: &Outputs) -> usize {
+        self.push(out.unsprung_accel);
         self.state
     }
 }

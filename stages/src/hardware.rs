@@ -51,12 +51,34 @@
 //! from `n` on: a law never sees the acceleration it is about to cause.
 
 use crate::error::{ModelError, non_negative, positive};
-use crate::laws::Measured;
 use crate::plant::QuarterSignals;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
+
+/// What a law ([`crate::laws::Law`]) sees at one control sample: the sensor readings and the
+/// velocity estimates of [`crate::hardware`] (the true signals with ideal
+/// sensors).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Measured {
+    /// Body acceleration `z̈_s` \[m/s²\] (body accelerometer).
+    pub body_accel: f64,
+    /// Wheel acceleration `z̈_us` \[m/s²\] (wheel accelerometer).
+    pub wheel_accel: f64,
+    /// Stroke `z_def = z_s - z_us` \[m\] (stroke sensor).
+    pub stroke: f64,
+    /// Body velocity `ż_s` \[m/s\].
+    pub body_vel: f64,
+    /// Wheel velocity `ż_us` \[m/s\].
+    pub wheel_vel: f64,
+    /// Stroke rate `ż_def` \[m/s\].
+    pub stroke_vel: f64,
+    /// Tire deflection `y = z_us - r` \[m\] from an ideal state observer
+    /// (ideal sensors); NaN when the velocities are estimated, since no
+    /// sensor measures it.
+    pub tire_deflection: f64,
+}
 
 /// Longest damper time constant accepted \[s\].
 pub const MAX_DAMPER_LAG_S: f64 = 10.0;

@@ -31,6 +31,8 @@ pub mod events;
 pub mod freq;
 pub mod ga;
 pub mod hardware;
+#[cfg(test)]
+mod invariant_points;
 pub mod iso2631;
 pub mod iso8608;
 pub mod laws;

@@ -39,13 +39,13 @@ use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
 use stages::controller::LookupSettings;
-use stages::estimators::count_rule::CountRule;
 use stages::estimators::filtered::{FilterSettings, Filtered};
 use stages::estimators::policy::{EstimatorPolicy, SpeedSchedule};
 use stages::estimators::psd_fit::{PsdFit, PsdFitSettings};
 use stages::estimators::rms_corrected::{
     RmsCorrected, RmsCorrectedSettings, unsprung_variance_per_s0,
 };
+use stages::estimators::table_rule::TableRule;
 use stages::estimators::{Conditions, RoadEstimator};
 use stages::evaluation::{self, METRICS};
 use stages::road::{Band, RoadClass};
@@ -119,7 +119,7 @@ impl EstimatorP {
                     .ok_or_else(|| NodeError::Other("count_rule without settings".into()))?;
                 let t = thresholds
                     .ok_or_else(|| NodeError::Other("count_rule without thresholds".into()))?;
-                Box::new(CountRule::new(l, t)?)
+                Box::new(TableRule::new(l, t)?)
             }
             EstimatorKind::RmsCorrected => {
                 let d = RmsCorrectedSettings::default();

@@ -1,5 +1,8 @@
-//! The thesis' count rule (§3.3, Appendix C) as a road estimator: exactly
-//! what [`crate::controller::LookupTable`] does, behind [`RoadEstimator`].
+//! A second, independent implementation of the thesis' count rule (§3.3,
+//! Appendix C) as a road estimator, compiled for tests only: the estimator
+//! that runs is [`super::table_rule::TableRule`], the controller's own state
+//! machine; the tests below hold the two against each other and against
+//! [`crate::controller::LookupTable`], sample for sample.
 //!
 //! At each sample `u` of the unsprung acceleration (100 Hz):
 //!
@@ -156,6 +159,7 @@ impl RoadEstimator for CountRule {
 #[cfg(test)]
 mod tests {
     use super::super::policy::{EstimatorPolicy, SpeedSchedule};
+    use super::super::table_rule::TableRule;
     use super::super::testkit::{self, designs, vehicle};
     use super::*;
     use crate::controller::{Controller, Switched};
@@ -205,8 +209,10 @@ mod tests {
         out
     }
 
-    /// The must-show equivalence: fed the same samples, `CountRule` and
-    /// `LookupTable` give the same state at every one of 720,000 samples,
+    /// The must-show equivalence: fed the same samples, `CountRule`,
+    /// `LookupTable` and the estimator that runs (`TableRule`, the
+    /// controller's state machine) give the same state (and `TableRule` the
+    /// same estimate as `CountRule`) at every one of 720,000 samples,
     /// without and with hysteresis and from every initial state, and the
     /// signal makes them switch often (so the check has teeth).
     #[test]
@@ -223,29 +229,37 @@ mod tests {
                 };
                 let mut lut = LookupTable::new(s, t).unwrap();
                 let mut est = CountRule::new(s, t).unwrap();
+                let mut prod = TableRule::new(s, t).unwrap();
                 for (i, &x) in u.iter().enumerate() {
                     let a = lut.update(&Outputs {
                         unsprung_accel: x,
                         ..Default::default()
                     });
-                    let b = est.update(Some(x), &at).state;
-                    assert_eq!(a, b, "sample {i}, h {h}, start {initial_state}");
+                    let e = est.update(Some(x), &at);
+                    assert_eq!(a, e.state, "sample {i}, h {h}, start {initial_state}");
+                    assert_eq!(
+                        prod.update(Some(x), &at),
+                        e,
+                        "sample {i}, h {h}, start {initial_state}"
+                    );
                 }
                 assert_eq!(lut.switches(), est.switches());
+                assert_eq!(prod.switches(), est.switches());
                 assert!(est.switches() > 40, "only {} switches", est.switches());
             }
         }
     }
 
-    /// Missing samples are skipped: interleaving `None`s leaves the state
-    /// sequence of the delivered samples unchanged.
+    /// Missing samples are skipped: interleaving `None`s into the estimator
+    /// that runs (`TableRule`) leaves the estimates of the delivered samples
+    /// those of `CountRule` fed without gaps.
     #[test]
     fn missing_samples_are_skipped() {
         let t = thesis_thresholds(504.5);
         let at = testkit::conditions(504.5, 0, 100.0);
         let u = random_signal(&t, 9);
         let mut a = CountRule::new(LookupSettings::default(), t).unwrap();
-        let mut b = CountRule::new(LookupSettings::default(), t).unwrap();
+        let mut b = TableRule::new(LookupSettings::default(), t).unwrap();
         for (i, &x) in u.iter().take(200_000).enumerate() {
             if i % 7 == 3 {
                 let e = b.update(None, &at);
@@ -255,7 +269,7 @@ mod tests {
         }
     }
 
-    /// Closed loop through the simulator: `EstimatorPolicy(CountRule)` with
+    /// Closed loop through the simulator: `EstimatorPolicy(TableRule)` with
     /// an ideal sensor against `Switched(LookupTable)` on a course that
     /// visits A, D, C and B at two speeds, without and with hysteresis and
     /// with a 2 s stiffness lag: identical state histories and bit-identical
@@ -281,7 +295,7 @@ mod tests {
             let lut = LookupTable::new(s, t).unwrap();
             let mut sw = Switched::new(lut, designs(), 1e-3, lag).unwrap();
             let reference = simulate_history(&v, &p, &mut sw).unwrap();
-            let est = CountRule::new(s, t).unwrap();
+            let est = TableRule::new(s, t).unwrap();
             let speeds = SpeedSchedule::from_course(&course, &p).unwrap();
             let mut pol = EstimatorPolicy::closed_loop(
                 est,

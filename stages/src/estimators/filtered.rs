@@ -15,7 +15,7 @@
 //! (counted in samples, delivered or missing) have passed since its last
 //! switch. The initial state has no dwell.
 //!
-//! An estimator without an `S0` estimate ([`super::count_rule::CountRule`])
+//! An estimator without an `S0` estimate ([`super::table_rule::TableRule`])
 //! takes a dwell but no hysteresis here: its own `hysteresis` setting is
 //! the thesis-style one on thresholds, and asking for both is rejected.
 //! The inner estimator is not told the filtered state: the filter changes

@@ -9,7 +9,7 @@
 //!
 //! | estimator | file | what it reads | source |
 //! |---|---|---|---|
-//! | [`count_rule::CountRule`] | `count_rule.rs` | counts of `|u|` above per-state thresholds | thesis §3.3, Appendix C |
+//! | [`table_rule::TableRule`] | `table_rule.rs` | counts of `|u|` above per-state thresholds (the controller's own state machine) | thesis §3.3, Appendix C |
 //! | [`rms_corrected::RmsCorrected`] | `rms_corrected.rs` | windowed mean square ÷ model gain at the current design, speed, mass | linear random vibration (Newland 1993, ch. 7) |
 //! | [`psd_fit::PsdFit`] | `psd_fit.rs` | Welch periodogram ÷ model FRF, bin by bin, fitted to the ISO 8608 shape | González et al. 2008; Whittle 1953; Welch 1967 |
 //!
@@ -23,11 +23,15 @@
 //! C → 2, D and rougher → 1, i.e. the boundaries C↔D, B↔C and A↔B sit at
 //! the class bounds [`CLASS_BOUNDS`] = 128, 32 and 8 × 1e-6 m³.
 
+/// A second implementation of the count rule, for tests only (module doc of
+/// [`table_rule`]).
+#[cfg(test)]
 pub mod count_rule;
 pub mod filtered;
 pub mod policy;
 pub mod psd_fit;
 pub mod rms_corrected;
+pub mod table_rule;
 
 use crate::error::ModelError;
 use crate::road::RoadClass;

@@ -19,7 +19,7 @@
 //! [`EstimatorPolicy::with_stiffness_lag`] gives the stiffness the
 //! first-order lag of [`crate::controller::Switched`].
 //!
-//! With an ideal sensor and [`super::count_rule::CountRule`] this is the
+//! With an ideal sensor and [`super::table_rule::TableRule`] this is the
 //! same loop as `Switched<LookupTable>`, step for step (tested there).
 
 use super::{Conditions, Estimate, RoadEstimator};
@@ -140,7 +140,7 @@ impl<E: RoadEstimator> EstimatorPolicy<E> {
     /// stiffness changes of the closed loop, stepped at every sensor sample
     /// as [`crate::controller::Switched`] steps it at every controller
     /// sample ([`StiffnessLag`]); the damping still switches at once. With
-    /// an ideal sensor at the controller's rate, `CountRule` under this lag
+    /// an ideal sensor at the controller's rate, `TableRule` under this lag
     /// is `Switched<LookupTable>` with the same lag, step for step.
     pub fn with_stiffness_lag(mut self, stiffness_lag_s: Option<f64>) -> Result<Self, ModelError> {
         self.lag = StiffnessLag::new(self.lag.ks(), self.sensor.sample_period(), stiffness_lag_s)?;

@@ -31,8 +31,9 @@
 //! [`AnyLaw`].
 //!
 //! **Dispatch.** [`AnyLaw`] holds any of the laws (the experiment runner's
-//! choice at run time). [`AnyLaw::run`] matches once and runs the loop
-//! compiled for that law, whose step is then fully inlined with the
+//! choice at run time). [`AnyLaw::visit`] matches once and hands the
+//! concrete law to a [`LawVisitor`]; [`crate::closed_loop::run_any`] runs
+//! the loop compiled for that law this way, whose step is then fully inlined with the
 //! readings in registers. `AnyLaw` also implements [`Law`] (a `match` per
 //! step), and any law runs through `&mut dyn Law`; both pass the readings
 //! and the command through memory on the loop's critical path, which
@@ -66,38 +67,12 @@ pub use skyhook_continuous::SkyhookContinuous;
 pub use skyhook_on_off::SkyhookOnOff;
 pub use spec::{LawSpec, LookupParts};
 
-use crate::closed_loop::{Sample, run};
 use crate::controller::LookupTable;
 use crate::error::{ModelError, non_negative, positive};
-use crate::hardware::Hardware;
+pub use crate::hardware::Measured;
 use crate::plant::Command;
-use crate::plant::QuarterPlant;
-use crate::road::Profile;
 use crate::vehicle::Suspension;
 use serde::{Deserialize, Serialize};
-
-/// What a law sees at one control sample: the sensor readings and the
-/// velocity estimates of [`crate::hardware`] (the true signals with ideal
-/// sensors).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Measured {
-    /// Body acceleration `z̈_s` \[m/s²\] (body accelerometer).
-    pub body_accel: f64,
-    /// Wheel acceleration `z̈_us` \[m/s²\] (wheel accelerometer).
-    pub wheel_accel: f64,
-    /// Stroke `z_def = z_s - z_us` \[m\] (stroke sensor).
-    pub stroke: f64,
-    /// Body velocity `ż_s` \[m/s\].
-    pub body_vel: f64,
-    /// Wheel velocity `ż_us` \[m/s\].
-    pub wheel_vel: f64,
-    /// Stroke rate `ż_def` \[m/s\].
-    pub stroke_vel: f64,
-    /// Tire deflection `y = z_us - r` \[m\] from an ideal state observer
-    /// (ideal sensors); NaN when the velocities are estimated, since no
-    /// sensor measures it.
-    pub tire_deflection: f64,
-}
 
 /// A controller of the quarter car: it names the designs it may command by
 /// index, and at every control sample turns the latest sensor readings
@@ -114,6 +89,15 @@ pub trait Law {
     /// The command for the control period that starts at control sample
     /// `tick` (0, 1, ...), from the readings `m` taken there.
     fn command(&mut self, tick: usize, m: &Measured) -> Command;
+}
+
+/// A computation generic over the law, for [`AnyLaw::visit`]: a closure
+/// cannot be generic, a trait method can.
+pub trait LawVisitor {
+    /// What the computation returns.
+    type Output;
+    /// Runs it with the concrete law.
+    fn visit<L: Law>(self, law: &mut L) -> Self::Output;
 }
 
 /// Declares [`AnyLaw`] with one variant per law, its [`Law`] forwarding
@@ -147,17 +131,12 @@ macro_rules! any_law {
         }
 
         impl AnyLaw {
-            /// [`crate::closed_loop::run`] for the law held, dispatched once:
-            /// the loop is compiled for each law, its step fully inlined.
-            pub fn run<P: QuarterPlant>(
-                &mut self,
-                plant: &mut P,
-                profile: &Profile,
-                hardware: &Hardware,
-                sink: impl FnMut(usize, &Sample),
-            ) -> Result<(), ModelError> {
+            /// Calls `f` with the law held, dispatched once: what `f` runs
+            /// is compiled for each law, its step fully inlined
+            /// ([`crate::closed_loop::run_any`] runs the loop this way).
+            pub fn visit<F: LawVisitor>(&mut self, f: F) -> F::Output {
                 match self {
-                    $(AnyLaw::$variant(l) => run(plant, profile, l, hardware, sink)),*
+                    $(AnyLaw::$variant(l) => f.visit(l)),*
                 }
             }
         }

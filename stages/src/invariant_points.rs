@@ -1,0 +1,582 @@
+//! The quarter car's two invariant points, checked for every control law
+//! under ideal and realistic hardware.
+//!
+//! **Derivation.** With the tyre linear, undamped and in contact, the two
+//! bodies' equations (module doc of [`crate::vehicle`]) are
+//!
+//! ```text
+//! ms  z̈_s  = f                      [N]   f: suspension force on the body
+//! mus z̈_us = kt (z_r - z_us) - f    [N]      (spring, damper, any law)
+//! ```
+//!
+//! and their sum no longer holds `f`:
+//!
+//! ```text
+//! ms z̈_s + mus z̈_us = kt (z_r - z_us)                                 [N]
+//! ```
+//!
+//! Whatever `f` does (switched, clipped, lagging, noisy, stiffness
+//! changes), the steady response to `z_r = Z sin ωt` has fundamental
+//! amplitudes (complex, at `ω`) `Z_s`, `Z_us` \[m\], `A_s = -ω² Z_s`
+//! \[m/s²\], and the sum holds for them:
+//! `-ω² (ms Z_s + mus Z_us) = kt (Z - Z_us)`.
+//!
+//! * At `ω₁ = √(kt/mus)` \[rad/s\] (`mus ω₁² = kt`) the `Z_us` terms cancel:
+//!   `ms A_s = kt Z`, so `|A_s| = (kt/ms) Z` \[m/s²\].
+//! * At `ω₂ = √(kt/(ms + mus))` write `Z_s = D + Z_us` (`D` the
+//!   deflection's amplitude \[m\]): `-ω₂² ms D - ω₂² (ms + mus) Z_us =
+//!   kt Z - kt Z_us`; the `Z_us` terms cancel since `(ms + mus) ω₂² = kt`,
+//!   so `D = -kt Z / (ms ω₂²) = -((ms + mus)/ms) Z`, `|D| = ((ms + mus)/ms) Z`
+//!   \[m\].
+//!
+//! For the thesis car (504.5 / 45.45 kg, `kt` 170 kN/m) `f₁ = 9.73 Hz`,
+//! `f₂ = 2.80 Hz`; with `Z = 5 mm`, `|A_s| = 1.685 m/s²` and
+//! `|D| = 5.450 mm`.
+//!
+//! **Fundamental.** Over a window of `N` samples `t_n` covering a whole
+//! number `k` of periods (`N dt ≈ k·2π/ω`, to the nearest sample) the
+//! component at `ω` is the projection onto `sin ωt`, `cos ωt`:
+//!
+//! ```text
+//! a = (2/N) Σ x[n] sin ωt_n,   b = (2/N) Σ x[n] cos ωt_n,   |X| = √(a² + b²)
+//! ```
+//!
+//! Computed here as the least-squares fit of `a sin + b cos + c` (the
+//! orthogonal projection onto `{sin, cos, 1}` on the samples), whose normal
+//! equations are `diag(N/2, N/2, N)` for exactly whole periods, so it is
+//! the formula above without the `O(1/N)` leakage of the fraction of a
+//! sample the window cannot hit, and with any mean (a mean force of a
+//! nonlinear damper shifts the stroke) kept out.
+//!
+//! **Why it is a sharp test.** Projecting the summed equation over `T =
+//! N dt` leaves only boundary terms, `(2/T)[ż e^{-iωt} + iω z e^{-iωt}]`
+//! of the window's ends: in the periodic steady state the invariants hold
+//! up to the road's first-order hold (the plant sees the sine linearly
+//! interpolated, a fundamental `Z (1 - (ω dt)²/12 + ...)`, -0.031 % at
+//! `f₁`, -0.003 % at `f₂`, both second order in `dt`). A force that leaked
+//! out of the momentum balance (a force-input path that pushed one body
+//! only) would show at once.
+//!
+//! **Left limits.** A recorded sample is the signal with the command in
+//! force over the step that ends there ([`crate::closed_loop`]): where an
+//! ideal damper's coefficient (or a spring) changes at sample `n`, the
+//! sprung acceleration jumps there by `J = -(Δks·z_def + Δc·ż_def)/ms` and
+//! the record holds the value before the jump. The sample sum then misses
+//! the integral by `J·dt/2` per jump (the trapezoidal rule on each smooth
+//! piece takes the average of the two limits), a bias of the record's
+//! fundamental of order `dt × jumps per period` that no window removes.
+//! The test therefore checks the signal's fundamental from the limits'
+//! average, and the record itself where nothing jumps, and shows the
+//! record's bias is first order in `dt`.
+//!
+//! **Decimation.** The pipeline records 100 Hz histories as every 10th
+//! sample of the 1 ms run (`n = 0, 10, 20, ...`), without an anti-alias
+//! filter. The same fit on those samples is compared with the full-rate
+//! one (the window starts on a recorded sample).
+
+use crate::closed_loop::{LawHistory, simulate_any_history};
+use crate::controller::{LookupSettings, Thresholds};
+use crate::estimators::testkit;
+use crate::hardware::{Channel, Damper, Hardware, Sensors, VelocityEstimate};
+use crate::laws::{AnyLaw, LawSpec, LookupParts, LqrWeights};
+use crate::metrics::{lift_off_count, static_tire_load};
+use crate::road::{Band, Harmonics, Profile};
+use crate::thresholds::{Placement, derive};
+use crate::vehicle::Vehicle;
+use nalgebra::{Matrix3, Vector3};
+use rayon::prelude::*;
+use std::f64::consts::TAU;
+
+/// Simulation step \[s\] (the pipeline's 1 ms).
+const DT: f64 = 1e-3;
+/// Road amplitude \[m\].
+const Z: f64 = 5e-3;
+/// Length of a run \[s\].
+const SECONDS: f64 = 60.0;
+/// Start of the analysis window \[s\]: the lookup laws decide first at
+/// about 15 s (10.02 s window + 5 s deadband at 100 Hz).
+const SETTLE: f64 = 20.0;
+/// The pipeline's record rate \[Hz\].
+const RECORD_HZ: f64 = 100.0;
+/// Relative tolerance of the invariants.
+const TOL: f64 = 0.01;
+
+/// Every how many samples the pipeline records at step `dt` (10 at 1 ms).
+fn record_every(dt: f64) -> usize {
+    (1.0 / (RECORD_HZ * dt)).round() as usize
+}
+
+/// The thesis car at 504.5 kg (`kt` 170 kN/m, no tyre damping).
+fn vehicle() -> Vehicle {
+    testkit::vehicle(504.5)
+}
+
+/// The lookup laws' inputs: Table 3-6's designs and the thresholds the
+/// thesis pipeline derives for them (class bounds, 100 km/h).
+fn lookup_parts(v: &Vehicle) -> LookupParts {
+    let designs = testkit::designs();
+    let t = derive(
+        v,
+        &designs,
+        Placement::ClassBound,
+        100.0 / 3.6,
+        Band::THESIS,
+    );
+    LookupParts {
+        settings: LookupSettings::default(),
+        thresholds: Thresholds::new(t).unwrap(),
+        designs,
+    }
+}
+
+/// Every law, as a chain: `after(None)` is the first law, `after(Some(l))`
+/// the one after `l`, `None` after the last. The match is exhaustive, so a
+/// law added to [`LawSpec`] does not compile here until it is given its
+/// parameters and a place in the chain. Parameters are the controllers
+/// experiment's (`experiments/controllers.yaml`): spring 26.4 kN/m, damper
+/// `[c_min, c_max]`; the passive law sits at the range's middle (3000 N·s/m
+/// on the thesis range, the thesis' passive car).
+fn after(law: Option<&LawSpec>, damper: [f64; 2]) -> Option<LawSpec> {
+    let ks = 26400.0;
+    let Some(law) = law else {
+        return Some(LawSpec::Passive {
+            ks,
+            cs: 0.5 * (damper[0] + damper[1]),
+        });
+    };
+    Some(match law {
+        LawSpec::Passive { .. } => LawSpec::LookupTable,
+        LawSpec::LookupTable => LawSpec::LookupSkyhook {
+            damper,
+            c_sky: 4000.0,
+        },
+        LawSpec::LookupSkyhook { .. } => LawSpec::SkyhookOnOff { ks, damper },
+        LawSpec::SkyhookOnOff { .. } => LawSpec::SkyhookContinuous {
+            ks,
+            damper,
+            c_sky: 4000.0,
+        },
+        LawSpec::SkyhookContinuous { .. } => LawSpec::GroundhookOnOff { ks, damper },
+        LawSpec::GroundhookOnOff { .. } => LawSpec::Hybrid {
+            ks,
+            damper,
+            gain: 4000.0,
+            alpha: 0.5,
+        },
+        LawSpec::Hybrid { .. } => LawSpec::Add { ks, damper },
+        LawSpec::Add { .. } => LawSpec::ShAdd {
+            ks,
+            damper,
+            crossover_hz: 1.5,
+        },
+        LawSpec::ShAdd { .. } => LawSpec::ClippedLqr {
+            ks,
+            damper,
+            weights: LqrWeights::diagonal(1.0, 1e5, 0.0, 1e-6),
+        },
+        LawSpec::ClippedLqr { .. } => return None,
+    })
+}
+
+/// The law's name from the built law itself (exhaustive over [`AnyLaw`],
+/// so a law added there does not compile here either).
+fn any_name(law: &AnyLaw) -> &'static str {
+    match law {
+        AnyLaw::Passive(_) => "passive",
+        AnyLaw::LookupTable(_) => "lookup_table",
+        AnyLaw::SkyhookOnOff(_) => "skyhook_on_off",
+        AnyLaw::SkyhookContinuous(_) => "skyhook_continuous",
+        AnyLaw::GroundhookOnOff(_) => "groundhook_on_off",
+        AnyLaw::Hybrid(_) => "hybrid",
+        AnyLaw::Add(_) => "add",
+        AnyLaw::ShAdd(_) => "sh_add",
+        AnyLaw::ClippedLqr(_) => "clipped_lqr",
+        AnyLaw::LookupSkyhook(_) => "lookup_skyhook",
+    }
+}
+
+/// Every law of the chain on `damper`.
+fn all_laws(damper: [f64; 2]) -> Vec<LawSpec> {
+    std::iter::successors(after(None, damper), |l| after(Some(l), damper)).collect()
+}
+
+/// Ideal hardware, and a realistic set: a 20 Hz damper, the law at
+/// 500 Hz, leaky-integrated velocities (0.2 Hz leak), the stroke rate
+/// low-passed at 100 Hz, noisy and biased sensors (fixed seed).
+fn hardware() -> [(&'static str, Hardware); 2] {
+    let real = Hardware {
+        damper: Damper::from_bandwidth_hz(20.0).unwrap(),
+        sensors: Sensors {
+            body_accel: Channel {
+                noise_rms: 0.02,
+                bias: 0.01,
+            },
+            wheel_accel: Channel {
+                noise_rms: 0.2,
+                bias: 0.0,
+            },
+            stroke: Channel {
+                noise_rms: 1e-5,
+                bias: 0.0,
+            },
+            velocity: VelocityEstimate::Filtered {
+                leak_hz: 0.2,
+                stroke_rate_cutoff_hz: Some(100.0),
+            },
+            seed: 4,
+        },
+        control_rate_hz: Some(500.0),
+    };
+    [("ideal", Hardware::IDEAL), ("realistic", real)]
+}
+
+/// A pure sine road `Z sin ωt` at `f` \[Hz\] on `t_n = n dt`. Its harmonics
+/// hold the one sinusoid (`Δf = f`, `k = 1`, phase 0), all
+/// [`crate::sim::stationary_state`] reads, so the run starts in the linear
+/// car's stationary response under the law's first command.
+fn sine(f: f64, seconds: f64, dt: f64) -> Profile {
+    let n = (seconds / dt).round() as usize;
+    let w = TAU * f;
+    Profile {
+        dt,
+        elevation: (0..=n).map(|i| Z * (w * i as f64 * dt).sin()).collect(),
+        segment_starts: vec![0, n],
+        harmonics: Harmonics {
+            df: f,
+            n,
+            k_lo: 1,
+            phases: vec![0.0],
+            amplitudes: vec![vec![Z]],
+            offsets: vec![0.0],
+        },
+    }
+}
+
+/// Amplitude of the component at `w` \[rad/s\] of `x[i]` sampled at
+/// `t[i]`: least-squares fit of `a sin + b cos + c` (module doc).
+fn fundamental(x: impl Iterator<Item = (f64, f64)>, w: f64) -> f64 {
+    let mut g = Matrix3::<f64>::zeros();
+    let mut r = Vector3::<f64>::zeros();
+    for (t, v) in x {
+        let (s, c) = (w * t).sin_cos();
+        let phi = Vector3::new(s, c, 1.0);
+        g += phi * phi.transpose();
+        r += phi * v;
+    }
+    let p = g.lu().solve(&r).expect("a window of a few periods");
+    p[0].hypot(p[1])
+}
+
+/// The analysis window `[n0, n0 + N)`: the largest whole number of periods
+/// from `SETTLE` to the run's end, `n0` a recorded sample.
+fn window(w: f64, steps: usize, dt: f64) -> (usize, usize) {
+    let record = record_every(dt);
+    let n0 = ((SETTLE / dt).round() as usize).next_multiple_of(record);
+    let period = TAU / w;
+    let k = (((steps - n0) as f64 * dt) / period).floor();
+    let n = (k * period / dt).round() as usize;
+    (n0, n.min(steps - n0))
+}
+
+/// Which invariant a case checks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Point {
+    /// `ω₁`: the sprung acceleration.
+    Wheel,
+    /// `ω₂`: the suspension deflection.
+    Total,
+}
+
+/// One run's measurements.
+#[derive(Debug, Clone)]
+struct Case {
+    law: &'static str,
+    damper: [f64; 2],
+    hardware: &'static str,
+    point: Point,
+    /// The analytic amplitude \[m/s² or m\].
+    expected: f64,
+    /// The fit on the recorded samples (left limits) at the full rate.
+    full: f64,
+    /// The same on every 100 Hz sample, as the pipeline records them.
+    decimated: f64,
+    /// The full-rate fit of the average of each sample's left and right
+    /// limits (the signal with the command of the step before, and of the
+    /// step after); equal to `full` for a quantity without jumps.
+    mid: f64,
+    /// Largest tyre deflection over the run, relative to the static one.
+    tyre_margin: f64,
+    lift_off: usize,
+    /// Samples of the window where the signal jumps (left and right
+    /// limits differ), per second.
+    jumps_per_s: f64,
+    /// Changes of the spring over the run, and the last one's time \[s\].
+    spring_changes: usize,
+    last_spring_change_s: f64,
+}
+
+impl Case {
+    fn err(x: f64, expected: f64) -> f64 {
+        x / expected - 1.0
+    }
+}
+
+fn measure(
+    dt: f64,
+    v: &Vehicle,
+    spec: &LawSpec,
+    damper: [f64; 2],
+    hw: (&'static str, Hardware),
+    point: Point,
+) -> Case {
+    let (ms, mus, kt) = (v.ms(), v.mus(), v.kt());
+    let (w, expected) = match point {
+        Point::Wheel => ((kt / mus).sqrt(), kt / ms * Z),
+        Point::Total => ((kt / (ms + mus)).sqrt(), (ms + mus) / ms * Z),
+    };
+    let p = sine(w / TAU, SECONDS, dt);
+    let mut law = spec.build(v, Some(&lookup_parts(v))).unwrap();
+    let name = any_name(&law);
+    assert_eq!(name, spec.law_name(), "LawSpec::build gave another law");
+    let h: LawHistory = simulate_any_history(v, &p, &mut law, &hw.1).unwrap();
+    let (n0, n) = window(w, p.steps(), dt);
+    let x: &[f64] = match point {
+        Point::Wheel => &h.sprung_accel,
+        Point::Total => &h.suspension_deflection,
+    };
+    let right = right_limits(&h, x, point, ms, hw.1.damper.is_ideal());
+    let jumps = (n0..n0 + n).filter(|&i| right[i] != x[i]).count();
+    let t = |i: usize| i as f64 * dt;
+    let full = fundamental((n0..n0 + n).map(|i| (t(i), x[i])), w);
+    let decimated = fundamental(
+        (n0..n0 + n).step_by(record_every(dt)).map(|i| (t(i), x[i])),
+        w,
+    );
+    let mid = fundamental((n0..n0 + n).map(|i| (t(i), 0.5 * (x[i] + right[i]))), w);
+    let y_max = h.tire_deflection.iter().copied().fold(f64::MIN, f64::max);
+    let changes: Vec<usize> = (1..h.ks.len())
+        .filter(|&i| h.ks[i] != h.ks[i - 1])
+        .collect();
+    Case {
+        law: name,
+        damper,
+        hardware: hw.0,
+        point,
+        expected,
+        full,
+        decimated,
+        mid,
+        tyre_margin: y_max / (static_tire_load(v) / kt),
+        lift_off: lift_off_count(v, &h.tire_deflection),
+        jumps_per_s: jumps as f64 / (n as f64 * dt),
+        spring_changes: changes.len(),
+        last_spring_change_s: changes.last().map_or(f64::NAN, |&i| t(i)),
+    }
+}
+
+/// The right limits of the recorded samples `x` (left limits: the signal
+/// with the spring and damper in force over the step ending at the
+/// sample): the same state with the spring and damper of the step from the
+/// sample. The stroke is continuous; the sprung acceleration jumps by
+/// `-(Δks·z_def + Δc·ż_def)/ms` where the spring changes, and where the
+/// coefficient changes if the damper is ideal (a lagging damper's
+/// coefficient is continuous).
+fn right_limits(h: &LawHistory, x: &[f64], point: Point, ms: f64, ideal_damper: bool) -> Vec<f64> {
+    if point == Point::Total {
+        return x.to_vec();
+    }
+    (0..x.len())
+        .map(|i| {
+            if i == 0 {
+                return x[0];
+            }
+            let dk = h.ks[i] - h.ks[i - 1];
+            let dc = if ideal_damper {
+                h.damping[i] - h.damping[i - 1]
+            } else {
+                0.0
+            };
+            x[i] - (dk * h.suspension_deflection[i] + dc * h.stroke_vel[i]) / ms
+        })
+        .collect()
+}
+
+/// Every law × two damper ranges (the thesis' 1500–4500 N·s/m and the
+/// wide 300–4500 N·s/m) × two hardware sets × both invariant points, at
+/// step `dt`, those for which `keep(hardware, point)` holds; in parallel
+/// (each run is deterministic and the order is kept).
+fn cases(dt: f64, keep: impl Fn(&str, Point) -> bool) -> Vec<Case> {
+    let v = vehicle();
+    let mut jobs = vec![];
+    for damper in [[1500.0, 4500.0], [300.0, 4500.0]] {
+        for spec in all_laws(damper) {
+            for hw in hardware() {
+                for point in [Point::Wheel, Point::Total] {
+                    if keep(hw.0, point) {
+                        jobs.push((spec, damper, hw, point));
+                    }
+                }
+            }
+        }
+    }
+    jobs.par_iter()
+        .map(|(spec, damper, hw, point)| measure(dt, &v, spec, *damper, *hw, *point))
+        .collect()
+}
+
+fn describe(c: &Case) -> String {
+    let q = match c.point {
+        Point::Wheel => "sprung acceleration amplitude at f1 [m/s²]",
+        Point::Total => "suspension deflection amplitude at f2 [m]",
+    };
+    format!(
+        "{} (damper {:?} N·s/m), {} hardware, {q}",
+        c.law, c.damper, c.hardware
+    )
+}
+
+/// Every law of [`LawSpec`] under ideal and realistic hardware at both
+/// invariant points, 1 ms:
+///
+/// * the tyre stays in compression over the whole run;
+/// * the signal's fundamental, from the average of each sample's left and
+///   right limits (the trapezoidal rule on the piecewise-smooth signal),
+///   is within 1 % of the analytic value;
+/// * the recorded samples themselves (left limits), at full rate and as
+///   the 100 Hz record, are within 1 % wherever the signal does not jump
+///   in the window: the deflection always, the acceleration of every law
+///   with the lagging damper. Where an ideal damper's coefficient jumps,
+///   the record carries a first-order bias (up to several per cent, see
+///   [`recorded_bias_at_command_changes_is_first_order_in_dt`]);
+/// * decimating to 100 Hz moves clipped LQR's estimate by less than
+///   0.05 percentage points: its record's deficit is not aliasing;
+/// * the lookup laws switch their spring during the run.
+///
+/// Prints the table of errors with `--nocapture`.
+#[test]
+fn invariant_points_hold_for_every_law() {
+    let cases = cases(DT, |_, _| true);
+    let names: Vec<&str> = all_laws([1500.0, 4500.0])
+        .iter()
+        .map(|l| l.law_name())
+        .collect();
+    let mut distinct = names.clone();
+    distinct.sort_unstable();
+    distinct.dedup();
+    // Ten laws today: a law added to `LawSpec` must be linked into `after`
+    // and counted here.
+    assert_eq!(
+        (names.len(), distinct.len()),
+        (10, 10),
+        "the chain must hold every law once: {names:?}"
+    );
+    assert_eq!(cases.len(), 2 * 10 * 2 * 2);
+    println!(
+        "law | damper | hardware | point | expected | err record 1 kHz [%] | err record 100 Hz [%] | err limits' mean [%] | jumps/s | y_max/y_static | spring changes (last at s)"
+    );
+    for c in &cases {
+        println!(
+            "{} | {:?} | {} | {:?} | {:.5e} | {:+.4} | {:+.4} | {:+.4} | {:.1} | {:.3} | {} ({:.2})",
+            c.law,
+            c.damper,
+            c.hardware,
+            c.point,
+            c.expected,
+            100.0 * Case::err(c.full, c.expected),
+            100.0 * Case::err(c.decimated, c.expected),
+            100.0 * Case::err(c.mid, c.expected),
+            c.jumps_per_s,
+            c.tyre_margin,
+            c.spring_changes,
+            c.last_spring_change_s,
+        );
+    }
+    for c in &cases {
+        let what = describe(c);
+        assert!(
+            c.tyre_margin < 1.0 && c.lift_off == 0,
+            "{what}: the tyre pulls (largest deflection {:.3} of the static one)",
+            c.tyre_margin
+        );
+        let check = |label: &str, x: f64| {
+            let e = Case::err(x, c.expected);
+            assert!(
+                e.abs() < TOL,
+                "{what}, {label}: measured {x:.6e}, expected {:.6e} ({:+.3} %)",
+                c.expected,
+                100.0 * e
+            );
+        };
+        check("mean of left and right limits at 1 kHz", c.mid);
+        if c.jumps_per_s == 0.0 {
+            check("record at 1 kHz", c.full);
+            check("record at 100 Hz", c.decimated);
+        }
+        if c.law == "clipped_lqr" {
+            let d = 100.0 * (c.decimated - c.full) / c.expected;
+            assert!(
+                d.abs() < 0.05,
+                "{what}: decimation to 100 Hz moves the estimate by {d:+.4} percentage points"
+            );
+        }
+        if c.law.starts_with("lookup") {
+            assert!(
+                c.spring_changes >= 1,
+                "{what}: the lookup table never switched"
+            );
+        }
+    }
+}
+
+/// Where an ideal damper's coefficient changes at a sample, the recorded
+/// sprung acceleration is the left limit there (the signal with the
+/// previous step's command, what a sensor reads: [`crate::closed_loop`]).
+/// A jump `J` on the sampling grid makes the sample sum miss the integral
+/// by `J·dt/2` (trapezoidal rule: the average of the two limits), so the
+/// record's fundamental carries a bias of order `dt × (jumps per period)`
+/// that no window length removes. Test: for every ideal-hardware case at
+/// `f₁` where the record and the limits' mean differ by more than 0.1 % at
+/// 1 ms, the difference halves (ratio within [1.5, 2.5]; the switching
+/// pattern itself moves a little with the step) at 0.5 ms, while the
+/// limits' mean stays within 0.1 % at both steps.
+#[test]
+fn recorded_bias_at_command_changes_is_first_order_in_dt() {
+    let ideal_wheel = |hw: &str, p: Point| hw == "ideal" && p == Point::Wheel;
+    let coarse = cases(DT, ideal_wheel);
+    let fine = cases(0.5 * DT, ideal_wheel);
+    let mut biased = 0;
+    for (a, b) in coarse.iter().zip(&fine) {
+        assert_eq!((a.law, a.damper), (b.law, b.damper));
+        let (ea, eb) = (Case::err(a.full, a.expected), Case::err(b.full, b.expected));
+        let (ma, mb) = (Case::err(a.mid, a.expected), Case::err(b.mid, b.expected));
+        println!(
+            "{} {:?}: record {:+.4} % -> {:+.4} %, limits' mean {:+.4} % -> {:+.4} % (1 ms -> 0.5 ms)",
+            a.law,
+            a.damper,
+            100.0 * ea,
+            100.0 * eb,
+            100.0 * ma,
+            100.0 * mb
+        );
+        let what = describe(a);
+        assert!(
+            ma.abs() < 1e-3 && mb.abs() < 1e-3,
+            "{what}: limits' mean {:+.4} % at 1 ms, {:+.4} % at 0.5 ms",
+            100.0 * ma,
+            100.0 * mb
+        );
+        // The jump bias alone: the record less the limits' mean.
+        let (ja, jb) = (ea - ma, eb - mb);
+        if ja.abs() > 1e-3 {
+            biased += 1;
+            let ratio = ja / jb;
+            assert!(
+                (1.5..=2.5).contains(&ratio),
+                "{what}: jump bias {:+.4} % at 1 ms, {:+.4} % at 0.5 ms (ratio {ratio:.2})",
+                100.0 * ja,
+                100.0 * jb
+            );
+        }
+    }
+    assert!(biased >= 5, "only {biased} biased cases");
+}
