@@ -482,3 +482,67 @@ unsafe extern "C" {
     #[link_name = "kill"]
     fn libc_kill(pid: i32, sig: i32) -> i32;
 }
+
+/// `gc` never deletes on doubt: with a manifest that is garbage, truncated,
+/// empty or another experiment's, or a claim that does not read, `gc` and
+/// `gc --dry-run` delete nothing and name the file; `status` lists the
+/// experiment as unreadable. With the manifest restored, `gc` runs.
+#[test]
+fn gc_deletes_nothing_on_doubt() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let data = dir.path().join("data");
+    let manifest = data.join("experiments/quick/manifest.json");
+    let good = std::fs::read(&manifest).unwrap();
+    let before = lake_files(&data);
+    assert!(before.len() > 10);
+    // A second experiment's files are what gc would remove if it guessed.
+    let other = write_quick_variant(dir.path(), "o.yaml", |t| {
+        t.replace("name: quick", "name: other")
+            .replace("seed: [0, 1]", "seed: [7]")
+    });
+    let o = run_in(dir.path(), &["-q", "run", other.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let before = lake_files(&data);
+    let cases: [(&str, &[u8]); 4] = [
+        ("garbage", b"\x00\x01 not json"),
+        ("truncated", &good[..good.len() / 2]),
+        ("empty", b""),
+        (
+            "another experiment",
+            br#"{"experiment": "someone_else", "nodes": {}}"#,
+        ),
+    ];
+    for (what, bytes) in cases {
+        std::fs::write(&manifest, bytes).unwrap();
+        for args in [&["gc", "--dry-run"][..], &["gc"][..]] {
+            let o = run_in(dir.path(), args);
+            let e = stderr(&o);
+            assert!(!o.status.success(), "{what}: {args:?} succeeded");
+            assert!(e.contains("gc deletes nothing"), "{what}: {e}");
+            assert!(e.contains("quick/manifest.json"), "{what}: {e}");
+            assert_eq!(lake_files(&data), before, "{what}: {args:?} deleted files");
+        }
+        let o = run_in(dir.path(), &["status"]);
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(out.contains("quick: manifest unreadable"), "{what}: {out}");
+        assert!(out.contains("other: complete"), "{what}: {out}");
+    }
+    std::fs::write(&manifest, &good).unwrap();
+    // A claim that does not read.
+    let claims = data.join("claims");
+    std::fs::create_dir_all(&claims).unwrap();
+    let bad = claims.join("0123abcd.claim");
+    std::fs::write(&bad, b"{ torn").unwrap();
+    let o = run_in(dir.path(), &["gc"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("0123abcd.claim"), "{}", stderr(&o));
+    assert_eq!(lake_files(&data), before);
+    std::fs::remove_file(&bad).unwrap();
+    // Nothing in doubt: gc runs, and both experiments' files stay live.
+    let o = run_in(dir.path(), &["gc"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(lake_files(&data), before);
+}

@@ -223,6 +223,28 @@ impl Claims {
             .collect()
     }
 
+    /// Claim files that exist but do not read as a claim (what `gc` must
+    /// not guess about). A claim appears complete (it is linked from a
+    /// finished temporary), so a torn one is not a write in progress.
+    pub fn unreadable(&self) -> Vec<PathBuf> {
+        let Ok(rd) = std::fs::read_dir(&self.dir) else {
+            return vec![];
+        };
+        let mut out: Vec<PathBuf> = rd
+            .flatten()
+            .filter_map(|e| {
+                let name = e.file_name().to_string_lossy().into_owned();
+                let key = name.strip_suffix(".claim")?.to_string();
+                // Read twice: a claim renewed between the listing and the
+                // read is not a doubt.
+                (self.read(&key).is_none() && e.path().exists() && self.read(&key).is_none())
+                    .then(|| e.path())
+            })
+            .collect();
+        out.sort();
+        out
+    }
+
     /// Removes dead claim files and stale temporaries; returns how many.
     pub fn sweep(&self) -> usize {
         let now = now_ms();

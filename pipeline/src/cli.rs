@@ -747,6 +747,11 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                     println!("{l}");
                 }
             }
+            for (name, why) in ws.unreadable_manifests() {
+                println!(
+                    "  {name}: manifest unreadable ({why}); `gc` deletes nothing until it is rewritten (run the experiment again) or the folder is removed"
+                );
+            }
             Ok(())
         }
         Command::Show { target } => {

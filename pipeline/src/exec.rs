@@ -175,27 +175,57 @@ impl Workspace {
     pub fn experiment_dir(&self, name: &str) -> PathBuf {
         self.data.join("experiments").join(name)
     }
-    /// Reads an experiment's manifest (empty if none).
+    /// Reads an experiment's manifest (empty if none or unreadable: a run
+    /// rewrites it; what must not guess uses [`Workspace::read_manifest`]).
     pub fn manifest(&self, name: &str) -> Manifest {
-        std::fs::read(self.experiment_dir(name).join("manifest.json"))
-            .ok()
-            .and_then(|b| serde_json::from_slice(&b).ok())
-            .unwrap_or_default()
+        self.read_manifest(name).ok().flatten().unwrap_or_default()
     }
-    /// Every experiment that has a manifest.
-    pub fn manifests(&self) -> Vec<Manifest> {
+    /// Reads an experiment's manifest: `Ok(None)` when the experiment has
+    /// no folder, an error naming the file and the cause when the folder
+    /// exists but its manifest is missing, unreadable, not a manifest, or
+    /// names another experiment.
+    pub fn read_manifest(&self, name: &str) -> Result<Option<Manifest>, String> {
+        let dir = self.experiment_dir(name);
+        if !dir.is_dir() {
+            return Ok(None);
+        }
+        let path = dir.join("manifest.json");
+        let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let m: Manifest = serde_json::from_slice(&bytes)
+            .map_err(|e| format!("{}: not a manifest ({e})", path.display()))?;
+        if m.experiment != name {
+            return Err(format!(
+                "{}: names experiment {:?}, not {name:?}",
+                path.display(),
+                m.experiment
+            ));
+        }
+        Ok(Some(m))
+    }
+    fn experiment_names(&self) -> Vec<String> {
         let Ok(rd) = std::fs::read_dir(self.data.join("experiments")) else {
             return vec![];
         };
         let mut names: Vec<String> = rd
             .filter_map(|e| e.ok())
+            .filter(|e| e.file_type().is_ok_and(|t| t.is_dir()))
             .map(|e| e.file_name().to_string_lossy().into_owned())
             .collect();
         names.sort();
         names
+    }
+    /// Every experiment whose manifest reads.
+    pub fn manifests(&self) -> Vec<Manifest> {
+        self.experiment_names()
             .iter()
-            .map(|n| self.manifest(n))
-            .filter(|m| !m.experiment.is_empty())
+            .filter_map(|n| self.read_manifest(n).ok().flatten())
+            .collect()
+    }
+    /// Every experiment folder whose manifest cannot be read, with why.
+    pub fn unreadable_manifests(&self) -> Vec<(String, String)> {
+        self.experiment_names()
+            .into_iter()
+            .filter_map(|n| self.read_manifest(&n).err().map(|e| (n, e)))
             .collect()
     }
     /// Path of a side output of a node.
@@ -1120,7 +1150,33 @@ pub struct GcReport {
 /// Deletes lake files that no manifest references and no live claim
 /// covers; temporaries only when no live claim covers their key and they
 /// are older than a lease.
+///
+/// **Never on doubt.** When a manifest or a claim that decides what is live
+/// cannot be read, nothing is deleted (dry run or not): the error names each
+/// file and how to repair or remove it.
 pub fn gc(ws: &Workspace, dry_run: bool) -> Result<GcReport, ExecError> {
+    let mut doubts: Vec<String> = ws
+        .unreadable_manifests()
+        .into_iter()
+        .map(|(name, why)| {
+            format!(
+                "{why}; run the experiment again to rewrite it (`susplab run <file of {name}>`), or remove {} if it is no longer wanted",
+                ws.experiment_dir(&name).display()
+            )
+        })
+        .collect();
+    doubts.extend(ws.claims.unreadable().into_iter().map(|p| {
+        format!(
+            "{}: not a claim; if no susplab process is running, remove it",
+            p.display()
+        )
+    }));
+    if !doubts.is_empty() {
+        return Err(ExecError::Request(format!(
+            "gc deletes nothing: what is live cannot be decided:\n  {}",
+            doubts.join("\n  ")
+        )));
+    }
     let mut keep: std::collections::HashSet<String> = ws
         .manifests()
         .into_iter()
