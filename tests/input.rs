@@ -750,3 +750,41 @@ fn half_car_preview_refuses_bad_input() {
     }
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
+
+/// The controllers' laws run on the linear quarter car alone: with a half
+/// or full car, or with the pneumatic spring, they are refused at the first
+/// law's entry (naming the law and the model) rather than silently run on
+/// the quarter car.
+#[test]
+fn controllers_on_a_model_they_cannot_drive_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let laws = "controllers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n    - {name: sky, law: skyhook_on_off}\n";
+    let cases: [(&str, String, &[&str]); 3] = [
+        (
+            "half.yaml",
+            format!("name: x\nsweep: {{seed: [0]}}\nvehicle_model:\n  kind: half_car\n{laws}"),
+            &[
+                "half.yaml:7:7",
+                "controllers.laws[0]",
+                "passive",
+                "half_car",
+                "quarter car",
+            ],
+        ),
+        (
+            "full.yaml",
+            format!("name: x\nsweep: {{seed: [0]}}\nvehicle_model:\n  kind: full_car\n{laws}"),
+            &["full.yaml:7:7", "full_car"],
+        ),
+        (
+            "pneu.yaml",
+            format!("name: x\nsweep: {{seed: [0]}}\npneumatic: {{}}\n{laws}"),
+            &["pneu.yaml:6:7", "pneumatic spring", "linear spring"],
+        ),
+    ];
+    for (name, text, expect) in cases {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        assert_refused(dir.path(), &p, name, expect);
+    }
+}

@@ -877,6 +877,28 @@ impl Experiment {
         hw.decimation(self.simulation.dt_s)
             .map_err(|e| err("controllers.hardware.control_rate_hz".into(), e))?;
         let laws = self.controller_laws()?;
+        // The laws run on the linear quarter car alone: a vehicle model or a
+        // spring they cannot drive is refused rather than silently replaced
+        // by the quarter car.
+        if let Some((name, law)) = laws.first() {
+            let other = if let Some(vm) = &self.vehicle_model {
+                Some(format!(
+                    "vehicle_model.kind {} has no per-corner adapter for the controllers' laws yet, so they would run on the linear quarter car instead; run them in an experiment without vehicle_model (the {} lookup table runs through vehicle_model.lookup.modes)",
+                    vm.kind.name(),
+                    vm.kind.name()
+                ))
+            } else if self.pneumatic.is_some() {
+                Some("the pneumatic spring has no adapter for the controllers' laws yet, so they would run on the linear spring instead; run them in an experiment without the pneumatic section".to_string())
+            } else {
+                None
+            };
+            if let Some(why) = other {
+                return Err((
+                    "controllers.laws[0]".into(),
+                    format!("law {} ({name:?}): {why}", law.law_name()),
+                ));
+            }
+        }
         for (i, m) in self.controller_masses().iter().enumerate() {
             if !self.sweep.mass_kg.contains(m) {
                 return Err((
