@@ -546,3 +546,133 @@ fn gc_deletes_nothing_on_doubt() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(lake_files(&data), before);
 }
+
+/// Rewrites the lake file at `path` with one value of its first `f64`
+/// column changed and its footer metadata (provenance, content hash) kept:
+/// a file whose values were tampered with.
+fn tamper(path: &Path) {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    use susplab::table::{ColumnData, Table};
+    let reader = SerializedFileReader::new(std::fs::File::open(path).unwrap()).unwrap();
+    let kv: Vec<_> = reader
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .cloned()
+        .unwrap_or_default()
+        .into_iter()
+        .filter(|k| k.key != "ARROW:schema")
+        .collect();
+    let (t, _, _) = Lake::read_path(path).unwrap();
+    let mut cols = t.into_columns();
+    let c = cols
+        .iter_mut()
+        .find(|c| matches!(c.data, ColumnData::F64(_)))
+        .expect("an f64 column");
+    if let ColumnData::F64(v) = &mut c.data {
+        v[0] += 1.0;
+    }
+    let batch = Table::from_columns(cols)
+        .unwrap()
+        .to_record_batch()
+        .unwrap();
+    let props = parquet::file::properties::WriterProperties::builder()
+        .set_key_value_metadata(Some(kv))
+        .build();
+    let real = std::fs::canonicalize(path).unwrap();
+    let mut w = parquet::arrow::ArrowWriter::try_new(
+        std::fs::File::create(&real).unwrap(),
+        batch.schema(),
+        Some(props),
+    )
+    .unwrap();
+    w.write(&batch).unwrap();
+    w.close().unwrap();
+}
+
+/// Verification on use: a lake file whose values were changed but whose
+/// metadata was kept passes `plan` (footers only), fails `susplab verify`,
+/// and is recomputed by the next `run`, which says so; afterwards every
+/// table is what it was and `verify` passes.
+#[test]
+fn tampered_lake_files_are_detected_and_recomputed() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/quick");
+    let before = content_hashes(&out);
+    let o = run_in(dir.path(), &["verify"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+    let target = out.join("tables_4.parquet");
+    tamper(&target);
+    // The footer still claims the old content.
+    let o = run_in(dir.path(), &["plan", exp.to_str().unwrap()]);
+    assert!(o.status.success());
+    let o = run_in(dir.path(), &["verify"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(
+        text.contains("FAILED") && text.contains("1 failed"),
+        "{text}"
+    );
+    let o = run_in(dir.path(), &["run", exp.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert!(o.status.success(), "{e}");
+    assert!(e.contains("recomputed tables"), "{e}");
+    assert!(e.contains("failed verification"), "{e}");
+    assert_eq!(content_hashes(&out), before);
+    let o = run_in(dir.path(), &["verify"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+}
+
+/// A read-only data folder still serves: with `data/` bind-mounted
+/// read-only (a user and mount namespace, `unshare -rm`, so that root's
+/// permission bypass does not hide it), a fully cached `run` and `report`
+/// exit 0 and say that the manifest could not be updated; a run that has
+/// something to compute fails.
+#[test]
+fn a_cached_run_on_a_read_only_data_folder_succeeds() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "q.yaml", |t| t);
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let other = write_quick_variant(dir.path(), "o.yaml", |t| {
+        t.replace("seed: [0, 1]", "seed: [5]")
+    });
+    let data = dir.path().join("data");
+    let bin = env!("CARGO_BIN_EXE_susplab");
+    let script = format!(
+        "set -u; mount --bind {d} {d} && mount -o remount,bind,ro {d} || exit 90; \
+         touch {d}/probe 2>/dev/null && echo WRITABLE; \
+         {bin} -q --data {d} run {e}; echo run=$?; \
+         {bin} -q --data {d} report {e}; echo report=$?; \
+         {bin} -q --data {d} run {o}; echo fresh=$?",
+        d = data.display(),
+        e = exp.display(),
+        o = other.display()
+    );
+    let o = Command::new("unshare")
+        .args(["-rm", "sh", "-c", &script])
+        .current_dir(dir.path())
+        .output()
+        .expect("unshare (util-linux) runs");
+    let out = String::from_utf8_lossy(&o.stdout);
+    let err = stderr(&o);
+    assert_ne!(
+        o.status.code(),
+        Some(90),
+        "read-only bind mount failed: {err}"
+    );
+    assert!(
+        !out.contains("WRITABLE"),
+        "the data folder was not read-only"
+    );
+    assert!(out.contains("run=0"), "{out}\n{err}");
+    assert!(out.contains("report=0"), "{out}\n{err}");
+    assert!(
+        !out.contains("fresh=0"),
+        "a run with work to do on a read-only folder succeeded: {out}"
+    );
+    assert!(err.contains("manifest.json could not be updated"), "{err}");
+}

@@ -112,6 +112,10 @@ pub enum Command {
     },
     /// Experiments with results, and lake totals.
     Status,
+    /// Decode every lake file in full and check its values against the
+    /// content hash and its provenance against its name; lists every file
+    /// that fails (exit 1 if any does). `run` recomputes such a file.
+    Verify,
     /// Schema, row count and provenance of a lake file; what any other
     /// output file is.
     Show {
@@ -552,6 +556,14 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                 warnings,
             };
             let summary = exec::run(&ws, &exp, &dag, &opts, obs.as_ref()).map_err(Failure::run)?;
+            for (label, why) in &summary.failed_verification {
+                eprintln!("susplab: recomputed {label}: its lake file failed verification ({why})");
+            }
+            if let Some(why) = &summary.manifest_not_updated {
+                eprintln!(
+                    "susplab: every result was cached and is unchanged, but manifest.json could not be updated ({why}): the data folder is read-only"
+                );
+            }
             if !cli.quiet {
                 let split: Vec<String> = summary
                     .stage_cpu_seconds
@@ -706,6 +718,42 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                 )
             );
             Ok(())
+        }
+        Command::Verify => {
+            let entries = ws.lake.list().map_err(Failure::run)?;
+            use rayon::prelude::*;
+            let bad: Vec<(std::path::PathBuf, String)> = entries
+                .par_iter()
+                .filter_map(|e| {
+                    ws.lake
+                        .read(&e.stage, &e.key)
+                        .err()
+                        .map(|err| (e.path.clone(), err.to_string()))
+                })
+                .collect();
+            for (p, why) in &bad {
+                println!("FAILED {}: {why}", p.display());
+            }
+            println!(
+                "verify: {} of {} lake files in {} check out; {} failed{}",
+                entries.len() - bad.len(),
+                entries.len(),
+                ws.lake.lake_dir().display(),
+                bad.len(),
+                if bad.is_empty() {
+                    ""
+                } else {
+                    " (the next run of an experiment that uses one recomputes it)"
+                }
+            );
+            if bad.is_empty() {
+                Ok(())
+            } else {
+                Err(Failure::run(format!(
+                    "{} lake file(s) failed verification",
+                    bad.len()
+                )))
+            }
         }
         Command::Status => {
             let entries = ws.lake.list().map_err(Failure::run)?;
@@ -951,6 +999,11 @@ fn report(
         warnings,
     };
     let summary = exec::run(ws, &exp, &dag, &opts, obs.as_ref()).map_err(Failure::run)?;
+    if let Some(why) = &summary.manifest_not_updated {
+        eprintln!(
+            "susplab: every result was cached and is unchanged, but manifest.json could not be updated ({why}): the data folder is read-only"
+        );
+    }
     if !quiet {
         eprintln!(
             "susplab: {} computed, {} cached",

@@ -365,6 +365,44 @@ pub struct Summary {
     pub stage_cpu_seconds: BTreeMap<String, f64>,
     /// Wall seconds of the run.
     pub wall_seconds: f64,
+    /// Why the manifest could not be updated, when the data folder is
+    /// read-only and nothing had to be computed (the run still succeeds:
+    /// every result was cached and is unchanged).
+    pub manifest_not_updated: Option<String>,
+    /// Nodes whose lake file the plan had as cached but whose decoded
+    /// values did not match their content hash (tampered or corrupt):
+    /// recomputed, with the reason.
+    pub failed_verification: Vec<(String, String)>,
+}
+
+/// Verification on use: every node the plan has as cached is decoded in
+/// full and its values checked against the content hash in its footer
+/// ([`Lake::read`]; `plan` itself reads footers only). A file that fails is
+/// a missing output: its node becomes stale and is recomputed. Returns the
+/// nodes that failed, with the reason.
+fn verify_cached(ws: &Workspace, dag: &Dag, plan: &mut Plan) -> Vec<(String, String)> {
+    use rayon::prelude::*;
+    let bad: Vec<(usize, String)> = plan
+        .status
+        .par_iter()
+        .enumerate()
+        .filter(|(_, s)| matches!(s, Status::Cached))
+        .filter_map(|(i, _)| {
+            let n = &dag.nodes[i];
+            ws.lake
+                .read(n.stage.name, &n.key)
+                .err()
+                .map(|e| (i, e.to_string()))
+        })
+        .collect();
+    bad.into_iter()
+        .map(|(i, e)| {
+            plan.status[i] = Status::Stale(vec![format!(
+                "lake file failed verification, recomputing: {e}"
+            )]);
+            (dag.nodes[i].label.clone(), e)
+        })
+        .collect()
 }
 
 /// A worker's private rayon pool, whose threads' CPU clocks it knows: a
@@ -556,14 +594,26 @@ pub fn run(
         return run_single(ws, exp, dag, target, opts, obs);
     }
     let t0 = Instant::now();
-    let plan = plan(ws, exp, dag, &opts.force);
+    let mut plan = plan(ws, exp, dag, &opts.force);
+    let failed_verification = verify_cached(ws, dag, &mut plan);
     let todo: Vec<bool> = plan
         .status
         .iter()
         .map(|s| matches!(s, Status::Stale(_)))
         .collect();
     let total = todo.iter().filter(|t| **t).count();
-    write_manifest(ws, exp, dag, RunState::Running, &[], None, &opts.warnings)?;
+    // A read-only data folder still serves a fully cached run: the manifest
+    // write is then the only write, and its failure is reported, not fatal.
+    let mut manifest_not_updated = None;
+    let read_only = |e: &ExecError| {
+        matches!(e, ExecError::Io { source, .. }
+            if matches!(source.kind(), std::io::ErrorKind::ReadOnlyFilesystem | std::io::ErrorKind::PermissionDenied))
+    };
+    match write_manifest(ws, exp, dag, RunState::Running, &[], None, &opts.warnings) {
+        Ok(()) => {}
+        Err(e) if total == 0 && read_only(&e) => manifest_not_updated = Some(e.to_string()),
+        Err(e) => return Err(e),
+    }
     obs.start(total, dag.nodes.len() - total);
 
     let heights = dag.heights();
@@ -703,6 +753,7 @@ pub fn run(
 
     let mut summary = Summary {
         cached: dag.nodes.len() - total,
+        failed_verification,
         ..Default::default()
     };
     let mut results = results.into_inner().unwrap_or_else(|e| e.into_inner());
@@ -724,21 +775,34 @@ pub fn run(
             }),
         }
     }
-    publish(ws, exp, dag)?;
+    match publish(ws, exp, dag) {
+        Ok(()) => {}
+        Err(e) if total == 0 && read_only(&e) => {
+            manifest_not_updated.get_or_insert_with(|| e.to_string());
+        }
+        Err(e) => return Err(e),
+    }
     let state = if failures.is_empty() {
         RunState::Complete
     } else {
         RunState::Failed
     };
-    write_manifest(
-        ws,
-        exp,
-        dag,
-        state,
-        &failures,
-        Some(crate::claims::now_ms()),
-        &opts.warnings,
-    )?;
+    if manifest_not_updated.is_none() {
+        match write_manifest(
+            ws,
+            exp,
+            dag,
+            state,
+            &failures,
+            Some(crate::claims::now_ms()),
+            &opts.warnings,
+        ) {
+            Ok(()) => {}
+            Err(e) if total == 0 && read_only(&e) => manifest_not_updated = Some(e.to_string()),
+            Err(e) => return Err(e),
+        }
+    }
+    summary.manifest_not_updated = manifest_not_updated;
     summary.wall_seconds = t0.elapsed().as_secs_f64();
     if failures.is_empty() {
         Ok(summary)

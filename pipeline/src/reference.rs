@@ -231,7 +231,6 @@ mod tests {
              \x20   {event: measured, file: ../experiments/profiles/generated.csv, track: left, speed_kmh: 72, duration_s: 3}]}\n\
              sweep: {course: [iso]}\n\
              targets: [controllers]\n\
-             pneumatic: {volume_factors: [1.25], ga: {nominal_mass_kg: 504.5}}\n\
              controllers:\n  baseline: p\n  damper_ns_per_m: [300, 3000]\n  ks_n_per_m: 20000\n  mass_kg: [504.5]\n\
              \x20 hardware: {control_rate_hz: 500, damper_bandwidth_hz: 20}\n\
              \x20 laws:\n\
@@ -240,7 +239,6 @@ mod tests {
              \x20   - {name: h, law: hybrid, gain_ns_per_m: 2500, alpha: 0.5}\n\
              \x20   - {name: a, law: sh_add, crossover_hz: 1.5}\n\
              \x20   - {name: q, law: clipped_lqr, lqr: {q_accel: 1, q_tire: 1, q_stroke: 0, r: 1.0e-6}}\n\
-             vehicle_model: {kind: full_car}\n\
              estimation:\n  courses: [iso]\n  mass_kg: [504.5]\n  seeds: {count: 2, start: 0}\n  loops: [closed, open]\n\
              \x20 open_loop_design: B\n  baseline: t\n  check: {duration_s: 100, seeds: 2}\n\
              \x20 sensors:\n    - {name: i, noise_rms_m_s2: 0.1, bias_mg: 10, bits: 16, range_g: 16, sample_rate_hz: 100, dropout: {start_s: 1, duration_s: 1, mode: stuck}}\n\
@@ -252,6 +250,20 @@ mod tests {
         .unwrap();
         leaves(
             &serde_json::to_value(full).unwrap(),
+            String::new(),
+            &mut paths,
+        );
+        // The pneumatic spring and a vehicle model, which the controllers'
+        // laws do not run on: their own experiment.
+        let models = Experiment::parse(
+            "name: models\n\
+             pneumatic: {volume_factors: [1.25], ga: {nominal_mass_kg: 504.5}}\n\
+             vehicle_model: {kind: full_car}\n",
+            std::path::Path::new("models.yaml"),
+        )
+        .unwrap();
+        leaves(
+            &serde_json::to_value(models).unwrap(),
             String::new(),
             &mut paths,
         );

@@ -345,13 +345,19 @@ mod tests {
     #[test]
     fn dispatch_table_is_complete() {
         let d = dag(&format!(
-            "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000]\n{CONTROLLERS}vehicle_model: {{kind: half_car, lookup: {{record_seeds: [0]}}}}\npneumatic: {{ga: {{}}}}\n{ESTIMATION}"
+            "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000]\n{CONTROLLERS}{ESTIMATION}"
         ));
+        // The controllers' laws run on the linear quarter car only (a
+        // vehicle model or the pneumatic spring beside them is refused).
+        let h = dag(
+            "name: t\nvehicle_model: {kind: half_car, lookup: {record_seeds: [0]}}\npneumatic: {ga: {}}\n",
+        );
         // `events_report` expands only over a course with an event,
         // `full_car_record` only for the full car.
         let e = dag(&format!(
-            "name: t\ncourses: {{b: [{{event: bump, height_m: 0.05, length_m: 2, speed_kmh: 30, duration_s: 3}}]}}\nsweep: {{course: [b]}}\n{CONTROLLERS}vehicle_model: {{kind: full_car}}\n"
+            "name: t\ncourses: {{b: [{{event: bump, height_m: 0.05, length_m: 2, speed_kmh: 30, duration_s: 3}}]}}\nsweep: {{course: [b]}}\n{CONTROLLERS}"
         ));
+        let f = dag("name: t\nvehicle_model: {kind: full_car}\n");
         for (i, s) in STAGES.iter().enumerate() {
             assert!(
                 STAGES[..i].iter().all(|o| o.name != s.name),
@@ -361,7 +367,9 @@ mod tests {
             assert!(
                 d.nodes
                     .iter()
+                    .chain(&h.nodes)
                     .chain(&e.nodes)
+                    .chain(&f.nodes)
                     .any(|n| n.stage.name == s.name),
                 "{} expands nothing",
                 s.name
