@@ -203,9 +203,10 @@ pydeps:
 	  $(PYTHON) -m pip install --quiet --disable-pip-version-check polars pandas pyarrow
 
 ## The whole test suite (unit, integration, Python readers). Tests that
-## need a Slurm cluster or Chromium are listed as ignored, with the reason.
+## need a Slurm cluster or Chromium, or that are timed or read a full run's
+## outputs, are not run: the suite ends by listing them with the reason.
 test: pydeps
-	$(CARGO) test $(CARGO_FLAGS)
+	tests/run_suite.sh $(CARGO) test $(CARGO_FLAGS)
 
 ## The tests that need what a plain machine lacks: the Slurm executor's
 ## (a one-node cluster, `make slurm-up`) and the report in headless

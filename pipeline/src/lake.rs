@@ -1160,7 +1160,7 @@ mod tests {
     /// `SUSPLAB_READ_LAKE_PY`). Needs python3 with polars, pandas and
     /// pyarrow: `cargo test -- --ignored python_reader`.
     #[test]
-    #[ignore]
+    #[ignore = "needs python3 with polars, pandas, pyarrow (make pydeps): cargo test -p susplab --lib -- --ignored python_reader"]
     fn python_reader_accepts_lake_files() {
         let dir = tempfile::tempdir().unwrap();
         let lake = Lake::new(dir.path());

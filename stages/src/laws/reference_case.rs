@@ -119,7 +119,7 @@ fn metrics(v: &Vehicle, p: &Profile, law: &mut AnyLaw) -> [f64; 2] {
 /// project): skyhook-type laws improve comfort, groundhook on-off is
 /// within a few percent of the hard damper on both metrics.
 #[test]
-#[ignore]
+#[ignore = "prints the reference case's table, a few seconds: cargo test --release -p susplab-stages reference_case -- --ignored --nocapture"]
 fn reference_case() {
     let v = Vehicle::new(400.0, 50.0, 250e3).unwrap();
     let seeds = 8;
