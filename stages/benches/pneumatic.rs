@@ -11,23 +11,39 @@
 //! * `rk4_flow`: the RK4 reference integrator (four force evaluations);
 //! * `powf_pair`: just the two `powf` of one force evaluation, to show
 //!   where the time goes.
+//!
+//! Group `closed_loop_1ms`: continuous skyhook (26.4 kN/m, 1500–4500
+//! N·s/m, `c_sky` 4000 N·s/m, a coefficient every step) through
+//! `closed_loop::run` with ideal hardware over the same road, on the
+//! pneumatic plant (`PneumaticPlant`, flow valving with load holding: the
+//! coefficient path of `stages::pneumatic::plant`) and on the linear plant
+//! (`QuarterCarPlant`) for comparison; plant and law built outside the
+//! timing.
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use stages::pneumatic::{DualChamberSpring, Integrator, PneumaticCar, Stepper, Valves, Valving};
-use stages::road::{Band, Course, Segment, synthesize};
+use stages::closed_loop::{Sample, run};
+use stages::hardware::Hardware;
+use stages::laws::{DamperRange, Law, SkyhookContinuous};
+use stages::plant::{QuarterCarPlant, QuarterPlant};
+use stages::pneumatic::{
+    DualChamberSpring, Integrator, PneumaticCar, PneumaticPlant, Stepper, Valves, Valving,
+};
+use stages::road::{Band, Course, Profile, Segment, synthesize};
 use stages::sim::Discrete;
 use stages::vehicle::{QuarterCar, Suspension, Vehicle};
 use std::hint::black_box;
 
 const STEPS: usize = 10_000;
 
-fn road() -> Vec<f64> {
+fn profile() -> Profile {
     let course = Course {
         segments: vec![Segment::new(256e-6, 100.0, STEPS as f64 * 1e-3).unwrap()],
     };
-    synthesize(&course, 1e-3, Band::THESIS, 4)
-        .unwrap()
-        .elevation
+    synthesize(&course, 1e-3, Band::THESIS, 4).unwrap()
+}
+
+fn road() -> Vec<f64> {
+    profile().elevation
 }
 
 fn stepper(valving: Valving, integrator: Integrator) -> Stepper {
@@ -117,5 +133,57 @@ fn steps(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, steps);
+/// `law` on `plant` over `p` through the closed loop (module doc).
+fn bench_closed_loop<P: QuarterPlant>(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    plant: &mut P,
+    law: &SkyhookContinuous,
+    p: &Profile,
+) {
+    g.bench_function(name, |b| {
+        b.iter_batched(
+            || *law,
+            |mut l| {
+                let mut acc = 0.0;
+                let sink = |_: usize, s: &Sample| {
+                    acc += s.signals.outputs.sprung_accel * s.signals.outputs.sprung_accel
+                };
+                run(plant, p, &mut l, &Hardware::IDEAL, sink).unwrap();
+                black_box(acc)
+            },
+            BatchSize::SmallInput,
+        )
+    });
+}
+
+fn closed_loop(c: &mut Criterion) {
+    let p = profile();
+    let v = Vehicle::new(504.5, 45.45, 170e3).unwrap();
+    let range = DamperRange::new(1500.0, 4500.0).unwrap();
+    let law = SkyhookContinuous::new(26400.0, range, 4000.0).unwrap();
+    let mut g = c.benchmark_group("closed_loop_1ms");
+    g.throughput(Throughput::Elements(p.steps() as u64));
+    let car = PneumaticCar::new(
+        v,
+        DualChamberSpring::passenger_car(),
+        Valving::Flow(Valves::reference_set().with_load_holding(true)),
+        Integrator::Exponential,
+        1,
+    )
+    .unwrap();
+    let mut pneumatic = PneumaticPlant::new(&car, &law.designs(), p.dt).unwrap();
+    bench_closed_loop(
+        &mut g,
+        "pneumatic_skyhook_continuous",
+        &mut pneumatic,
+        &law,
+        &p,
+    );
+    let mut linear = QuarterCarPlant::new(v, &law.designs(), p.dt).unwrap();
+    bench_closed_loop(&mut g, "linear_skyhook_continuous", &mut linear, &law, &p);
+    g.finish();
+}
+
+criterion_group!(benches, steps, closed_loop);
 criterion_main!(benches);

@@ -23,6 +23,11 @@
 //! The run starts in the stationary response to the first segment of the
 //! car under the law's initial command ([`QuarterPlant::stationary_state`]).
 //!
+//! The loop is generic over the plant: the same laws run on the pneumatic
+//! quarter car ([`crate::pneumatic::PneumaticPlant`]), where the lookup
+//! table and the passive law reproduce [`crate::pneumatic::simulate_pneumatic`]
+//! bit for bit in turn ([`plant_history`] records any plant's run).
+//!
 //! [`Passive`]: crate::laws::Passive
 //! [`LookupTableLaw`]: crate::laws::LookupTableLaw
 
@@ -267,6 +272,33 @@ impl LawHistory {
     }
 }
 
+/// Runs `law` on `plant` ([`run`]) and records every sample. `plant` must
+/// hold the law's designs in the law's order (any [`QuarterPlant`]: the
+/// linear car, the pneumatic car of [`crate::pneumatic::PneumaticPlant`]).
+pub fn plant_history<P: QuarterPlant, L: Law + ?Sized>(
+    plant: &mut P,
+    profile: &Profile,
+    law: &mut L,
+    hardware: &Hardware,
+) -> Result<LawHistory, ModelError> {
+    let mut h = LawHistory::with_capacity(profile.dt, profile.steps());
+    run(plant, profile, law, hardware, |_, s| h.push(s))?;
+    Ok(h)
+}
+
+/// [`plant_history`] for an [`AnyLaw`], through [`run_any`] (the loop
+/// compiled for the law held).
+pub fn plant_any_history<P: QuarterPlant>(
+    plant: &mut P,
+    profile: &Profile,
+    law: &mut AnyLaw,
+    hardware: &Hardware,
+) -> Result<LawHistory, ModelError> {
+    let mut h = LawHistory::with_capacity(profile.dt, profile.steps());
+    run_any(plant, profile, law, hardware, |_, s| h.push(s))?;
+    Ok(h)
+}
+
 /// Builds the plant for `law` on `vehicle` at the profile's step, runs it
 /// ([`run`]) and records every sample.
 pub fn simulate_law_history<L: Law + ?Sized>(
@@ -276,9 +308,7 @@ pub fn simulate_law_history<L: Law + ?Sized>(
     hardware: &Hardware,
 ) -> Result<LawHistory, ModelError> {
     let mut plant = QuarterCarPlant::new(*vehicle, &law.designs(), profile.dt)?;
-    let mut h = LawHistory::with_capacity(profile.dt, profile.steps());
-    run(&mut plant, profile, law, hardware, |_, s| h.push(s))?;
-    Ok(h)
+    plant_history(&mut plant, profile, law, hardware)
 }
 
 /// [`simulate_law_history`] for an [`AnyLaw`], through [`run_any`]
@@ -290,9 +320,7 @@ pub fn simulate_any_history(
     hardware: &Hardware,
 ) -> Result<LawHistory, ModelError> {
     let mut plant = QuarterCarPlant::new(*vehicle, &law.designs(), profile.dt)?;
-    let mut h = LawHistory::with_capacity(profile.dt, profile.steps());
-    run_any(&mut plant, profile, law, hardware, |_, s| h.push(s))?;
-    Ok(h)
+    plant_any_history(&mut plant, profile, law, hardware)
 }
 
 #[cfg(test)]

@@ -75,13 +75,14 @@
 //! one (the window starts on a recorded sample).
 
 use crate::closed_loop::{LawHistory, simulate_any_history};
-use crate::controller::{LookupSettings, Thresholds};
 use crate::estimators::testkit;
 use crate::hardware::{Channel, Damper, Hardware, Sensors, VelocityEstimate};
-use crate::laws::{AnyLaw, LawSpec, LookupParts, LqrWeights};
+use crate::laws::testkit::{ANY_LAWS, all_laws, any_name, lookup_parts};
+use crate::laws::{AnyLaw, LawSpec};
 use crate::metrics::{lift_off_count, static_tire_load};
-use crate::road::{Band, Harmonics, Profile};
-use crate::thresholds::{Placement, derive};
+use crate::pneumatic::plant::testkit::{thesis_car, thesis_flow};
+use crate::pneumatic::simulate_pneumatic_any;
+use crate::road::{Harmonics, Profile};
 use crate::vehicle::Vehicle;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
@@ -111,93 +112,45 @@ fn vehicle() -> Vehicle {
     testkit::vehicle(504.5)
 }
 
-/// The lookup laws' inputs: Table 3-6's designs and the thresholds the
-/// thesis pipeline derives for them (class bounds, 100 km/h).
-fn lookup_parts(v: &Vehicle) -> LookupParts {
-    let designs = testkit::designs();
-    let t = derive(
-        v,
-        &designs,
-        Placement::ClassBound,
-        100.0 / 3.6,
-        Band::THESIS,
-    );
-    LookupParts {
-        settings: LookupSettings::default(),
-        thresholds: Thresholds::new(t).unwrap(),
-        designs,
+/// The plant a case runs on: the invariants hold for any suspension force
+/// between the bodies, so the same check serves both.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Model {
+    /// The linear quarter car ([`crate::plant::QuarterCarPlant`]).
+    Linear,
+    /// The thesis car on its documented dual-chamber pneumatic spring
+    /// (`experiments/pneumatic.yaml`: flow valving with load holding,
+    /// exponential integrator, [`crate::pneumatic::PneumaticPlant`]).
+    Pneumatic,
+}
+
+impl Model {
+    fn name(self) -> &'static str {
+        match self {
+            Model::Linear => "linear",
+            Model::Pneumatic => "pneumatic",
+        }
     }
-}
 
-/// Every law, as a chain: `after(None)` is the first law, `after(Some(l))`
-/// the one after `l`, `None` after the last. The match is exhaustive, so a
-/// law added to [`LawSpec`] does not compile here until it is given its
-/// parameters and a place in the chain. Parameters are the controllers
-/// experiment's (`experiments/controllers.yaml`): spring 26.4 kN/m, damper
-/// `[c_min, c_max]`; the passive law sits at the range's middle (3000 N·s/m
-/// on the thesis range, the thesis' passive car).
-fn after(law: Option<&LawSpec>, damper: [f64; 2]) -> Option<LawSpec> {
-    let ks = 26400.0;
-    let Some(law) = law else {
-        return Some(LawSpec::Passive {
-            ks,
-            cs: 0.5 * (damper[0] + damper[1]),
-        });
-    };
-    Some(match law {
-        LawSpec::Passive { .. } => LawSpec::LookupTable,
-        LawSpec::LookupTable => LawSpec::LookupSkyhook {
-            damper,
-            c_sky: 4000.0,
-        },
-        LawSpec::LookupSkyhook { .. } => LawSpec::SkyhookOnOff { ks, damper },
-        LawSpec::SkyhookOnOff { .. } => LawSpec::SkyhookContinuous {
-            ks,
-            damper,
-            c_sky: 4000.0,
-        },
-        LawSpec::SkyhookContinuous { .. } => LawSpec::GroundhookOnOff { ks, damper },
-        LawSpec::GroundhookOnOff { .. } => LawSpec::Hybrid {
-            ks,
-            damper,
-            gain: 4000.0,
-            alpha: 0.5,
-        },
-        LawSpec::Hybrid { .. } => LawSpec::Add { ks, damper },
-        LawSpec::Add { .. } => LawSpec::ShAdd {
-            ks,
-            damper,
-            crossover_hz: 1.5,
-        },
-        LawSpec::ShAdd { .. } => LawSpec::ClippedLqr {
-            ks,
-            damper,
-            weights: LqrWeights::diagonal(1.0, 1e5, 0.0, 1e-6),
-        },
-        LawSpec::ClippedLqr { .. } => return None,
-    })
-}
-
-/// The law's name from the built law itself (exhaustive over [`AnyLaw`],
-/// so a law added there does not compile here either).
-fn any_name(law: &AnyLaw) -> &'static str {
-    match law {
-        AnyLaw::Passive(_) => "passive",
-        AnyLaw::LookupTable(_) => "lookup_table",
-        AnyLaw::SkyhookOnOff(_) => "skyhook_on_off",
-        AnyLaw::SkyhookContinuous(_) => "skyhook_continuous",
-        AnyLaw::GroundhookOnOff(_) => "groundhook_on_off",
-        AnyLaw::Hybrid(_) => "hybrid",
-        AnyLaw::Add(_) => "add",
-        AnyLaw::ShAdd(_) => "sh_add",
-        AnyLaw::ClippedLqr(_) => "clipped_lqr",
-        AnyLaw::LookupSkyhook(_) => "lookup_skyhook",
+    fn run(self, v: &Vehicle, p: &Profile, law: &mut AnyLaw, hw: &Hardware) -> LawHistory {
+        match self {
+            Model::Linear => simulate_any_history(v, p, law, hw).unwrap(),
+            Model::Pneumatic => {
+                simulate_pneumatic_any(&thesis_car(*v, thesis_flow()), p, law, hw).unwrap()
+            }
+        }
     }
-}
 
-/// Every law of the chain on `damper`.
-fn all_laws(damper: [f64; 2]) -> Vec<LawSpec> {
-    std::iter::successors(after(None, damper), |l| after(Some(l), damper)).collect()
+    /// Whether a change of the commanded spring steps the spring force at
+    /// the sample: the linear car's `ks` switches at once (by `-Δks·z_def`);
+    /// the pneumatic charge flows through the valves, so its force is
+    /// continuous and only the damper jumps.
+    fn spring_steps(self) -> bool {
+        match self {
+            Model::Linear => true,
+            Model::Pneumatic => false,
+        }
+    }
 }
 
 /// Ideal hardware, and a realistic set: a 20 Hz damper, the law at
@@ -290,6 +243,7 @@ enum Point {
 /// One run's measurements.
 #[derive(Debug, Clone)]
 struct Case {
+    model: Model,
     law: &'static str,
     damper: [f64; 2],
     hardware: &'static str,
@@ -322,6 +276,7 @@ impl Case {
 }
 
 fn measure(
+    model: Model,
     dt: f64,
     v: &Vehicle,
     spec: &LawSpec,
@@ -338,13 +293,20 @@ fn measure(
     let mut law = spec.build(v, Some(&lookup_parts(v))).unwrap();
     let name = any_name(&law);
     assert_eq!(name, spec.law_name(), "LawSpec::build gave another law");
-    let h: LawHistory = simulate_any_history(v, &p, &mut law, &hw.1).unwrap();
+    let h: LawHistory = model.run(v, &p, &mut law, &hw.1);
     let (n0, n) = window(w, p.steps(), dt);
     let x: &[f64] = match point {
         Point::Wheel => &h.sprung_accel,
         Point::Total => &h.suspension_deflection,
     };
-    let right = right_limits(&h, x, point, ms, hw.1.damper.is_ideal());
+    let right = right_limits(
+        &h,
+        x,
+        point,
+        ms,
+        hw.1.damper.is_ideal(),
+        model.spring_steps(),
+    );
     let jumps = (n0..n0 + n).filter(|&i| right[i] != x[i]).count();
     let t = |i: usize| i as f64 * dt;
     let full = fundamental((n0..n0 + n).map(|i| (t(i), x[i])), w);
@@ -358,6 +320,7 @@ fn measure(
         .filter(|&i| h.ks[i] != h.ks[i - 1])
         .collect();
     Case {
+        model,
         law: name,
         damper,
         hardware: hw.0,
@@ -378,10 +341,18 @@ fn measure(
 /// with the spring and damper in force over the step ending at the
 /// sample): the same state with the spring and damper of the step from the
 /// sample. The stroke is continuous; the sprung acceleration jumps by
-/// `-(Δks·z_def + Δc·ż_def)/ms` where the spring changes, and where the
+/// `-(Δks·z_def + Δc·ż_def)/ms` where the spring changes (if a change of
+/// spring steps its force, `spring_steps`: the linear car), and where the
 /// coefficient changes if the damper is ideal (a lagging damper's
 /// coefficient is continuous).
-fn right_limits(h: &LawHistory, x: &[f64], point: Point, ms: f64, ideal_damper: bool) -> Vec<f64> {
+fn right_limits(
+    h: &LawHistory,
+    x: &[f64],
+    point: Point,
+    ms: f64,
+    ideal_damper: bool,
+    spring_steps: bool,
+) -> Vec<f64> {
     if point == Point::Total {
         return x.to_vec();
     }
@@ -390,7 +361,11 @@ fn right_limits(h: &LawHistory, x: &[f64], point: Point, ms: f64, ideal_damper: 
             if i == 0 {
                 return x[0];
             }
-            let dk = h.ks[i] - h.ks[i - 1];
+            let dk = if spring_steps {
+                h.ks[i] - h.ks[i - 1]
+            } else {
+                0.0
+            };
             let dc = if ideal_damper {
                 h.damping[i] - h.damping[i - 1]
             } else {
@@ -403,9 +378,9 @@ fn right_limits(h: &LawHistory, x: &[f64], point: Point, ms: f64, ideal_damper: 
 
 /// Every law × two damper ranges (the thesis' 1500–4500 N·s/m and the
 /// wide 300–4500 N·s/m) × two hardware sets × both invariant points, at
-/// step `dt`, those for which `keep(hardware, point)` holds; in parallel
-/// (each run is deterministic and the order is kept).
-fn cases(dt: f64, keep: impl Fn(&str, Point) -> bool) -> Vec<Case> {
+/// step `dt` on `model`, those for which `keep(hardware, point)` holds; in
+/// parallel (each run is deterministic and the order is kept).
+fn cases(model: Model, dt: f64, keep: impl Fn(&str, Point) -> bool) -> Vec<Case> {
     let v = vehicle();
     let mut jobs = vec![];
     for damper in [[1500.0, 4500.0], [300.0, 4500.0]] {
@@ -420,7 +395,7 @@ fn cases(dt: f64, keep: impl Fn(&str, Point) -> bool) -> Vec<Case> {
         }
     }
     jobs.par_iter()
-        .map(|(spec, damper, hw, point)| measure(dt, &v, spec, *damper, *hw, *point))
+        .map(|(spec, damper, hw, point)| measure(model, dt, &v, spec, *damper, *hw, *point))
         .collect()
 }
 
@@ -430,8 +405,11 @@ fn describe(c: &Case) -> String {
         Point::Total => "suspension deflection amplitude at f2 [m]",
     };
     format!(
-        "{} (damper {:?} N·s/m), {} hardware, {q}",
-        c.law, c.damper, c.hardware
+        "{} (damper {:?} N·s/m), {} car, {} hardware, {q}",
+        c.law,
+        c.damper,
+        c.model.name(),
+        c.hardware
     )
 }
 
@@ -455,7 +433,24 @@ fn describe(c: &Case) -> String {
 /// Prints the table of errors with `--nocapture`.
 #[test]
 fn invariant_points_hold_for_every_law() {
-    let cases = cases(DT, |_, _| true);
+    check_every_law(Model::Linear);
+}
+
+/// [`invariant_points_hold_for_every_law`] on the pneumatic plant: the
+/// thesis car on its documented dual-chamber spring with flow-limited
+/// charge changes, the same laws, hardware, road (`Z` = 5 mm, 2.5 % of the
+/// half stroke) and tolerances. The spring force is nonlinear in the
+/// stroke and lags the commanded design, but it acts between the two
+/// bodies, so the invariants hold as for the linear car (only the damper
+/// jumps at a command change: [`Model::spring_steps`]).
+#[test]
+fn invariant_points_hold_on_the_pneumatic_spring() {
+    check_every_law(Model::Pneumatic);
+}
+
+/// The check of [`invariant_points_hold_for_every_law`] on `model`.
+fn check_every_law(model: Model) {
+    let cases = cases(model, DT, |_, _| true);
     let names: Vec<&str> = all_laws([1500.0, 4500.0])
         .iter()
         .map(|l| l.law_name())
@@ -463,20 +458,21 @@ fn invariant_points_hold_for_every_law() {
     let mut distinct = names.clone();
     distinct.sort_unstable();
     distinct.dedup();
-    // Ten laws today: a law added to `LawSpec` must be linked into `after`
-    // and counted here.
+    // A law added to `LawSpec` must be linked into `after` and counted in
+    // `ANY_LAWS`.
     assert_eq!(
         (names.len(), distinct.len()),
-        (10, 10),
+        (ANY_LAWS, ANY_LAWS),
         "the chain must hold every law once: {names:?}"
     );
-    assert_eq!(cases.len(), 2 * 10 * 2 * 2);
+    assert_eq!(cases.len(), 2 * ANY_LAWS * 2 * 2);
     println!(
-        "law | damper | hardware | point | expected | err record 1 kHz [%] | err record 100 Hz [%] | err limits' mean [%] | jumps/s | y_max/y_static | spring changes (last at s)"
+        "model | law | damper | hardware | point | expected | err record 1 kHz [%] | err record 100 Hz [%] | err limits' mean [%] | jumps/s | y_max/y_static | spring changes (last at s)"
     );
     for c in &cases {
         println!(
-            "{} | {:?} | {} | {:?} | {:.5e} | {:+.4} | {:+.4} | {:+.4} | {:.1} | {:.3} | {} ({:.2})",
+            "{} | {} | {:?} | {} | {:?} | {:.5e} | {:+.4} | {:+.4} | {:+.4} | {:.1} | {:.3} | {} ({:.2})",
+            c.model.name(),
             c.law,
             c.damper,
             c.hardware,
@@ -542,8 +538,8 @@ fn invariant_points_hold_for_every_law() {
 #[test]
 fn recorded_bias_at_command_changes_is_first_order_in_dt() {
     let ideal_wheel = |hw: &str, p: Point| hw == "ideal" && p == Point::Wheel;
-    let coarse = cases(DT, ideal_wheel);
-    let fine = cases(0.5 * DT, ideal_wheel);
+    let coarse = cases(Model::Linear, DT, ideal_wheel);
+    let fine = cases(Model::Linear, 0.5 * DT, ideal_wheel);
     let mut biased = 0;
     for (a, b) in coarse.iter().zip(&fine) {
         assert_eq!((a.law, a.damper), (b.law, b.damper));

@@ -54,6 +54,8 @@ pub mod spec;
 
 #[cfg(test)]
 mod reference_case;
+#[cfg(test)]
+pub mod testkit;
 
 pub use add::Add;
 pub use clipped_lqr::{ClippedLqr, LqrWeights};

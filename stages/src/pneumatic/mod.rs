@@ -13,6 +13,7 @@
 //! | [`spring`] | geometry, force `F(x, p1, p2)`, small-signal stiffness, the polytropic potential, the pressure schedule, the load estimate |
 //! | [`valve`] | ISO 6358 valve flow, the chamber pressure rates, the flow-limited transition between two designs and its fitted first-order lag |
 //! | [`quarter`] | the quarter car with the pneumatic force law, its integrator, and the force / energy step at every switch |
+//! | [`plant`] | that car as a [`crate::plant::QuarterPlant`], so every control law of [`crate::laws`] runs on it through [`crate::closed_loop::run`] |
 //! | [`feasible`] | the design problem with the spring's reach (and optionally the road-friendly body mode) as a constraint for the GA |
 //! | [`heavy`] | 2-DOF eigen-analysis (body-mode frequency and damping ratio), the EU 96/53/EC road-friendly check, the dynamic load coefficient |
 //!
@@ -27,12 +28,14 @@
 
 pub mod feasible;
 pub mod heavy;
+pub mod plant;
 pub mod quarter;
 pub mod spring;
 pub mod valve;
 
 pub use feasible::FeasibleDesignProblem;
 pub use heavy::{BodyMode, RoadFriendly, body_mode, dynamic_load_coefficient, road_friendly};
+pub use plant::{PneumaticPlant, PneumaticState, simulate_pneumatic_any, simulate_pneumatic_law};
 pub use quarter::{
     Integrator, PneumaticCar, PneumaticRun, Stepper, SwitchEvent, Valving, linear_switch_events,
     simulate_pneumatic,

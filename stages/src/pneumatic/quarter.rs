@@ -53,6 +53,13 @@
 //! The step is the profile's sample period divided by `substeps`. Tests:
 //! the default at 1 ms against RK4 at 0.1 ms, and against itself at 0.25 ms.
 //!
+//! Both schemes live in one kernel (the integrator's constants and a
+//! `Copy` state of `x`, `Π`, the valves' transition and the multistep
+//! memory), shared by [`Stepper`] and by the control-law plant
+//! [`super::plant::PneumaticPlant`], which adds the damper coefficient (or
+//! a force) as an input of the step; for a design command both run the
+//! same floating-point operations in the same order.
+//!
 //! ## Switch records
 //!
 //! At every change of the commanded `ks` a [`SwitchEvent`] records, at the
@@ -183,15 +190,20 @@ pub struct PneumaticRun {
 /// First-order-hold discretisation of the linear car `(k0, cs)` with inputs
 /// `u = [r, N]` (module doc).
 #[derive(Debug, Clone, Copy)]
-struct ExpDisc {
+pub(crate) struct ExpDisc {
     key: (u64, u64),
     phi: [[f64; 4]; 4],
     /// Columns: `Γ1 r`, `Γ1 N`, `Γ2 r`, `Γ2 N` per state row.
     gam: [[f64; 4]; 4],
+    /// The force-input column `Γ_F = ∫_0^h exp(A s) ds · b_F`,
+    /// `b_F = [0, -1/ms, 0, 1/mus]ᵀ` of a damper force `F̄` held over the
+    /// step (positive in the sense of `c·ż_def`): `b_F = -b_N`, so
+    /// `Γ_F = -(Γ1 N)` (the zero-order-hold column of the residual).
+    gf: [f64; 4],
 }
 
 impl ExpDisc {
-    fn new(v: &Vehicle, k0: f64, cs: f64, h: f64) -> Self {
+    pub(crate) fn new(v: &Vehicle, k0: f64, cs: f64, h: f64) -> Self {
         let (ms, mus, kt) = (v.ms(), v.mus(), v.kt());
         let a = [
             [0.0, 1.0, 0.0, 0.0],
@@ -229,6 +241,7 @@ impl ExpDisc {
             key: (k0.to_bits(), cs.to_bits()),
             phi,
             gam,
+            gf: std::array::from_fn(|i| -gam[i][1]),
         }
     }
 
@@ -250,101 +263,114 @@ impl ExpDisc {
 }
 
 /// The spring evaluated at one state.
-#[derive(Debug, Clone, Copy)]
-struct Eval {
-    z: f64,
-    p: [f64; 2],
-    v: [f64; 2],
-    force: f64,
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Eval {
+    pub(crate) z: f64,
+    pub(crate) p: [f64; 2],
+    pub(crate) v: [f64; 2],
+    pub(crate) force: f64,
 }
 
-/// One pneumatic quarter car being stepped: the time-domain kernel behind
-/// [`simulate_pneumatic`], public for benchmarks and custom loops.
-#[derive(Debug, Clone)]
-pub struct Stepper {
-    car: PneumaticCar,
-    h: f64,
-    weight: f64,
-    design: Suspension,
-    x: [f64; 4],
-    c: [f64; 2],
+/// The part of the car's state the integrator advances, a `Copy` value:
+/// the mechanical state, the charges, the valves' transition (`from`,
+/// `target`: the valve openings are a function of the charge and these two)
+/// and the exponential multistep method's memory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Core {
+    /// `[xs, vs, xus, vus]` from static equilibrium.
+    pub(crate) x: [f64; 4],
+    /// Charges `[Π1, Π2]` \[Pa\].
+    pub(crate) c: [f64; 2],
     /// Charge at the last change of target (start of the transition).
-    from: [f64; 2],
-    target: [f64; 2],
-    cache: Vec<ExpDisc>,
-    current: usize,
+    pub(crate) from: [f64; 2],
+    /// The charge the valves are driving toward.
+    pub(crate) target: [f64; 2],
     /// Residual and charge rates of the previous step, if still valid.
-    prev: Option<(f64, [f64; 2])>,
-    eval: Option<Eval>,
-    damper_energy: f64,
+    pub(crate) prev: Option<(f64, [f64; 2])>,
 }
 
-impl Stepper {
-    /// A car at state `x0` (from static equilibrium) with the charge of
-    /// design `design` already in place; `dt` \[s\] is the sample period
-    /// (the integration step is `dt / substeps`).
-    pub fn new(
-        car: &PneumaticCar,
-        dt: f64,
-        design: Suspension,
-        x0: [f64; 4],
-    ) -> Result<Self, PneumaticError> {
+impl Core {
+    /// State `x` with charge `c` in place and settled (no transition, no
+    /// step history).
+    pub(crate) fn settled(x: [f64; 4], c: [f64; 2]) -> Self {
+        Self {
+            x,
+            c,
+            from: c,
+            target: c,
+            prev: None,
+        }
+    }
+
+    /// A change of the commanded spring: the valves start from the current
+    /// charge toward `target`; with `instant` the charge is replaced at
+    /// once. The residual `N = F - W + k0 z` changes definition with `k0`,
+    /// so the multistep memory is dropped.
+    pub(crate) fn retarget(&mut self, target: [f64; 2], instant: bool) {
+        self.from = self.c;
+        self.target = target;
+        if instant {
+            self.c = self.target;
+        }
+        self.prev = None;
+    }
+}
+
+/// What the damper does over one step, beside the spring (see
+/// [`super::plant`] for the coefficient path's formulas).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum DamperInput {
+    /// The design's own coefficient `cs`, inside `Φ` (the only input
+    /// [`Stepper`] uses).
+    Design,
+    /// Coefficient `c` \[N·s/m\] instead of `cs`; `dc = c - cs`.
+    Coefficient {
+        /// The coefficient \[N·s/m\].
+        c: f64,
+        /// `c - cs` \[N·s/m\].
+        dc: f64,
+    },
+    /// A force \[N\] in parallel with the design's damper, held over the
+    /// step.
+    Force(f64),
+}
+
+/// The integrator's constants: the car, the integration step and the
+/// weight, and the midpoint-prediction factors of the coefficient path.
+/// Shared by [`Stepper`] and [`super::plant::PneumaticPlant`], so both run
+/// the same floating-point operations in the same order.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Kernel {
+    pub(crate) car: PneumaticCar,
+    /// Integration step `h = dt / substeps` \[s\].
+    pub(crate) h: f64,
+    /// `W = ms g` \[N\].
+    pub(crate) weight: f64,
+    /// `(h/2)(1/ms + 1/mus)` \[s/kg\].
+    half_m: f64,
+    /// `(h/2)·kt/mus` \[1/s\].
+    half_kt_mus: f64,
+}
+
+impl Kernel {
+    /// The constants of `car` at sample period `dt` (validated: `1e-6 <=
+    /// dt <= MAX_DT`).
+    pub(crate) fn new(car: &PneumaticCar, dt: f64) -> Result<Self, ModelError> {
         within("time step", "dt", dt, "s", 1e-6, MAX_DT)?;
         let h = dt / car.substeps as f64;
-        let ms = car.vehicle.ms();
-        let sch = car.spring.schedule(design.ks(), ms)?;
-        let c = [sch.p1, sch.p2];
-        let d = ExpDisc::new(&car.vehicle, design.ks(), design.cs(), h);
+        let v = &car.vehicle;
+        let ms = v.ms();
         Ok(Self {
             car: *car,
             h,
             weight: ms * super::G,
-            design,
-            x: x0,
-            c,
-            from: c,
-            target: c,
-            cache: vec![d],
-            current: 0,
-            prev: None,
-            eval: None,
-            damper_energy: 0.0,
+            half_m: 0.5 * h * (1.0 / ms + 1.0 / v.mus()),
+            half_kt_mus: 0.5 * h * v.kt() / v.mus(),
         })
     }
 
-    /// The mechanical state `[xs, vs, xus, vus]`.
-    pub fn state(&self) -> [f64; 4] {
-        self.x
-    }
-    /// The chambers' current charge.
-    pub fn charge(&self) -> Charge {
-        Charge {
-            pi1: self.c[0],
-            pi2: self.c[1],
-        }
-    }
-    /// The charge the valves are driving toward.
-    pub fn target(&self) -> Charge {
-        Charge {
-            pi1: self.target[0],
-            pi2: self.target[1],
-        }
-    }
-    /// The commanded design.
-    pub fn design(&self) -> Suspension {
-        self.design
-    }
-    /// Small-signal stiffness at ride height of the current charge \[N/m\].
-    pub fn ride_height_stiffness(&self) -> f64 {
-        self.car.spring.ride_height_stiffness(&self.charge())
-    }
-    /// Damper energy dissipated so far \[J\].
-    pub fn damper_energy(&self) -> f64 {
-        self.damper_energy
-    }
-
     #[inline]
-    fn evaluate(&self, x: &[f64; 4], c: &[f64; 2]) -> Eval {
+    pub(crate) fn evaluate(&self, x: &[f64; 4], c: &[f64; 2]) -> Eval {
         let s = &self.car.spring;
         let z = x[0] - x[2];
         let (v1, v2) = s.volumes(z);
@@ -363,12 +389,189 @@ impl Stepper {
         }
     }
 
+    /// Rates of the charges \[Pa/s\] at evaluation `e` (zero without valves).
+    #[inline]
+    fn charge_rates(&self, s: &Core, c: &[f64; 2], e: &Eval) -> [f64; 2] {
+        match &self.car.valving {
+            Valving::Instant => [0.0, 0.0],
+            Valving::Flow(v) => {
+                let sp = &self.car.spring;
+                let (n, ps, pa) = (sp.n(), sp.p_supply(), sp.p_ambient());
+                v.charge_rates(n, *c, s.from, s.target, e.p, e.v, ps, pa)
+            }
+        }
+    }
+
+    /// One exponential step (module doc) of `s` from road `ra` with road
+    /// increment `dr`, on the discretisation `d` of the design `(k0, cs)`,
+    /// `e` the spring at `s`; `damper` adds the coefficient's or the
+    /// force's difference from `cs` as a force input held over the step.
+    #[inline]
+    pub(crate) fn step_exponential(
+        &self,
+        s: &mut Core,
+        d: &ExpDisc,
+        k0: f64,
+        e: &Eval,
+        ra: f64,
+        dr: f64,
+        damper: DamperInput,
+    ) {
+        let resid = e.force - self.weight + k0 * e.z;
+        let rate = self.charge_rates(s, &s.c, e);
+        let (dn, c_next) = match s.prev {
+            Some((n_prev, r_prev)) => (
+                resid - n_prev,
+                [
+                    s.c[0] + self.h * (1.5 * rate[0] - 0.5 * r_prev[0]),
+                    s.c[1] + self.h * (1.5 * rate[1] - 0.5 * r_prev[1]),
+                ],
+            ),
+            None => (0.0, [s.c[0] + self.h * rate[0], s.c[1] + self.h * rate[1]]),
+        };
+        let mut x = d.step(&s.x, ra, dr, resid, dn);
+        match damper {
+            DamperInput::Design => {}
+            DamperInput::Coefficient { c, dc } => {
+                // Midpoint stroke rate from the accelerations at the step's
+                // start with `c` in force (super::plant module doc):
+                // F̄ = (c - cs)(a - b c).
+                let zd = s.x[1] - s.x[3];
+                let a =
+                    zd + (self.half_m * (e.force - self.weight) - self.half_kt_mus * (ra - s.x[2]));
+                let b = self.half_m * zd;
+                let mid = a - b * c;
+                for (xi, g) in x.iter_mut().zip(&d.gf) {
+                    *xi += (g * dc) * mid;
+                }
+            }
+            DamperInput::Force(f) => {
+                for (xi, g) in x.iter_mut().zip(&d.gf) {
+                    *xi += g * f;
+                }
+            }
+        }
+        s.x = x;
+        s.c = c_next;
+        s.prev = Some((resid, rate));
+    }
+
+    #[inline]
+    fn rhs(&self, s: &Core, y: &[f64; 6], r: f64, cs: f64, damper: DamperInput) -> [f64; 6] {
+        let x = [y[0], y[1], y[2], y[3]];
+        let c = [y[4], y[5]];
+        let e = self.evaluate(&x, &c);
+        let v = &self.car.vehicle;
+        let f = match damper {
+            DamperInput::Design => e.force - self.weight + cs * (y[3] - y[1]),
+            DamperInput::Coefficient { c, .. } => e.force - self.weight + c * (y[3] - y[1]),
+            DamperInput::Force(force) => e.force - self.weight + cs * (y[3] - y[1]) - force,
+        };
+        let rate = self.charge_rates(s, &c, &e);
+        [
+            y[1],
+            f / v.ms(),
+            y[3],
+            (v.kt() * (r - y[2]) - f) / v.mus(),
+            rate[0],
+            rate[1],
+        ]
+    }
+
+    /// One classical RK4 step of `s` on all six states, damper `cs` (or
+    /// `damper`'s coefficient / added force).
+    pub(crate) fn step_rk4(&self, s: &mut Core, cs: f64, ra: f64, dr: f64, damper: DamperInput) {
+        let h = self.h;
+        let y = [s.x[0], s.x[1], s.x[2], s.x[3], s.c[0], s.c[1]];
+        let add = |y: &[f64; 6], k: &[f64; 6], sc: f64| -> [f64; 6] {
+            std::array::from_fn(|i| y[i] + sc * k[i])
+        };
+        let k1 = self.rhs(s, &y, ra, cs, damper);
+        let k2 = self.rhs(s, &add(&y, &k1, 0.5 * h), ra + 0.5 * dr, cs, damper);
+        let k3 = self.rhs(s, &add(&y, &k2, 0.5 * h), ra + 0.5 * dr, cs, damper);
+        let k4 = self.rhs(s, &add(&y, &k3, h), ra + dr, cs, damper);
+        let y1: [f64; 6] =
+            std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+        s.x = [y1[0], y1[1], y1[2], y1[3]];
+        s.c = [y1[4], y1[5]];
+    }
+}
+
+/// One pneumatic quarter car being stepped: the time-domain kernel behind
+/// [`simulate_pneumatic`], public for benchmarks and custom loops.
+#[derive(Debug, Clone)]
+pub struct Stepper {
+    kernel: Kernel,
+    design: Suspension,
+    core: Core,
+    cache: Vec<ExpDisc>,
+    current: usize,
+    eval: Option<Eval>,
+    damper_energy: f64,
+}
+
+impl Stepper {
+    /// A car at state `x0` (from static equilibrium) with the charge of
+    /// design `design` already in place; `dt` \[s\] is the sample period
+    /// (the integration step is `dt / substeps`).
+    pub fn new(
+        car: &PneumaticCar,
+        dt: f64,
+        design: Suspension,
+        x0: [f64; 4],
+    ) -> Result<Self, PneumaticError> {
+        let kernel = Kernel::new(car, dt)?;
+        let sch = car.spring.schedule(design.ks(), car.vehicle.ms())?;
+        let c = [sch.p1, sch.p2];
+        let d = ExpDisc::new(&car.vehicle, design.ks(), design.cs(), kernel.h);
+        Ok(Self {
+            kernel,
+            design,
+            core: Core::settled(x0, c),
+            cache: vec![d],
+            current: 0,
+            eval: None,
+            damper_energy: 0.0,
+        })
+    }
+
+    /// The mechanical state `[xs, vs, xus, vus]`.
+    pub fn state(&self) -> [f64; 4] {
+        self.core.x
+    }
+    /// The chambers' current charge.
+    pub fn charge(&self) -> Charge {
+        Charge {
+            pi1: self.core.c[0],
+            pi2: self.core.c[1],
+        }
+    }
+    /// The charge the valves are driving toward.
+    pub fn target(&self) -> Charge {
+        Charge {
+            pi1: self.core.target[0],
+            pi2: self.core.target[1],
+        }
+    }
+    /// The commanded design.
+    pub fn design(&self) -> Suspension {
+        self.design
+    }
+    /// Small-signal stiffness at ride height of the current charge \[N/m\].
+    pub fn ride_height_stiffness(&self) -> f64 {
+        self.kernel.car.spring.ride_height_stiffness(&self.charge())
+    }
+    /// Damper energy dissipated so far \[J\].
+    pub fn damper_energy(&self) -> f64 {
+        self.damper_energy
+    }
+
     #[inline]
     fn current_eval(&mut self) -> Eval {
         match self.eval {
             Some(e) => e,
             None => {
-                let e = self.evaluate(&self.x, &self.c);
+                let e = self.kernel.evaluate(&self.core.x, &self.core.c);
                 self.eval = Some(e);
                 e
             }
@@ -385,27 +588,14 @@ impl Stepper {
     /// quantities as [`crate::sim`]'s, with the pneumatic force).
     pub fn outputs(&mut self, r: f64) -> Outputs {
         let e = self.current_eval();
-        let v = &self.car.vehicle;
-        let x = &self.x;
-        let f_susp = e.force - self.weight + self.design.cs() * (x[3] - x[1]);
+        let v = &self.kernel.car.vehicle;
+        let x = &self.core.x;
+        let f_susp = e.force - self.kernel.weight + self.design.cs() * (x[3] - x[1]);
         Outputs {
             sprung_accel: f_susp / v.ms(),
             unsprung_accel: (v.kt() * (r - x[2]) - f_susp) / v.mus(),
             suspension_deflection: e.z,
             tire_deflection: x[2] - r,
-        }
-    }
-
-    /// Rates of the charges \[Pa/s\] at evaluation `e` (zero without valves).
-    #[inline]
-    fn charge_rates(&self, c: &[f64; 2], e: &Eval) -> [f64; 2] {
-        match &self.car.valving {
-            Valving::Instant => [0.0, 0.0],
-            Valving::Flow(v) => {
-                let s = &self.car.spring;
-                let (n, ps, pa) = (s.n(), s.p_supply(), s.p_ambient());
-                v.charge_rates(n, *c, self.from, self.target, e.p, e.v, ps, pa)
-            }
         }
     }
 
@@ -423,8 +613,9 @@ impl Stepper {
         }
         let mut event = None;
         if s.ks() != self.design.ks() {
-            let spring = self.car.spring;
-            let sch = spring.schedule(s.ks(), self.car.vehicle.ms())?;
+            let car = self.kernel.car;
+            let spring = car.spring;
+            let sch = spring.schedule(s.ks(), car.vehicle.ms())?;
             let new = sch.charge();
             let e = self.current_eval();
             let old = self.charge();
@@ -440,21 +631,22 @@ impl Stepper {
                 linear_force_step: -dk * z,
                 linear_energy_step: 0.5 * dk * z * z,
             });
-            self.from = self.c;
-            self.target = [new.pi1, new.pi2];
-            if self.car.valving == Valving::Instant {
-                self.c = self.target;
+            let instant = car.valving == Valving::Instant;
+            self.core.retarget([new.pi1, new.pi2], instant);
+            if instant {
                 self.eval = None;
             }
-            // The residual N = F - W + k0 z changes definition with k0.
-            self.prev = None;
         }
         let key = (s.ks().to_bits(), s.cs().to_bits());
         self.current = match self.cache.iter().position(|d| d.key == key) {
             Some(i) => i,
             None => {
-                self.cache
-                    .push(ExpDisc::new(&self.car.vehicle, s.ks(), s.cs(), self.h));
+                self.cache.push(ExpDisc::new(
+                    &self.kernel.car.vehicle,
+                    s.ks(),
+                    s.cs(),
+                    self.kernel.h,
+                ));
                 self.cache.len() - 1
             }
         };
@@ -465,83 +657,39 @@ impl Stepper {
     /// Advances one sample period from road elevation `r0` to `r1` \[m\]
     /// (road linear in between), in `substeps` integration steps.
     pub fn step(&mut self, r0: f64, r1: f64) {
-        let m = self.car.substeps;
+        let m = self.kernel.car.substeps;
         let dr = (r1 - r0) / m as f64;
         for j in 0..m {
             let ra = r0 + dr * j as f64;
-            match self.car.integrator {
-                Integrator::Exponential => self.step_exponential(ra, dr),
-                Integrator::Rk4 => self.step_rk4(ra, dr),
+            let vrel0 = self.core.x[1] - self.core.x[3];
+            match self.kernel.car.integrator {
+                Integrator::Exponential => {
+                    let e = self.current_eval();
+                    self.kernel.step_exponential(
+                        &mut self.core,
+                        &self.cache[self.current],
+                        self.design.ks(),
+                        &e,
+                        ra,
+                        dr,
+                        DamperInput::Design,
+                    );
+                }
+                Integrator::Rk4 => {
+                    self.kernel.step_rk4(
+                        &mut self.core,
+                        self.design.cs(),
+                        ra,
+                        dr,
+                        DamperInput::Design,
+                    );
+                }
             }
+            let vrel1 = self.core.x[1] - self.core.x[3];
+            self.damper_energy +=
+                0.5 * self.kernel.h * self.design.cs() * (vrel0 * vrel0 + vrel1 * vrel1);
+            self.eval = None;
         }
-    }
-
-    #[inline]
-    fn step_exponential(&mut self, ra: f64, dr: f64) {
-        let e = self.current_eval();
-        let k0 = self.design.ks();
-        let resid = e.force - self.weight + k0 * e.z;
-        let rate = self.charge_rates(&self.c, &e);
-        let (dn, c_next) = match self.prev {
-            Some((n_prev, r_prev)) => (
-                resid - n_prev,
-                [
-                    self.c[0] + self.h * (1.5 * rate[0] - 0.5 * r_prev[0]),
-                    self.c[1] + self.h * (1.5 * rate[1] - 0.5 * r_prev[1]),
-                ],
-            ),
-            None => (
-                0.0,
-                [self.c[0] + self.h * rate[0], self.c[1] + self.h * rate[1]],
-            ),
-        };
-        let vrel0 = self.x[1] - self.x[3];
-        let x = self.cache[self.current].step(&self.x, ra, dr, resid, dn);
-        let vrel1 = x[1] - x[3];
-        self.damper_energy += 0.5 * self.h * self.design.cs() * (vrel0 * vrel0 + vrel1 * vrel1);
-        self.x = x;
-        self.c = c_next;
-        self.prev = Some((resid, rate));
-        self.eval = None;
-    }
-
-    #[inline]
-    fn rhs(&self, y: &[f64; 6], r: f64) -> [f64; 6] {
-        let x = [y[0], y[1], y[2], y[3]];
-        let c = [y[4], y[5]];
-        let e = self.evaluate(&x, &c);
-        let v = &self.car.vehicle;
-        let f = e.force - self.weight + self.design.cs() * (y[3] - y[1]);
-        let rate = self.charge_rates(&c, &e);
-        [
-            y[1],
-            f / v.ms(),
-            y[3],
-            (v.kt() * (r - y[2]) - f) / v.mus(),
-            rate[0],
-            rate[1],
-        ]
-    }
-
-    fn step_rk4(&mut self, ra: f64, dr: f64) {
-        let h = self.h;
-        let y = [
-            self.x[0], self.x[1], self.x[2], self.x[3], self.c[0], self.c[1],
-        ];
-        let add = |y: &[f64; 6], k: &[f64; 6], s: f64| -> [f64; 6] {
-            std::array::from_fn(|i| y[i] + s * k[i])
-        };
-        let k1 = self.rhs(&y, ra);
-        let k2 = self.rhs(&add(&y, &k1, 0.5 * h), ra + 0.5 * dr);
-        let k3 = self.rhs(&add(&y, &k2, 0.5 * h), ra + 0.5 * dr);
-        let k4 = self.rhs(&add(&y, &k3, h), ra + dr);
-        let y1: [f64; 6] =
-            std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
-        let (vrel0, vrel1) = (y[1] - y[3], y1[1] - y1[3]);
-        self.damper_energy += 0.5 * h * self.design.cs() * (vrel0 * vrel0 + vrel1 * vrel1);
-        self.x = [y1[0], y1[1], y1[2], y1[3]];
-        self.c = [y1[4], y1[5]];
-        self.eval = None;
     }
 }
 
@@ -579,23 +727,12 @@ pub fn simulate_pneumatic(
         ..PneumaticRun::default()
     };
     let spring = car.spring;
-    let (v10, v20) = spring.ride_height_volumes();
-    // Deflections at which a chamber volume vanishes.
-    let (z_lo, z_hi) = (-v10 / spring.a1() + 1e-9, v20 / spring.a2() - 1e-9);
+    let open = open_deflections(car);
     for n in 0..steps {
         let out = st.outputs(r[n]);
         let z = out.suspension_deflection;
-        if !(z > z_lo && z < z_hi) {
-            return Err(ModelError {
-                quantity: "suspension deflection",
-                symbol: "x",
-                value: z,
-                unit: "m",
-                allowed: format!(
-                    "inside ({z_lo:.4}, {z_hi:.4}), where both chamber volumes are positive"
-                ),
-            }
-            .into());
+        if !(z > open.0 && z < open.1) {
+            return Err(closed_chamber(z, open).into());
         }
         if !spring.within_stroke(z) {
             run.outside_stroke += 1;
@@ -618,6 +755,28 @@ pub fn simulate_pneumatic(
     }
     run.damper_energy = st.damper_energy();
     Ok(run)
+}
+
+/// The deflections `(z_lo, z_hi)` \[m\] between which both chamber volumes
+/// of `car`'s spring are positive, with 1e-9 m to spare:
+/// `z_lo = -V1(0)/A1`, `z_hi = V2(0)/A2`.
+pub(crate) fn open_deflections(car: &PneumaticCar) -> (f64, f64) {
+    let spring = car.spring;
+    let (v10, v20) = spring.ride_height_volumes();
+    (-v10 / spring.a1() + 1e-9, v20 / spring.a2() - 1e-9)
+}
+
+/// The error of a deflection `z` \[m\] outside `open` (a chamber volume
+/// would vanish).
+pub(crate) fn closed_chamber(z: f64, open: (f64, f64)) -> ModelError {
+    let (z_lo, z_hi) = open;
+    ModelError {
+        quantity: "suspension deflection",
+        symbol: "x",
+        value: z,
+        unit: "m",
+        allowed: format!("inside ({z_lo:.4}, {z_hi:.4}), where both chamber volumes are positive"),
+    }
 }
 
 /// The switch records of a linear run ([`crate::sim::simulate_history`]):

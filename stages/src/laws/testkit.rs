@@ -1,0 +1,105 @@
+//! Every law, built: the test fixture shared by the checks that must cover
+//! each law of [`AnyLaw`] ([`crate::invariant_points`], the pneumatic
+//! plant's tests). A law added to [`LawSpec`] or [`AnyLaw`] does not
+//! compile here until it is given its parameters and a place in the chain,
+//! and [`ANY_LAWS`] counts it.
+
+use super::{AnyLaw, LawSpec, LookupParts, LqrWeights};
+use crate::controller::{LookupSettings, Thresholds};
+use crate::estimators::testkit;
+use crate::road::Band;
+use crate::thresholds::{Placement, derive};
+use crate::vehicle::Vehicle;
+
+/// The number of laws of [`AnyLaw`] (the arms of [`any_name`]): a law
+/// added there must be linked into [`after`] and counted here.
+pub(crate) const ANY_LAWS: usize = 10;
+
+/// The lookup laws' inputs: Table 3-6's designs and the thresholds the
+/// thesis pipeline derives for them on `v` (class bounds, 100 km/h).
+pub(crate) fn lookup_parts(v: &Vehicle) -> LookupParts {
+    let designs = testkit::designs();
+    let t = derive(
+        v,
+        &designs,
+        Placement::ClassBound,
+        100.0 / 3.6,
+        Band::THESIS,
+    );
+    LookupParts {
+        settings: LookupSettings::default(),
+        thresholds: Thresholds::new(t).unwrap(),
+        designs,
+    }
+}
+
+/// Every law, as a chain: `after(None)` is the first law, `after(Some(l))`
+/// the one after `l`, `None` after the last. The match is exhaustive, so a
+/// law added to [`LawSpec`] does not compile here until it is given its
+/// parameters and a place in the chain. Parameters are the controllers
+/// experiment's (`experiments/controllers.yaml`): spring 26.4 kN/m, damper
+/// `[c_min, c_max]`; the passive law sits at the range's middle (3000 N·s/m
+/// on the thesis range, the thesis' passive car).
+pub(crate) fn after(law: Option<&LawSpec>, damper: [f64; 2]) -> Option<LawSpec> {
+    let ks = 26400.0;
+    let Some(law) = law else {
+        return Some(LawSpec::Passive {
+            ks,
+            cs: 0.5 * (damper[0] + damper[1]),
+        });
+    };
+    Some(match law {
+        LawSpec::Passive { .. } => LawSpec::LookupTable,
+        LawSpec::LookupTable => LawSpec::LookupSkyhook {
+            damper,
+            c_sky: 4000.0,
+        },
+        LawSpec::LookupSkyhook { .. } => LawSpec::SkyhookOnOff { ks, damper },
+        LawSpec::SkyhookOnOff { .. } => LawSpec::SkyhookContinuous {
+            ks,
+            damper,
+            c_sky: 4000.0,
+        },
+        LawSpec::SkyhookContinuous { .. } => LawSpec::GroundhookOnOff { ks, damper },
+        LawSpec::GroundhookOnOff { .. } => LawSpec::Hybrid {
+            ks,
+            damper,
+            gain: 4000.0,
+            alpha: 0.5,
+        },
+        LawSpec::Hybrid { .. } => LawSpec::Add { ks, damper },
+        LawSpec::Add { .. } => LawSpec::ShAdd {
+            ks,
+            damper,
+            crossover_hz: 1.5,
+        },
+        LawSpec::ShAdd { .. } => LawSpec::ClippedLqr {
+            ks,
+            damper,
+            weights: LqrWeights::diagonal(1.0, 1e5, 0.0, 1e-6),
+        },
+        LawSpec::ClippedLqr { .. } => return None,
+    })
+}
+
+/// The law's name from the built law itself (exhaustive over [`AnyLaw`],
+/// so a law added there does not compile here either).
+pub(crate) fn any_name(law: &AnyLaw) -> &'static str {
+    match law {
+        AnyLaw::Passive(_) => "passive",
+        AnyLaw::LookupTable(_) => "lookup_table",
+        AnyLaw::SkyhookOnOff(_) => "skyhook_on_off",
+        AnyLaw::SkyhookContinuous(_) => "skyhook_continuous",
+        AnyLaw::GroundhookOnOff(_) => "groundhook_on_off",
+        AnyLaw::Hybrid(_) => "hybrid",
+        AnyLaw::Add(_) => "add",
+        AnyLaw::ShAdd(_) => "sh_add",
+        AnyLaw::ClippedLqr(_) => "clipped_lqr",
+        AnyLaw::LookupSkyhook(_) => "lookup_skyhook",
+    }
+}
+
+/// Every law of the chain on `damper`.
+pub(crate) fn all_laws(damper: [f64; 2]) -> Vec<LawSpec> {
+    std::iter::successors(after(None, damper), |l| after(Some(l), damper)).collect()
+}

@@ -1,0 +1,732 @@
+//! The pneumatic quarter car ([`super::quarter`]) as a [`Plant`] and
+//! [`QuarterPlant`], so every control law runs on it through the one loop
+//! [`crate::closed_loop::run`].
+//!
+//! **Design table.** [`PneumaticPlant`] holds the table of designs a law
+//! names ([`crate::laws::Law::designs`]), each with what
+//! [`super::simulate_pneumatic`] would use for it: the target charge
+//! `Π*_i` of its pressure schedule ([`super::DualChamberSpring::schedule`]
+//! at the car's sprung mass) and the exponential integrator's
+//! discretisation of the linear car `(ks_i, cs_i)` at the integration step
+//! `h = dt / substeps` (`Φ_i`, `Γ1_i`, `Γ2_i`, inputs `[r, N]`, module doc
+//! of [`super::quarter`]). Every design is checked against the spring's
+//! reach when the plant is built ([`PneumaticPlant::new`]), where
+//! `simulate_pneumatic` fails at the first switch to an unreachable one.
+//!
+//! **State** ([`PneumaticState`], a `Copy` value, so one plant runs many
+//! simulations): the mechanical state `x = [xs, vs, xus, vus]`, the charges
+//! `Π = [Π1, Π2]`, the valves' transition (the charge `Π_from` at the last
+//! change of target and the target `Π*`: the valve openings are a function
+//! of `Π`, `Π_from`, `Π*`, [`super::Valves::openings`]), the multistep
+//! memory of the exponential integrator (`N[k-1]`, `Π'[k-1]`, or none right
+//! after a change of spring), the index of the design whose spring is
+//! commanded, and the spring evaluated at `(x, Π)` (`z`, `p_i`, `V_i`,
+//! `F(z, Π)`): a cache, so that the signals at a sample and the step from
+//! it share one force evaluation (two `powf`), as in [`super::Stepper`].
+//! The state is only made by [`QuarterPlant::stationary_state`] and
+//! [`Plant::step`], which keep the cache equal to the spring at `(x, Π)`.
+//!
+//! **Commands** (`W = ms g`, `z = xs - xus`, `ż_def = vs - vus`):
+//!
+//! * [`Command::Design`]`(i)`: the car runs design `i`. If `ks_i` differs
+//!   from the commanded spring's (the comparison [`super::Stepper::set_design`]
+//!   makes), the valves start a transition `Π_from = Π`, `Π* = Π*_i` and the
+//!   multistep memory is dropped (the residual `N = F - W + k0 z` changes
+//!   definition with `k0`); with [`Valving::Instant`] the charge jumps,
+//!   `Π = Π*_i`. A new design with the same `ks` (an on-off law's soft and
+//!   hard design) changes only the damper. The step is then
+//!   `x⁺ = Φ_i x + Γ1_i [r, N] + Γ2_i Δ[r, N]` with `Π` by Adams–Bashforth
+//!   (or RK4), bit for bit [`super::Stepper::set_design`] and
+//!   [`super::Stepper::step`] (shared code, tested below).
+//! * [`Command::Damping`]` { design, c }`: the spring of `design` as above
+//!   and the damper coefficient `c` \[N·s/m\] in place of `cs`. As in the
+//!   linear plant ([`crate::plant`], force-input path), the part `cs` stays
+//!   inside `Φ` and the rest enters as a force held over the step at its
+//!   midpoint value, predicted from the accelerations at the step's start
+//!   with `c` in force:
+//!
+//!   ```text
+//!   x⁺ += Γ_F F̄,   Γ_F = ∫_0^h exp(A s) ds · b_F = -Γ1_N,   b_F = [0, -1/ms, 0, 1/mus]ᵀ
+//!   F̄  = (c - cs)·(ż_def + (h/2) z̈_def⁺)
+//!   (h/2) z̈_def⁺ = (h/2)(1/ms + 1/mus)(F(z, Π) - W - c ż_def) - (h/2)(kt/mus)(r - xus)
+//!   ```
+//!
+//!   (`Γ1_N` the zero-order-hold column of the residual input, whose
+//!   `b_N = [0, 1/ms, 0, -1/mus]ᵀ = -b_F`). The step's error from `F̄`
+//!   is `O(h³)` for a coefficient held over the step (the linear plant's
+//!   argument), the same order as the exponential integrator's own. With
+//!   [`Integrator::Rk4`] `c` replaces `cs` in the right-hand side. With
+//!   `c = cs` the path gives the design path's bits (tested). *Stability:*
+//!   explicit in `F̄`, as the linear plant: `h·|c - cs|/m_e ≪ 1`,
+//!   `m_e = ms·mus/(ms + mus)` (0.11 for the thesis car at 4500 N·s/m and
+//!   1 ms).
+//! * [`Command::Force`]` { design, force }`: the design's spring and damper
+//!   plus `force` \[N\] in parallel with the damper, `F̄ = force` held over
+//!   the step (RK4: subtracted from the suspension force).
+//!
+//! **Signals** at a sample ([`QuarterSignals`], the fields
+//! [`crate::plant::QuarterCarPlant`] fills), with the command `u` in force
+//! over the step that ended there: damper force `F_d = cs ż_def`
+//! (`c ż_def`, `cs ż_def + force`), suspension force on the body
+//! `f = F(z, Π) - W - F_d` (the pneumatic force law in place of
+//! `ks (xus - xs)`), sprung acceleration `f / ms`, unsprung acceleration
+//! `(kt (r - xus) - f) / mus`, suspension deflection `z`, tyre deflection
+//! `xus - r`, body and wheel velocities `vs`, `vus`: for a design command
+//! bit for bit [`super::Stepper::outputs`].
+//!
+//! **Start** ([`QuarterPlant::stationary_state`]): as
+//! [`super::simulate_pneumatic`] starts, the linear car's stationary state
+//! for the initial design ([`crate::sim::stationary_state`]; with the
+//! commanded coefficient for a [`Command::Damping`], as the linear plant),
+//! with that design's charge in the chambers and no transition under way.
+//!
+//! **Equivalence** (tests below): [`crate::closed_loop::run`] with
+//! [`crate::laws::Passive`] and with [`crate::laws::LookupTableLaw`] on this
+//! plant reproduces [`super::simulate_pneumatic`] with [`crate::sim::Passive`]
+//! and [`crate::controller::Switched`] (no stiffness lag) bit for bit, for
+//! [`Valving::Instant`] and [`Valving::Flow`] and both integrators.
+//!
+//! **Not here.** [`Plant::step`] cannot fail: a deflection at which a
+//! chamber volume vanishes gives NaN pressures from then on;
+//! [`simulate_pneumatic_law`] reports it as [`super::simulate_pneumatic`]
+//! does. The switch records and the damper energy of
+//! [`super::PneumaticRun`] are not kept. The stiffness the loop records
+//! ([`crate::closed_loop::Sample::ks`]) is the commanded design's `ks`;
+//! with [`Valving::Flow`] the charge's ride-height stiffness lags it
+//! ([`PneumaticState::charge`]).
+
+use super::PneumaticError;
+use super::quarter::{
+    Core, DamperInput, Eval, ExpDisc, Integrator, Kernel, PneumaticCar, Valving, closed_chamber,
+    open_deflections,
+};
+use super::spring::Charge;
+use crate::closed_loop::{LawHistory, plant_any_history, plant_history};
+use crate::error::ModelError;
+use crate::hardware::Hardware;
+use crate::laws::{AnyLaw, Law};
+use crate::plant::{Command, MAX_DESIGNS, Plant, QuarterPlant, QuarterSignals};
+use crate::road::Profile;
+use crate::sim::{Outputs, stationary_state};
+use crate::vehicle::{QuarterCar, Suspension};
+
+/// The state of a [`PneumaticPlant`] (module doc): mechanical state,
+/// charges, valve transition, multistep memory, commanded design and the
+/// spring evaluated there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PneumaticState {
+    core: Core,
+    design: usize,
+    eval: Eval,
+}
+
+impl PneumaticState {
+    /// The mechanical state `[xs, vs, xus, vus]` (from static equilibrium).
+    pub fn x(&self) -> [f64; 4] {
+        self.core.x
+    }
+    /// The chambers' current charge.
+    pub fn charge(&self) -> Charge {
+        Charge {
+            pi1: self.core.c[0],
+            pi2: self.core.c[1],
+        }
+    }
+    /// The charge the valves are driving toward.
+    pub fn target(&self) -> Charge {
+        Charge {
+            pi1: self.core.target[0],
+            pi2: self.core.target[1],
+        }
+    }
+    /// Chamber pressures `(p1, p2)` \[Pa\].
+    pub fn pressures(&self) -> (f64, f64) {
+        (self.eval.p[0], self.eval.p[1])
+    }
+    /// Spring force `F(z, Π)` \[N\] (it carries `W = ms g` at ride height).
+    pub fn spring_force(&self) -> f64 {
+        self.eval.force
+    }
+    /// Index of the design whose spring is commanded.
+    pub fn design(&self) -> usize {
+        self.design
+    }
+}
+
+/// One design of the table: the design, its target charge and its
+/// discretisation.
+#[derive(Debug, Clone, Copy)]
+struct PlantDesign {
+    suspension: Suspension,
+    charge: [f64; 2],
+    disc: ExpDisc,
+}
+
+/// The pneumatic quarter car as a [`QuarterPlant`] (module doc).
+#[derive(Debug, Clone)]
+pub struct PneumaticPlant {
+    kernel: Kernel,
+    dt: f64,
+    designs: Vec<PlantDesign>,
+}
+
+impl PneumaticPlant {
+    /// `car` with the table `designs` (1 to [`MAX_DESIGNS`]) at sample
+    /// period `dt` \[s\] (`1e-6 <= dt <= 2e-3`; the integration step is
+    /// `dt / substeps`). Errors: the step or the table size out of range, a
+    /// design the spring cannot reach at the car's sprung mass.
+    pub fn new(
+        car: &PneumaticCar,
+        designs: &[Suspension],
+        dt: f64,
+    ) -> Result<Self, PneumaticError> {
+        let kernel = Kernel::new(car, dt)?;
+        if designs.is_empty() || designs.len() > MAX_DESIGNS {
+            return Err(ModelError {
+                quantity: "number of designs of a plant",
+                symbol: "designs",
+                value: designs.len() as f64,
+                unit: "",
+                allowed: format!("an integer in [1, {MAX_DESIGNS}]"),
+            }
+            .into());
+        }
+        let ms = car.vehicle.ms();
+        let designs = designs
+            .iter()
+            .map(|&s| {
+                let sch = car.spring.schedule(s.ks(), ms)?;
+                Ok(PlantDesign {
+                    suspension: s,
+                    charge: [sch.p1, sch.p2],
+                    disc: ExpDisc::new(&car.vehicle, s.ks(), s.cs(), kernel.h),
+                })
+            })
+            .collect::<Result<Vec<_>, PneumaticError>>()?;
+        Ok(Self {
+            kernel,
+            dt,
+            designs,
+        })
+    }
+
+    /// The car (vehicle, spring, valving, integrator).
+    pub fn car(&self) -> &PneumaticCar {
+        &self.kernel.car
+    }
+
+    /// The target charge of design `i` (its pressure schedule at ride
+    /// height).
+    pub fn design_charge(&self, i: usize) -> Charge {
+        let c = self.designs[i].charge;
+        Charge {
+            pi1: c[0],
+            pi2: c[1],
+        }
+    }
+}
+
+impl Plant for PneumaticPlant {
+    type State = PneumaticState;
+    type Road = f64;
+    type Command = Command;
+    type Signals = QuarterSignals;
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The signals of the module doc; for a design command the arithmetic
+    /// of [`super::Stepper::outputs`].
+    #[inline(always)]
+    fn signals(&self, st: &PneumaticState, r: f64, u: &Command) -> QuarterSignals {
+        let e = &st.eval;
+        let x = &st.core.x;
+        let w = self.kernel.weight;
+        let v = &self.kernel.car.vehicle;
+        // cs·(vus - vs) = -(cs·(vs - vus)) exactly: `f` is Stepper's
+        // `F - W + cs (vus - vs)` to the bit and `f = F - W - F_d`.
+        let (f_susp, fd) = match *u {
+            Command::Design(i) => {
+                let cs = self.designs[i].suspension.cs();
+                (e.force - w + cs * (x[3] - x[1]), cs * (x[1] - x[3]))
+            }
+            Command::Damping { c, .. } => (e.force - w + c * (x[3] - x[1]), c * (x[1] - x[3])),
+            Command::Force { design, force } => {
+                let cs = self.designs[design].suspension.cs();
+                (
+                    e.force - w + cs * (x[3] - x[1]) - force,
+                    cs * (x[1] - x[3]) + force,
+                )
+            }
+        };
+        QuarterSignals {
+            outputs: Outputs {
+                sprung_accel: f_susp / v.ms(),
+                unsprung_accel: (v.kt() * (r - x[2]) - f_susp) / v.mus(),
+                suspension_deflection: e.z,
+                tire_deflection: x[2] - r,
+            },
+            body_vel: x[1],
+            wheel_vel: x[3],
+            damper_force: fd,
+            suspension_force: f_susp,
+        }
+    }
+
+    #[inline]
+    fn step(&mut self, st: &mut PneumaticState, r0: f64, r1: f64, u: &Command) {
+        let k = &self.kernel;
+        let i = u.design();
+        if i != st.design {
+            let (to, from) = (&self.designs[i], &self.designs[st.design]);
+            if to.suspension.ks() != from.suspension.ks() {
+                let instant = k.car.valving == Valving::Instant;
+                st.core.retarget(to.charge, instant);
+                if instant {
+                    st.eval = k.evaluate(&st.core.x, &st.core.c);
+                }
+            }
+            st.design = i;
+        }
+        let d = &self.designs[i];
+        let cs = d.suspension.cs();
+        let damper = match *u {
+            Command::Design(_) => DamperInput::Design,
+            Command::Damping { c, .. } => DamperInput::Coefficient { c, dc: c - cs },
+            Command::Force { force, .. } => DamperInput::Force(force),
+        };
+        let m = k.car.substeps();
+        let dr = (r1 - r0) / m as f64;
+        match k.car.integrator {
+            Integrator::Exponential => {
+                let k0 = d.suspension.ks();
+                for j in 0..m {
+                    let ra = r0 + dr * j as f64;
+                    k.step_exponential(&mut st.core, &d.disc, k0, &st.eval, ra, dr, damper);
+                    st.eval = k.evaluate(&st.core.x, &st.core.c);
+                }
+            }
+            Integrator::Rk4 => {
+                for j in 0..m {
+                    let ra = r0 + dr * j as f64;
+                    k.step_rk4(&mut st.core, cs, ra, dr, damper);
+                }
+                st.eval = k.evaluate(&st.core.x, &st.core.c);
+            }
+        }
+    }
+}
+
+impl QuarterPlant for PneumaticPlant {
+    fn designs(&self) -> usize {
+        self.designs.len()
+    }
+
+    fn sprung_mass(&self) -> f64 {
+        self.kernel.car.vehicle.ms()
+    }
+
+    #[inline(always)]
+    fn design(&self, i: usize) -> Suspension {
+        self.designs[i].suspension
+    }
+
+    /// The linear car's [`crate::sim::stationary_state`] for the command's
+    /// design (with its coefficient for a [`Command::Damping`]; rest if the
+    /// profile has no harmonics), with that design's charge in place
+    /// (module doc).
+    fn stationary_state(&self, profile: &Profile, u: &Command) -> PneumaticState {
+        let i = u.design();
+        let d = &self.designs[i];
+        let s = match *u {
+            Command::Damping { c, .. } if c.is_finite() && c >= 0.0 => {
+                Suspension::new(d.suspension.ks(), c).unwrap_or(d.suspension)
+            }
+            _ => d.suspension,
+        };
+        let car = QuarterCar::new(self.kernel.car.vehicle, s);
+        let x = stationary_state(&car, profile).unwrap_or([0.0; 4]);
+        let core = Core::settled(x, d.charge);
+        PneumaticState {
+            eval: self.kernel.evaluate(&core.x, &core.c),
+            core,
+            design: i,
+        }
+    }
+}
+
+/// The first recorded deflection at which a chamber volume vanished.
+fn check_deflections(car: &PneumaticCar, h: &LawHistory) -> Result<(), PneumaticError> {
+    let range = open_deflections(car);
+    match h
+        .suspension_deflection
+        .iter()
+        .find(|&&z| !(z > range.0 && z < range.1))
+    {
+        Some(&z) => Err(closed_chamber(z, range).into()),
+        None => Ok(()),
+    }
+}
+
+/// Runs `law` on `car` over `profile` through `hardware` (the plant built
+/// from the law's designs at the profile's step, [`crate::closed_loop::run`])
+/// and records every sample. Errors: a design out of the spring's reach, the
+/// loop's own errors, and (as [`super::simulate_pneumatic`]) a deflection
+/// at which a chamber volume vanishes.
+pub fn simulate_pneumatic_law<L: Law + ?Sized>(
+    car: &PneumaticCar,
+    profile: &Profile,
+    law: &mut L,
+    hardware: &Hardware,
+) -> Result<LawHistory, PneumaticError> {
+    let mut plant = PneumaticPlant::new(car, &law.designs(), profile.dt)?;
+    let h = plant_history(&mut plant, profile, law, hardware)?;
+    check_deflections(car, &h)?;
+    Ok(h)
+}
+
+/// [`simulate_pneumatic_law`] for an [`AnyLaw`], through
+/// [`crate::closed_loop::run_any`] (the loop compiled for the law held).
+pub fn simulate_pneumatic_any(
+    car: &PneumaticCar,
+    profile: &Profile,
+    law: &mut AnyLaw,
+    hardware: &Hardware,
+) -> Result<LawHistory, PneumaticError> {
+    let mut plant = PneumaticPlant::new(car, &law.designs(), profile.dt)?;
+    let h = plant_any_history(&mut plant, profile, law, hardware)?;
+    check_deflections(car, &h)?;
+    Ok(h)
+}
+
+/// Fixtures shared by the tests of this module and of
+/// [`crate::invariant_points`].
+#[cfg(test)]
+pub(crate) mod testkit {
+    use super::super::spring::{DualChamberSpring, SpringParams};
+    use super::super::valve::Valves;
+    use super::*;
+    use crate::vehicle::Vehicle;
+
+    /// The thesis car's documented spring, `experiments/pneumatic.yaml`'s
+    /// `pneumatic:` section as written there (ISO 15552 100/25 mm
+    /// cylinder, 200 mm stroke, 6.7 L / 0.45 L dead volumes, `n` 1.4,
+    /// 1000 kPa gauge supply).
+    pub(crate) fn thesis_spring() -> DualChamberSpring {
+        DualChamberSpring::new(SpringParams {
+            a1: 7.853981634e-3,
+            a2: 7.363107782e-3,
+            v1_dead: 6.7e-3,
+            v2_dead: 0.45e-3,
+            stroke: 0.2,
+            n: 1.4,
+            p_ambient: 101_325.0,
+            p_supply: 1_101_325.0,
+        })
+        .unwrap()
+    }
+
+    /// The file's valving: flow through the reference valves
+    /// ([`Valves::reference_set`]) with load holding.
+    pub(crate) fn thesis_flow() -> Valving {
+        Valving::Flow(Valves::reference_set().with_load_holding(true))
+    }
+
+    /// `vehicle` on the thesis spring with `valving`, exponential
+    /// integrator, one step per sample (the pipeline's default).
+    pub(crate) fn thesis_car(vehicle: Vehicle, valving: Valving) -> PneumaticCar {
+        PneumaticCar::new(
+            vehicle,
+            thesis_spring(),
+            valving,
+            Integrator::Exponential,
+            1,
+        )
+        .unwrap()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::testkit::{thesis_car, thesis_flow, thesis_spring};
+    use super::*;
+    use crate::closed_loop::simulate_any_history;
+    use crate::controller::{LookupSettings, LookupTable, Switched, Thresholds};
+    use crate::laws::testkit::{ANY_LAWS, all_laws, any_name, lookup_parts};
+    use crate::laws::{LookupTableLaw, Passive};
+    use crate::road::{Band, Course, Segment, synthesize};
+    use crate::sim::{self, rms};
+    use crate::vehicle::Vehicle;
+
+    fn thesis_vehicle() -> Vehicle {
+        Vehicle::new(504.5, 45.45, 170e3).unwrap()
+    }
+
+    /// The designs and thresholds of `closed_loop`'s equivalence test.
+    fn designs() -> [Suspension; 4] {
+        [
+            Suspension::new(20000.0, 2000.0).unwrap(),
+            Suspension::new(22000.0, 2500.0).unwrap(),
+            Suspension::new(28000.0, 3300.0).unwrap(),
+            Suspension::new(35200.0, 4500.0).unwrap(),
+        ]
+    }
+
+    fn lut() -> LookupTable {
+        let t = Thresholds::new([
+            [20.0, 10.0, 5.0],
+            [16.0, 8.0, 4.0],
+            [15.0, 7.5, 3.75],
+            [12.0, 6.0, 3.0],
+        ])
+        .unwrap();
+        LookupTable::new(LookupSettings::default(), t).unwrap()
+    }
+
+    /// Three classes, 30 s each (closed_loop's switching course).
+    fn switching_profile() -> Profile {
+        let course = Course {
+            segments: vec![
+                Segment::new(16e-6, 100.0, 30.0).unwrap(),
+                Segment::new(1024e-6, 100.0, 30.0).unwrap(),
+                Segment::new(64e-6, 100.0, 30.0).unwrap(),
+            ],
+        };
+        synthesize(&course, 1e-3, Band::THESIS, 3).unwrap()
+    }
+
+    fn same_bits(a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+    }
+
+    fn assert_same(what: &str, old: &sim::History, new: &LawHistory) {
+        assert!(
+            same_bits(&old.sprung_accel, &new.sprung_accel),
+            "{what}: z̈_s"
+        );
+        assert!(
+            same_bits(&old.unsprung_accel, &new.unsprung_accel),
+            "{what}: z̈_us"
+        );
+        assert!(
+            same_bits(&old.suspension_deflection, &new.suspension_deflection),
+            "{what}: stroke"
+        );
+        assert!(
+            same_bits(&old.tire_deflection, &new.tire_deflection),
+            "{what}: tyre deflection"
+        );
+    }
+
+    /// The key check: `closed_loop` on this plant is `simulate_pneumatic`.
+    /// `laws::Passive` against `sim::Passive`, and `LookupTableLaw` against
+    /// `Switched` (no stiffness lag) on a 90 s three-class course that makes
+    /// the table switch, for instantaneous and flow-limited charge changes,
+    /// the exponential integrator (1 and 3 steps per sample) and RK4: the
+    /// sprung and unsprung acceleration, the suspension and tyre deflection
+    /// bit for bit at every sample, the designs in force equal.
+    #[test]
+    fn passive_and_lookup_are_bit_identical_to_simulate_pneumatic() {
+        let v = thesis_vehicle();
+        let p = switching_profile();
+        let spring = thesis_spring();
+        for valving in [Valving::Instant, thesis_flow()] {
+            for (integrator, substeps) in [
+                (Integrator::Exponential, 1),
+                (Integrator::Exponential, 3),
+                (Integrator::Rk4, 1),
+            ] {
+                let car = PneumaticCar::new(v, spring, valving, integrator, substeps).unwrap();
+                let what = format!("{valving:?} {integrator:?} ×{substeps}");
+                let mut old_pol = Switched::new(lut(), designs(), p.dt, None).unwrap();
+                let old = super::super::simulate_pneumatic(&car, &p, &mut old_pol).unwrap();
+                let mut law = LookupTableLaw::new(lut(), designs());
+                let new = simulate_pneumatic_law(&car, &p, &mut law, &Hardware::IDEAL).unwrap();
+                assert!(old_pol.controller.switches() >= 2, "the course must switch");
+                assert_eq!(law.controller.switches(), old_pol.controller.switches());
+                assert!(old.switches.len() >= 2);
+                assert_same(&format!("lookup, {what}"), &old.history, &new);
+                let old_states: Vec<u8> = old.history.state.iter().map(|s| s - 1).collect();
+                assert_eq!(old_states, new.design, "{what}");
+
+                let s = designs()[2];
+                let old = super::super::simulate_pneumatic(&car, &p, &mut sim::Passive(s)).unwrap();
+                let new = simulate_pneumatic_law(&car, &p, &mut Passive::new(s), &Hardware::IDEAL)
+                    .unwrap();
+                assert_same(&format!("passive, {what}"), &old.history, &new);
+            }
+        }
+    }
+
+    /// Holds one command.
+    struct Hold(Vec<Suspension>, Command);
+    impl Law for Hold {
+        fn designs(&self) -> Vec<Suspension> {
+            self.0.clone()
+        }
+        fn start(&mut self, _p: f64) -> Result<Command, ModelError> {
+            Ok(self.1)
+        }
+        fn command(&mut self, _t: usize, _m: &crate::laws::Measured) -> Command {
+            self.1
+        }
+    }
+
+    fn class_c(dt: f64, seconds: f64) -> Profile {
+        let course = Course {
+            segments: vec![Segment::new(256e-6, 100.0, seconds).unwrap()],
+        };
+        synthesize(&course, dt, Band::THESIS, 8).unwrap()
+    }
+
+    /// The coefficient is an input of the step that leaves the design path
+    /// alone: `Damping { c: cs }` and `Force { force: 0 }` on a design give
+    /// the design command's bits, for both integrators.
+    #[test]
+    fn coefficient_equal_to_the_designs_is_the_design_path() {
+        let v = thesis_vehicle();
+        let p = class_c(1e-3, 10.0);
+        let s = Suspension::new(26400.0, 1500.0).unwrap();
+        for integrator in [Integrator::Exponential, Integrator::Rk4] {
+            let car = PneumaticCar::new(v, thesis_spring(), thesis_flow(), integrator, 1).unwrap();
+            let run = |u: Command| {
+                simulate_pneumatic_law(&car, &p, &mut Hold(vec![s], u), &Hardware::IDEAL).unwrap()
+            };
+            let a = run(Command::Design(0));
+            for u in [
+                Command::Damping {
+                    design: 0,
+                    c: 1500.0,
+                },
+                Command::Force {
+                    design: 0,
+                    force: 0.0,
+                },
+            ] {
+                let b = run(u);
+                assert!(same_bits(&a.sprung_accel, &b.sprung_accel), "{u:?}");
+                assert!(same_bits(&a.unsprung_accel, &b.unsprung_accel), "{u:?}");
+                assert!(
+                    same_bits(&a.suspension_deflection, &b.suspension_deflection),
+                    "{u:?}"
+                );
+            }
+        }
+    }
+
+    /// Coefficient path: `c = 3000` held on the design `(ks, 300)` against
+    /// the design `(ks, 3000)` on the pneumatic spring: the largest
+    /// deflection deviation over 20 s relative to its RMS is below 1e-3 at
+    /// 1 ms and falls by ≈ 4 at 0.5 ms (second order; measured 4.0e-4 ->
+    /// 9.8e-5, order 2.03).
+    #[test]
+    fn coefficient_path_converges_second_order() {
+        let v = thesis_vehicle();
+        let car = thesis_car(v, thesis_flow());
+        let (base, target) = (
+            Suspension::new(26400.0, 300.0).unwrap(),
+            Suspension::new(26400.0, 3000.0).unwrap(),
+        );
+        let err = |dt: f64| {
+            let p = class_c(dt, 20.0);
+            let hw = &Hardware::IDEAL;
+            let exact =
+                simulate_pneumatic_law(&car, &p, &mut Hold(vec![target], Command::Design(0)), hw)
+                    .unwrap();
+            let u = Command::Damping {
+                design: 0,
+                c: 3000.0,
+            };
+            let forced = simulate_pneumatic_law(&car, &p, &mut Hold(vec![base], u), hw).unwrap();
+            let worst = exact
+                .suspension_deflection
+                .iter()
+                .zip(&forced.suspension_deflection)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            worst / rms(&exact.suspension_deflection)
+        };
+        let (e1, e2) = (err(1e-3), err(0.5e-3));
+        let order = (e1 / e2).log2();
+        println!("coefficient path: {e1:.3e} -> {e2:.3e}, order {order:.2}");
+        assert!(e1 < 1e-3, "error at 1 ms: {e1:e}");
+        assert!(
+            order > 1.7 && order < 2.3,
+            "order {order}: {e1:e} -> {e2:e}"
+        );
+    }
+
+    /// Every law of `AnyLaw` (the exhaustive chain of `laws::testkit`, both
+    /// damper ranges) on the thesis car with the documented spring and flow
+    /// valving over 20 s of a class C road at 100 km/h: finite results and
+    /// RMS sprung and unsprung acceleration, stroke and tyre deflection
+    /// within a factor of 2 of the linear car's under the same law (found:
+    /// within 5 %, the largest the stroke under ADD and clipped LQR on the
+    /// wide range, +4.5 %). Prints the table with `--nocapture`.
+    #[test]
+    fn every_law_runs_on_the_pneumatic_spring() {
+        let v = thesis_vehicle();
+        let car = thesis_car(v, thesis_flow());
+        let p = class_c(1e-3, 20.0);
+        let parts = lookup_parts(&v);
+        let mut names = vec![];
+        println!("law | damper | RMS pneumatic / linear: z̈_s, z̈_us, z_def, y");
+        for damper in [[1500.0, 4500.0], [300.0, 4500.0]] {
+            for spec in all_laws(damper) {
+                let build = || spec.build(&v, Some(&parts)).unwrap();
+                let mut law = build();
+                let name = any_name(&law);
+                names.push(name);
+                let pn = simulate_pneumatic_any(&car, &p, &mut law, &Hardware::IDEAL).unwrap();
+                let lin = simulate_any_history(&v, &p, &mut build(), &Hardware::IDEAL).unwrap();
+                let series = |h: &LawHistory| {
+                    [
+                        h.sprung_accel.clone(),
+                        h.unsprung_accel.clone(),
+                        h.suspension_deflection.clone(),
+                        h.tire_deflection.clone(),
+                    ]
+                };
+                let (a, b) = (series(&pn), series(&lin));
+                let ratios: Vec<f64> = (0..4)
+                    .map(|i| {
+                        assert!(
+                            a[i].iter().all(|x| x.is_finite()),
+                            "{name} {damper:?}: signal {i} not finite"
+                        );
+                        rms(&a[i]) / rms(&b[i])
+                    })
+                    .collect();
+                println!("{name} | {damper:?} | {ratios:.4?}");
+                for r in ratios {
+                    assert!((0.5..=2.0).contains(&r), "{name} {damper:?}: ratio {r}");
+                }
+            }
+        }
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), ANY_LAWS, "every law of AnyLaw once: {names:?}");
+    }
+
+    /// A design out of the spring's reach, an empty table and a step above
+    /// `MAX_DT` are refused when the plant is built.
+    #[test]
+    fn rejects_unreachable_designs_and_bad_tables() {
+        let car = thesis_car(thesis_vehicle(), Valving::Instant);
+        let ok = Suspension::new(26400.0, 1500.0).unwrap();
+        let soft = Suspension::new(5000.0, 3000.0).unwrap();
+        match PneumaticPlant::new(&car, &[ok, soft], 1e-3) {
+            Err(PneumaticError::Infeasible(e)) => assert_eq!(e.chamber, 2),
+            other => panic!("{other:?}"),
+        }
+        match PneumaticPlant::new(&car, &[], 1e-3) {
+            Err(PneumaticError::Model(e)) => assert_eq!(e.symbol, "designs"),
+            other => panic!("{other:?}"),
+        }
+        match PneumaticPlant::new(&car, &[ok], 5e-3) {
+            Err(PneumaticError::Model(e)) => assert_eq!(e.symbol, "dt"),
+            other => panic!("{other:?}"),
+        }
+    }
+}
