@@ -394,9 +394,107 @@ fn differences(old: &Tab, new: &Tab, exact: bool) -> Vec<String> {
     d
 }
 
+/// Every column a node's primary table holds is documented for its stage
+/// (`STAGES[..].columns`, from which `docs/outputs.md` is generated) with
+/// a unit: the promise of `docs/outputs.md`, checked on every study.
+fn undocumented_columns(observed: &BTreeMap<String, Tab>) -> Vec<String> {
+    let mut out = vec![];
+    for (label, t) in observed {
+        if label.contains('#') {
+            continue;
+        }
+        let Some(stage) = susplab::nodes::STAGES.iter().find(|s| s.name == t.stage) else {
+            out.push(format!(
+                "{label}: stage {} is not in the dispatch table",
+                t.stage
+            ));
+            continue;
+        };
+        // `variants` stacks another stage's table (`variants/<stage>`):
+        // its columns are that stage's too.
+        let stacked = (t.stage == "variants")
+            .then(|| label.strip_prefix("variants/"))
+            .flatten()
+            .and_then(|s| susplab::nodes::STAGES.iter().find(|e| e.name == s));
+        let documented = stage
+            .columns
+            .iter()
+            .chain(stacked.into_iter().flat_map(|e| e.columns.iter()));
+        let documented: Vec<&(&str, &str)> = documented.collect();
+        for c in t.cols.keys() {
+            match documented.iter().find(|(n, _)| matches_template(n, c)) {
+                None => out.push(format!(
+                    "{label}: column `{c}` of stage {} is not documented",
+                    t.stage
+                )),
+                Some((_, u)) if u.trim().is_empty() => out.push(format!(
+                    "{label}: column `{c}` of stage {} has no unit",
+                    t.stage
+                )),
+                Some(_) => {}
+            }
+        }
+    }
+    out
+}
+
+/// Whether column `c` is named by `doc`, where each `<…>` in `doc` stands
+/// for any non-empty text (`<controller>__<signal>` names
+/// `add__sprung_accel`).
+fn matches_template(doc: &str, c: &str) -> bool {
+    // Literal pieces between placeholders, in order.
+    let mut pieces = vec![];
+    let mut rest = doc;
+    let mut leading = true;
+    loop {
+        match rest.find('<') {
+            Some(i) => {
+                pieces.push((rest[..i].to_string(), leading));
+                let Some(j) = rest[i..].find('>') else {
+                    return doc == c;
+                };
+                rest = &rest[i + j + 1..];
+                leading = false;
+            }
+            None => {
+                pieces.push((rest.to_string(), leading));
+                break;
+            }
+        }
+    }
+    if pieces.len() == 1 {
+        return doc == c;
+    }
+    // Greedy left-to-right match with a non-empty gap per placeholder.
+    let mut at = 0usize;
+    let last = pieces.len() - 1;
+    for (k, (lit, first)) in pieces.iter().enumerate() {
+        if *first {
+            if !c.starts_with(lit.as_str()) {
+                return false;
+            }
+            at = lit.len();
+        } else if k == last {
+            return c.len() > at && c[at + 1..].ends_with(lit.as_str()) && c.len() - lit.len() > at;
+        } else {
+            match c.get(at + 1..).and_then(|r| r.find(lit.as_str())) {
+                Some(i) => at = at + 1 + i + lit.len(),
+                None => return false,
+            }
+        }
+    }
+    true
+}
+
 fn check(study: &str) {
     let path = repo().join(format!("tests/golden/values/{study}.tsv"));
     let observed = observe(study);
+    let undocumented = undocumented_columns(&observed);
+    assert!(
+        undocumented.is_empty(),
+        "golden {study}: columns missing from docs/outputs.md:\n{}",
+        undocumented.join("\n")
+    );
     let cpu = cpu_class();
     if std::env::var_os("SUSPLAB_REFRESH_GOLDEN").is_some() {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
@@ -475,6 +573,22 @@ golden!(
     events,
     range_study,
 );
+
+/// Documented column templates: `<…>` stands for any non-empty text.
+#[test]
+fn column_templates_match() {
+    assert!(matches_template(
+        "<controller>__<signal>",
+        "add__sprung_accel"
+    ));
+    assert!(matches_template("<controller>__design", "sky__design"));
+    assert!(!matches_template("<controller>__design", "__design"));
+    assert!(matches_template("road_<wheel>_m", "road_LF_m"));
+    assert!(!matches_template("road_<wheel>_m", "road__m"));
+    assert!(!matches_template("road_<wheel>_m", "road_LF_x"));
+    assert!(matches_template("time_s", "time_s"));
+    assert!(!matches_template("time_s", "time"));
+}
 
 /// The comparison itself: a moved value is caught exactly on one class and
 /// beyond the tolerance on another, and a move inside the tolerance is

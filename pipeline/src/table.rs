@@ -20,13 +20,18 @@
 //! a `Result`), or with the chaining [`TableBuilder`] whose `with_*` methods
 //! never fail and whose [`TableBuilder::build`] validates everything at once:
 //!
-//! ```ignore
+//! ```
+//! # use susplab::table::{Table, TableError};
+//! # fn main() -> Result<(), TableError> {
 //! let t = Table::builder()
 //!     .with_str("controller", ["passive", "skyhook"])
 //!     .with_i64("seed", vec![1, 2])
 //!     .with_f64("rms_accel", vec![0.91, 0.42])
 //!     .with_opt_f64("published", vec![Some(0.9), None])
 //!     .build()?;
+//! assert_eq!((t.num_rows(), t.num_columns()), (2, 4));
+//! # Ok(())
+//! # }
 //! ```
 //!
 //! Validation rejects columns whose length differs from the first column and

@@ -888,7 +888,7 @@ impl Experiment {
                     vm.kind.name()
                 ))
             } else if self.pneumatic.is_some() {
-                Some("the pneumatic spring has no adapter for the controllers' laws yet, so they would run on the linear spring instead; run them in an experiment without the pneumatic section".to_string())
+                Some("the controllers section does not drive the pneumatic spring yet (every law runs on it in stages::pneumatic::PneumaticPlant, but which dead-volume factor the laws get and the spring's reach of their designs are not checked at load), so they would run on the linear spring instead; run them in an experiment without the pneumatic section".to_string())
             } else {
                 None
             };
