@@ -326,7 +326,7 @@ pub fn simulate_any_history(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::controller::{LookupSettings, LookupTable, Switched, Thresholds};
+    use crate::controller::{LookupSettings, LookupTable, Switched};
     use crate::hardware::{Channel, Damper, Sensors, VelocityEstimate};
     use crate::laws::{
         DamperRange, LookupSkyhook, LookupTableLaw, Measured, Passive, SkyhookContinuous,
@@ -336,28 +336,9 @@ mod tests {
     use crate::sim::{self, rms};
     use crate::vehicle::Suspension;
 
-    fn thesis_vehicle() -> Vehicle {
-        Vehicle::new(504.5, 45.45, 170e3).unwrap()
-    }
-
-    fn designs() -> [Suspension; 4] {
-        [
-            Suspension::new(20000.0, 2000.0).unwrap(),
-            Suspension::new(22000.0, 2500.0).unwrap(),
-            Suspension::new(28000.0, 3300.0).unwrap(),
-            Suspension::new(35200.0, 4500.0).unwrap(),
-        ]
-    }
-
-    fn thresholds() -> Thresholds {
-        Thresholds::new([
-            [20.0, 10.0, 5.0],
-            [16.0, 8.0, 4.0],
-            [15.0, 7.5, 3.75],
-            [12.0, 6.0, 3.0],
-        ])
-        .unwrap()
-    }
+    use crate::laws::testkit::{
+        switching_designs as designs, switching_thresholds as thresholds, thesis_vehicle,
+    };
 
     /// A road that takes the lookup table through several states.
     fn switching_profile() -> Profile {

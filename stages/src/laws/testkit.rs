@@ -103,3 +103,33 @@ pub(crate) fn any_name(law: &AnyLaw) -> &'static str {
 pub(crate) fn all_laws(damper: [f64; 2]) -> Vec<LawSpec> {
     std::iter::successors(after(None, damper), |l| after(Some(l), damper)).collect()
 }
+
+/// The thesis car, 504.5 / 45.45 kg, `kt` 170 kN/m: the closed-loop
+/// equivalence tests' vehicle.
+pub(crate) fn thesis_vehicle() -> Vehicle {
+    Vehicle::new(504.5, 45.45, 170e3).unwrap()
+}
+
+/// Four designs and thresholds that take the lookup table through several
+/// states: the closed-loop equivalence tests' table (the linear and the
+/// pneumatic plant).
+pub(crate) fn switching_designs() -> [crate::vehicle::Suspension; 4] {
+    use crate::vehicle::Suspension;
+    [
+        Suspension::new(20000.0, 2000.0).unwrap(),
+        Suspension::new(22000.0, 2500.0).unwrap(),
+        Suspension::new(28000.0, 3300.0).unwrap(),
+        Suspension::new(35200.0, 4500.0).unwrap(),
+    ]
+}
+
+/// The thresholds of [`switching_designs`]'s table.
+pub(crate) fn switching_thresholds() -> Thresholds {
+    Thresholds::new([
+        [20.0, 10.0, 5.0],
+        [16.0, 8.0, 4.0],
+        [15.0, 7.5, 3.75],
+        [12.0, 6.0, 3.0],
+    ])
+    .unwrap()
+}

@@ -452,36 +452,19 @@ mod tests {
     use super::testkit::{thesis_car, thesis_flow, thesis_spring};
     use super::*;
     use crate::closed_loop::simulate_any_history;
-    use crate::controller::{LookupSettings, LookupTable, Switched, Thresholds};
+    use crate::controller::{LookupSettings, LookupTable, Switched};
     use crate::laws::testkit::{ANY_LAWS, all_laws, any_name, lookup_parts};
     use crate::laws::{LookupTableLaw, Passive};
     use crate::road::{Band, Course, Segment, synthesize};
     use crate::sim::{self, rms};
-    use crate::vehicle::Vehicle;
 
-    fn thesis_vehicle() -> Vehicle {
-        Vehicle::new(504.5, 45.45, 170e3).unwrap()
-    }
+    use crate::laws::testkit::{
+        switching_designs as designs, switching_thresholds, thesis_vehicle,
+    };
 
-    /// The designs and thresholds of `closed_loop`'s equivalence test.
-    fn designs() -> [Suspension; 4] {
-        [
-            Suspension::new(20000.0, 2000.0).unwrap(),
-            Suspension::new(22000.0, 2500.0).unwrap(),
-            Suspension::new(28000.0, 3300.0).unwrap(),
-            Suspension::new(35200.0, 4500.0).unwrap(),
-        ]
-    }
-
+    /// The lookup table of `closed_loop`'s equivalence test.
     fn lut() -> LookupTable {
-        let t = Thresholds::new([
-            [20.0, 10.0, 5.0],
-            [16.0, 8.0, 4.0],
-            [15.0, 7.5, 3.75],
-            [12.0, 6.0, 3.0],
-        ])
-        .unwrap();
-        LookupTable::new(LookupSettings::default(), t).unwrap()
+        LookupTable::new(LookupSettings::default(), switching_thresholds()).unwrap()
     }
 
     /// Three classes, 30 s each (closed_loop's switching course).
