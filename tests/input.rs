@@ -352,11 +352,10 @@ fn vehicle_model_refuses_bad_input() {
             &["kind.yaml:6:", "kindd"],
         ),
     ];
-    for (name, body, expect) in cases {
-        let p = dir.path().join(name);
-        std::fs::write(&p, format!("{head}{body}")).unwrap();
-        assert_refused(dir.path(), &p, name, expect);
-    }
+    assert_each_refused(
+        dir.path(),
+        cases.map(|(name, body, expect)| (name, format!("{head}{body}"), expect)),
+    );
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
 
@@ -652,11 +651,7 @@ fn estimation_experiments_validate_and_bad_inputs_are_located() {
             &["course.yaml:5:13", "estimation.courses[0]", "unknown course"],
         ),
     ];
-    for (name, text, expect) in cases {
-        let p = dir.path().join(name);
-        std::fs::write(&p, text).unwrap();
-        assert_refused(dir.path(), &p, name, expect);
-    }
+    assert_each_refused(dir.path(), cases);
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
 
@@ -687,17 +682,18 @@ fn half_car_lookup_refuses_bad_input() {
             ],
         ),
     ];
-    for (name, body, expect) in cases {
-        let p = dir.path().join(name);
-        std::fs::write(
-            &p,
-            format!(
-                "name: x\ntargets: [mdof_lookup]\nsweep: {{seed: [0]}}\nvehicle_model:\n{body}"
-            ),
-        )
-        .unwrap();
-        assert_refused(dir.path(), &p, name, expect);
-    }
+    assert_each_refused(
+        dir.path(),
+        cases.map(|(name, body, expect)| {
+            (
+                name,
+                format!(
+                    "name: x\ntargets: [mdof_lookup]\nsweep: {{seed: [0]}}\nvehicle_model:\n{body}"
+                ),
+                expect,
+            )
+        }),
+    );
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
 
@@ -737,17 +733,18 @@ fn half_car_preview_refuses_bad_input() {
             ],
         ),
     ];
-    for (name, body, expect) in cases {
-        let p = dir.path().join(name);
-        std::fs::write(
-            &p,
-            format!(
-                "name: x\ntargets: [mdof_lookup]\nsweep: {{seed: [0]}}\nvehicle_model:\n  kind: half_car\n{body}"
-            ),
-        )
-        .unwrap();
-        assert_refused(dir.path(), &p, name, expect);
-    }
+    assert_each_refused(
+        dir.path(),
+        cases.map(|(name, body, expect)| {
+            (
+                name,
+                format!(
+                    "name: x\ntargets: [mdof_lookup]\nsweep: {{seed: [0]}}\nvehicle_model:\n  kind: half_car\n{body}"
+                ),
+                expect,
+            )
+        }),
+    );
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
 
@@ -782,9 +779,5 @@ fn controllers_on_a_model_they_cannot_drive_are_refused() {
             &["pneu.yaml:6:7", "pneumatic spring", "linear spring"],
         ),
     ];
-    for (name, text, expect) in cases {
-        let p = dir.path().join(name);
-        std::fs::write(&p, text).unwrap();
-        assert_refused(dir.path(), &p, name, expect);
-    }
+    assert_each_refused(dir.path(), cases);
 }

@@ -449,11 +449,7 @@ fn robust_designs_validate_and_run() {
             &["samples.yaml:4:3", "robust.samples", "limit is 1024"],
         ),
     ];
-    for (name, text, expect) in cases {
-        let p = dir.path().join(name);
-        std::fs::write(&p, text).unwrap();
-        assert_refused(dir.path(), &p, name, expect);
-    }
+    assert_each_refused(dir.path(), cases);
     let exp = write_quick_variant(dir.path(), "r.yaml", |t| {
         t + "targets: [robust_evaluate, thresholds]\nrobust:\n  mass_kg: 504.5\n  stochastic:\n    ms: {relative_normal: {sd: 0.08}}\n    cs: {relative_uniform: {half_width: 0.15}}\n  samples: 4\n  population: 200\n"
     });

@@ -62,6 +62,19 @@ pub fn assert_refused(dir: &Path, file: &Path, name: &str, expect: &[&str]) {
     }
 }
 
+/// Writes each case's experiment file (`name`, `text`) into `dir` and
+/// asserts [`assert_refused`] with its expected fragments.
+pub fn assert_each_refused<'a, T: AsRef<str>>(
+    dir: &Path,
+    cases: impl IntoIterator<Item = (&'a str, T, &'a [&'a str])>,
+) {
+    for (name, text, expect) in cases {
+        let p = dir.join(name);
+        std::fs::write(&p, text.as_ref()).unwrap();
+        assert_refused(dir, &p, name, expect);
+    }
+}
+
 pub fn lake_files(data: &Path) -> Vec<PathBuf> {
     let mut out = vec![];
     let Ok(stages) = std::fs::read_dir(data.join("lake")) else {
