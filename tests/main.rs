@@ -11,6 +11,7 @@ mod input;
 mod lake;
 mod report;
 mod slurm;
+mod slurm_fake;
 mod studies;
 mod support;
 mod thesis;

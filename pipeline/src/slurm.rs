@@ -12,6 +12,31 @@
 //! failed job with its node, exit code and log, and asks on Ctrl-C whether
 //! to `scancel` what it submitted.
 //!
+//! Failure paths:
+//! - *A job the scheduler has forgotten.* Slurm drops an ended job after
+//!   `MinJobAge` (300 s by default): `squeue` no longer lists it and
+//!   `scontrol show job` answers `Invalid job id specified`, so how it ended
+//!   is unknown. Such a job's node is decided by its lake file: present, the
+//!   node is done; absent, the wait reports it failed and `susplab status`
+//!   reports it "unknown to the scheduler (forgotten after MinJobAge?) and
+//!   its output is missing", never finished. A forgotten publish job is
+//!   decided likewise by the manifest it writes.
+//! - *A failed `sbatch` mid-submission* (a full queue, a bad partition):
+//!   every job this submission had queued is `scancel`led, so none runs
+//!   without a record or a publish job; the submission is recorded with why
+//!   it was aborted (`status` shows it) and the error names the node and
+//!   sbatch's message. Running again submits everything again.
+//! - *A scheduler that does not answer.* The wait polls on for
+//!   [`UNANSWERED_LIMIT_S`], then ends with an error naming every job that
+//!   had not ended (they may still run; a later run submits only what is
+//!   missing). The environment variable `SUSPLAB_SLURM_UNANSWERED_S`
+//!   ([`UNANSWERED_ENV`]: whole seconds; other values are ignored) overrides
+//!   the limit, for tests.
+//!
+//! `tests/slurm/fake/` holds a fake `sbatch`, `squeue`, `scontrol` and
+//! `scancel` that run the jobs on this machine and can be told to do each of
+//! the above; the `slurm_fake` tests use it, the `slurm` tests a real cluster.
+//!
 //! Concurrency rests on the claims of `claims.rs`: a node whose key is
 //! claimed by a live runner is not submitted but waited for (its dependents'
 //! jobs wait for the input in `run --node`), a node still queued by an
@@ -80,6 +105,10 @@ pub struct Submission {
     pub reused: BTreeMap<String, String>,
     /// The publish job.
     pub publish: Option<Job>,
+    /// Why the submission was aborted before it was complete (a failed
+    /// `sbatch`), and what became of the jobs it had queued.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aborted: Option<String>,
 }
 
 fn records_dir(ws: &Workspace, name: &str) -> PathBuf {
@@ -139,23 +168,72 @@ fn absolute(p: &Path) -> Result<PathBuf, ExecError> {
     std::path::absolute(p).map_err(io(p))
 }
 
+/// A Slurm client command that failed.
+#[derive(Debug)]
+enum SlurmError {
+    /// It could not be started: why.
+    NotRun(String),
+    /// It exited non-zero: its command line, exit status and stderr.
+    Failed {
+        cmd: String,
+        status: String,
+        stderr: String,
+    },
+}
+
+impl SlurmError {
+    /// What the command said (its stderr), or why it did not run.
+    fn message(&self) -> &str {
+        match self {
+            SlurmError::NotRun(why) => why,
+            SlurmError::Failed { stderr, .. } => stderr,
+        }
+    }
+
+    /// Whether the scheduler answered that it does not know the job asked
+    /// about (an ended job is forgotten after `MinJobAge`).
+    fn invalid_job_id(&self) -> bool {
+        matches!(self, SlurmError::Failed { stderr, .. } if stderr.contains("Invalid job id specified"))
+    }
+}
+
+impl std::fmt::Display for SlurmError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SlurmError::NotRun(why) => f.write_str(why),
+            SlurmError::Failed {
+                cmd,
+                status,
+                stderr,
+            } => write!(
+                f,
+                "`{cmd}` failed ({status}): {stderr}; check that the cluster is up (`sinfo`)"
+            ),
+        }
+    }
+}
+
 /// Runs a Slurm client command and returns its stdout.
-fn slurm_cmd(program: &str, args: &[String]) -> Result<String, ExecError> {
+fn slurm_try(program: &str, args: &[String]) -> Result<String, SlurmError> {
     let out = Command::new(program).args(args).output().map_err(|e| {
-        req(format!(
+        SlurmError::NotRun(format!(
             "cannot run `{program}`: {e}; install the Slurm client tools and put them on PATH \
              (on this machine: `make slurm-up` starts a one-node cluster)"
         ))
     })?;
     if !out.status.success() {
-        return Err(req(format!(
-            "`{program} {}` failed ({}): {}; check that the cluster is up (`sinfo`)",
-            args.join(" "),
-            out.status,
-            String::from_utf8_lossy(&out.stderr).trim()
-        )));
+        return Err(SlurmError::Failed {
+            cmd: format!("{program} {}", args.join(" ")),
+            status: out.status.to_string(),
+            stderr: String::from_utf8_lossy(&out.stderr).trim().to_string(),
+        });
     }
     Ok(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+/// [`slurm_try`] with its failure as an [`ExecError`].
+fn slurm_cmd(program: &str, args: &[String]) -> Result<String, ExecError> {
+    slurm_try(program, args).map_err(|e| req(e.to_string()))
 }
 
 /// How long [`wait`] goes on polling a scheduler that does not answer
@@ -163,13 +241,25 @@ fn slurm_cmd(program: &str, args: &[String]) -> Result<String, ExecError> {
 /// (10 s) over several polls, so one slow answer is not a failure.
 pub const UNANSWERED_LIMIT_S: u64 = 120;
 
+/// The environment variable that overrides [`UNANSWERED_LIMIT_S`] (whole
+/// seconds; other values are ignored), so tests need not wait two minutes.
+pub const UNANSWERED_ENV: &str = "SUSPLAB_SLURM_UNANSWERED_S";
+
+/// [`UNANSWERED_LIMIT_S`], or its override [`UNANSWERED_ENV`] \[s\].
+fn unanswered_limit_s() -> u64 {
+    std::env::var(UNANSWERED_ENV)
+        .ok()
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or(UNANSWERED_LIMIT_S)
+}
+
 /// Job ids of jobs still known to the scheduler and not finished; an error
 /// when `squeue` does not answer (then nothing is known to have ended).
 fn live_jobs(ids: &[String]) -> Result<HashMap<String, String>, ExecError> {
     if ids.is_empty() {
         return Ok(HashMap::new());
     }
-    let out = slurm_cmd(
+    let out = match slurm_try(
         "squeue",
         &[
             "-h".into(),
@@ -178,7 +268,13 @@ fn live_jobs(ids: &[String]) -> Result<HashMap<String, String>, ExecError> {
             "-o".into(),
             "%i %T".into(),
         ],
-    )?;
+    ) {
+        Ok(out) => out,
+        // `squeue -j` of one id the scheduler has forgotten is an error
+        // (of several ids, it leaves the forgotten ones out): an answer.
+        Err(e) if e.invalid_job_id() => String::new(),
+        Err(e) => return Err(req(e.to_string())),
+    };
     Ok(out
         .lines()
         .filter_map(|l| l.split_once(' '))
@@ -187,20 +283,113 @@ fn live_jobs(ids: &[String]) -> Result<HashMap<String, String>, ExecError> {
         .collect())
 }
 
-/// `JobState` and `ExitCode` of a job from `scontrol show job`.
-fn job_end(id: &str) -> (String, String) {
-    let out = slurm_cmd(
+/// What the scheduler says of a job `squeue` no longer lists as live.
+#[derive(Debug, Clone, PartialEq)]
+enum JobEnd {
+    /// `scontrol show job` answered.
+    Known {
+        /// `JobState`.
+        state: String,
+        /// `ExitCode`.
+        code: String,
+        /// Cancelled because a dependency failed.
+        dependency: bool,
+    },
+    /// The scheduler no longer knows the job (it forgets an ended job after
+    /// `MinJobAge`): how it ended is unknown, the lake decides.
+    Forgotten,
+    /// The scheduler did not answer.
+    Unanswered(String),
+}
+
+/// How a job ended, from `scontrol show job`.
+fn job_end(id: &str) -> JobEnd {
+    let out = match slurm_try(
         "scontrol",
         &["show".into(), "job".into(), "-o".into(), id.into()],
-    )
-    .unwrap_or_default();
+    ) {
+        Ok(out) => out,
+        Err(e) if e.invalid_job_id() => return JobEnd::Forgotten,
+        Err(e) => return JobEnd::Unanswered(e.to_string()),
+    };
     let field = |name: &str| {
         out.split_whitespace()
             .find_map(|w| w.strip_prefix(name))
             .unwrap_or("UNKNOWN")
             .to_string()
     };
-    (field("JobState="), field("ExitCode="))
+    JobEnd::Known {
+        state: field("JobState="),
+        code: field("ExitCode="),
+        dependency: out.contains("Reason=Dependency") || out.contains("DependencyNeverSatisfied"),
+    }
+}
+
+/// What `status` and the wait say of a job the scheduler has forgotten and
+/// whose output is missing.
+const FORGOTTEN_MISSING: &str =
+    "unknown to the scheduler (forgotten after MinJobAge?) and its output is missing";
+
+/// Whether a node's lake file is present and valid, found by its key alone
+/// (a key names one node, whatever its stage).
+fn in_lake(ws: &Workspace, key: &str) -> bool {
+    let Ok(rd) = std::fs::read_dir(ws.lake.lake_dir()) else {
+        return false;
+    };
+    rd.flatten().any(|e| {
+        let stage = e.file_name().to_string_lossy().into_owned();
+        matches!(ws.lake.is_valid(&stage, key), Ok(true))
+    })
+}
+
+/// Whether the manifest of `name` is final (written by `publish`, or by a
+/// later run), so that a forgotten publish job is known to have run.
+fn manifest_final(ws: &Workspace, name: &str) -> bool {
+    ws.read_manifest(name)
+        .ok()
+        .flatten()
+        .is_some_and(|m| m.state != RunState::Running)
+}
+
+fn write_record(ws: &Workspace, sub: &Submission) -> Result<(), ExecError> {
+    let path = records_dir(ws, &sub.experiment).join(format!("{}.json", sub.submission));
+    crate::fsutil::write_atomic(&path, &serde_json::to_vec_pretty(sub).unwrap_or_default())
+        .map_err(io(&path))
+}
+
+/// A failed `sbatch` for `label` mid-submission: cancels every job `sub`
+/// had queued (else they would run with no record and no publish job),
+/// records the aborted submission and returns the error.
+fn abort(ws: &Workspace, sub: &mut Submission, label: &str, e: &SlurmError) -> ExecError {
+    let ids: Vec<String> = sub.jobs.iter().map(|j| j.job_id.clone()).collect();
+    let cancelled = if ids.is_empty() {
+        "no job had been queued".to_string()
+    } else {
+        match slurm_try("scancel", &ids) {
+            Ok(_) => format!(
+                "the {} jobs it had queued were cancelled ({})",
+                ids.len(),
+                ids.join(",")
+            ),
+            Err(c) => format!(
+                "cancelling the {} jobs it had queued failed ({c}): `scancel {}` stops them",
+                ids.len(),
+                ids.join(" ")
+            ),
+        }
+    };
+    let why = format!("sbatch refused the job of {label}: {}", e.message());
+    sub.aborted = Some(format!("{why}; {cancelled}"));
+    let recorded = match write_record(ws, sub) {
+        Ok(()) => String::new(),
+        Err(w) => format!(" (the record could not be written: {w})"),
+    };
+    req(format!(
+        "{why}; submission {} was aborted and {cancelled}{recorded}. Fix the cause (queue \
+         limits, partition, account) and run `susplab run --executor slurm` again: it submits \
+         every node that is not in the lake",
+        sub.submission
+    ))
 }
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
@@ -312,7 +501,10 @@ pub fn submit(
             args.push("--kill-on-invalid-dep=yes".into());
         }
         args.push(format!("--wrap={cmd}"));
-        let out = slurm_cmd("sbatch", &args)?;
+        let out = match slurm_try("sbatch", &args) {
+            Ok(out) => out,
+            Err(e) => return Err(abort(ws, &mut sub, &n.label, &e)),
+        };
         let id = out.trim().split(';').next().unwrap_or("").to_string();
         job_of[i] = Some(id.clone());
         sub.jobs.push(Job {
@@ -339,16 +531,17 @@ pub fn submit(
         sh(&data.to_string_lossy()),
         sh(&file.to_string_lossy())
     ));
-    let id = slurm_cmd("sbatch", &args)?.trim().to_string();
+    let id = match slurm_try("sbatch", &args) {
+        Ok(out) => out.trim().to_string(),
+        Err(e) => return Err(abort(ws, &mut sub, "publish", &e)),
+    };
     sub.publish = Some(Job {
         label: "publish".into(),
         key: String::new(),
         job_id: id.split(';').next().unwrap_or("").to_string(),
         log,
     });
-    let path = records_dir(ws, &exp.name).join(format!("{submission}.json"));
-    crate::fsutil::write_atomic(&path, &serde_json::to_vec_pretty(&sub).unwrap_or_default())
-        .map_err(io(&path))?;
+    write_record(ws, &sub)?;
 
     if opts.no_wait {
         for j in sub.jobs.iter().chain(&sub.publish) {
@@ -360,6 +553,25 @@ pub fn submit(
         return Ok(());
     }
     wait(ws, exp, dag, &sub, opts)
+}
+
+/// One poll of the jobs in `pending`: the live ones, and how each other one
+/// ended into `ended`; an error when the scheduler does not answer (a job
+/// whose end it did not tell stays pending).
+fn poll(
+    pending: &[String],
+    ended: &mut BTreeMap<String, JobEnd>,
+) -> Result<HashMap<String, String>, String> {
+    let live = live_jobs(pending).map_err(|e| e.to_string())?;
+    for id in pending.iter().filter(|i| !live.contains_key(*i)) {
+        match job_end(id) {
+            JobEnd::Unanswered(e) => return Err(e),
+            end => {
+                ended.insert(id.clone(), end);
+            }
+        }
+    }
+    Ok(live)
 }
 
 /// Waits for a submission; returns the failed nodes as an error.
@@ -377,11 +589,39 @@ fn wait(
         );
     }
     let t0 = Instant::now();
+    let limit_s = unanswered_limit_s();
     let total = sub.jobs.len() + sub.reused.len();
-    let mut ids: Vec<String> = sub.jobs.iter().map(|j| j.job_id.clone()).collect();
-    ids.extend(sub.reused.values().cloned());
+    // Every node job waited for: this submission's, and those of earlier
+    // ones it depends on (their logs from their records, when found).
+    let earlier: HashMap<String, Job> = submissions(ws, &exp.name)
+        .into_iter()
+        .flat_map(|s| s.jobs)
+        .map(|j| (j.job_id.clone(), j))
+        .collect();
+    let mut node_jobs: Vec<Job> = sub.jobs.clone();
+    for (label, id) in &sub.reused {
+        node_jobs.push(earlier.get(id).cloned().unwrap_or_else(|| {
+            Job {
+                label: label.clone(),
+                key: dag
+                    .nodes
+                    .iter()
+                    .find(|n| &n.label == label)
+                    .map(|n| n.key.clone())
+                    .unwrap_or_default(),
+                job_id: id.clone(),
+                log: PathBuf::new(),
+            }
+        }));
+    }
+    let mut ids: Vec<String> = node_jobs.iter().map(|j| j.job_id.clone()).collect();
     ids.extend(sub.publish.iter().map(|j| j.job_id.clone()));
-    let mut ended: BTreeMap<String, (String, String)> = BTreeMap::new();
+    let names: HashMap<&str, &str> = node_jobs
+        .iter()
+        .chain(&sub.publish)
+        .map(|j| (j.job_id.as_str(), j.label.as_str()))
+        .collect();
+    let mut ended: BTreeMap<String, JobEnd> = BTreeMap::new();
     let mut last = (usize::MAX, 0);
     let mut answered = Instant::now();
     loop {
@@ -393,46 +633,40 @@ fn wait(
             .filter(|i| !ended.contains_key(*i))
             .cloned()
             .collect();
-        let live = match live_jobs(&pending) {
+        let live = match poll(&pending, &mut ended) {
             Ok(live) => {
                 answered = Instant::now();
                 live
             }
-            Err(e) if answered.elapsed() < Duration::from_secs(UNANSWERED_LIMIT_S) => {
+            Err(e) if answered.elapsed() < Duration::from_secs(limit_s) => {
                 if !opts.quiet {
                     eprintln!("slurm: no answer yet ({e}); polling again");
                 }
-                std::thread::sleep(Duration::from_secs(2));
+                std::thread::sleep(Duration::from_secs(limit_s.clamp(1, 2)));
                 continue;
             }
             Err(e) => {
+                let open: Vec<String> = ids
+                    .iter()
+                    .filter(|i| !ended.contains_key(*i))
+                    .map(|i| format!("{i} {}", names.get(i.as_str()).unwrap_or(&"?")))
+                    .collect();
                 return Err(req(format!(
-                    "the scheduler has not answered for {UNANSWERED_LIMIT_S} s ({e}); {} of {} jobs \
-                     had not ended ({}): they may still run. Every node that finished is in the \
-                     lake; once `sinfo` answers, `susplab run --executor slurm` again submits only \
+                    "the scheduler has not answered for {limit_s} s ({e}); {} of {} jobs had not \
+                     ended ({}): they may still run. Every node that finished is in the lake; \
+                     once `sinfo` answers, `susplab run --executor slurm` again submits only \
                      what is missing",
-                    pending.len(),
+                    open.len(),
                     ids.len(),
-                    pending.join(",")
+                    open.join(", ")
                 )));
             }
         };
-        for id in &pending {
-            if !live.contains_key(id) {
-                ended.insert(id.clone(), job_end(id));
-            }
-        }
         let running = live.values().filter(|s| *s == "RUNNING").count();
-        let done = sub
-            .jobs
+        let done = node_jobs
             .iter()
             .filter(|j| ended.contains_key(&j.job_id))
-            .count()
-            + sub
-                .reused
-                .values()
-                .filter(|i| ended.contains_key(*i))
-                .count();
+            .count();
         if !opts.quiet && (done, running) != last {
             eprintln!(
                 "slurm: {done}/{total} node jobs done, {running} running ({:.1}s)",
@@ -446,50 +680,83 @@ fn wait(
         std::thread::sleep(Duration::from_millis(300));
     }
     let mut failures = Vec::new();
-    for j in &sub.jobs {
-        let (state, code) = &ended[&j.job_id];
-        if state == "COMPLETED" {
+    for Job {
+        label,
+        key,
+        job_id: id,
+        log,
+    } in &node_jobs
+    {
+        let end = &ended[id];
+        if matches!(end, JobEnd::Known { state, .. } if state == "COMPLETED") {
             continue;
         }
-        let n = dag.nodes.iter().find(|n| n.key == j.key);
-        let in_lake = n.is_some_and(|n| matches!(ws.lake.is_valid(n.stage.name, &n.key), Ok(true)));
-        if in_lake {
+        // A job that did not complete (or is forgotten) may still have left
+        // its node in the lake: another job of the node computed it, or the
+        // job was cancelled after writing.
+        if in_lake(ws, key) {
             continue;
         }
-        let error = if state == "CANCELLED" && code == "0:0" && is_dependency_cancel(&j.job_id) {
-            let missing: Vec<&str> = n
-                .into_iter()
-                .flat_map(|n| &n.inputs)
-                .map(|(_, i)| &dag.nodes[*i])
-                .filter(|m| !matches!(ws.lake.is_valid(m.stage.name, &m.key), Ok(true)))
-                .map(|m| m.label.as_str())
-                .collect();
-            if missing.is_empty() {
-                "skipped: an input's job failed".to_string()
-            } else {
-                format!(
-                    "skipped: input {} is missing (its job failed or was skipped)",
-                    missing.join(", ")
-                )
-            }
+        let log = if log.as_os_str().is_empty() {
+            "its log is in an earlier submission's folder".to_string()
         } else {
-            format!(
-                "job {} {state}, exit code {code}, log {}",
-                j.job_id,
-                j.log.display()
-            )
+            format!("log {}", log.display())
+        };
+        let error = match end {
+            JobEnd::Known {
+                state,
+                code,
+                dependency: true,
+            } if state == "CANCELLED" && code == "0:0" => {
+                let missing: Vec<&str> = dag
+                    .nodes
+                    .iter()
+                    .find(|n| &n.key == key)
+                    .into_iter()
+                    .flat_map(|n| &n.inputs)
+                    .map(|(_, i)| &dag.nodes[*i])
+                    .filter(|m| !matches!(ws.lake.is_valid(m.stage.name, &m.key), Ok(true)))
+                    .map(|m| m.label.as_str())
+                    .collect();
+                if missing.is_empty() {
+                    "skipped: an input's job failed".to_string()
+                } else {
+                    format!(
+                        "skipped: input {} is missing (its job failed or was skipped)",
+                        missing.join(", ")
+                    )
+                }
+            }
+            JobEnd::Known { state, code, .. } => {
+                format!("job {id} {state}, exit code {code}, {log}")
+            }
+            JobEnd::Forgotten => format!("job {id} is {FORGOTTEN_MISSING}, {log}"),
+            JobEnd::Unanswered(e) => format!("job {id}: no answer from the scheduler ({e}), {log}"),
         };
         failures.push(exec::Failure {
-            label: j.label.clone(),
+            label: label.clone(),
             error,
         });
     }
     if let Some(p) = &sub.publish {
-        let (state, code) = &ended[&p.job_id];
-        if state != "COMPLETED" && failures.is_empty() {
+        let how = match &ended[&p.job_id] {
+            JobEnd::Known { state, .. } if state == "COMPLETED" => None,
+            JobEnd::Known { state, code, .. } => Some(format!("ended {state} (exit code {code})")),
+            // Forgotten: it ran if it wrote the manifest.
+            JobEnd::Forgotten if manifest_final(ws, &exp.name) => None,
+            JobEnd::Forgotten => Some(
+                "is unknown to the scheduler (forgotten after MinJobAge?) and the manifest is \
+                 not final"
+                    .to_string(),
+            ),
+            JobEnd::Unanswered(e) => Some(format!("is not known ({e})")),
+        };
+        if let Some(how) = how
+            && failures.is_empty()
+        {
             return Err(req(format!(
-                "the publish job {} of {} ended {state} (exit code {code}); see {} and re-run \
-                 `susplab publish` on the experiment",
+                "the publish job {} of {} {how}; see {} and re-run `susplab publish` on the \
+                 experiment",
                 p.job_id,
                 exp.name,
                 p.log.display()
@@ -510,16 +777,6 @@ fn wait(
     } else {
         Err(ExecError::Failed(failures))
     }
-}
-
-/// Whether a cancelled job was cancelled because a dependency failed.
-fn is_dependency_cancel(id: &str) -> bool {
-    let out = slurm_cmd(
-        "scontrol",
-        &["show".into(), "job".into(), "-o".into(), id.into()],
-    )
-    .unwrap_or_default();
-    out.contains("Reason=Dependency") || out.contains("DependencyNeverSatisfied")
 }
 
 fn interrupted(sub: &Submission) -> Result<(), ExecError> {
@@ -591,31 +848,72 @@ pub fn publish(
     }
 }
 
-/// Lines for `susplab status`: the jobs of the last submission.
+/// Lines for `susplab status`: the jobs of the last submission. A job the
+/// scheduler no longer knows is decided by its output (the node's lake
+/// file, the publish job's final manifest), never taken as finished.
 pub fn status_lines(ws: &Workspace, name: &str) -> Vec<String> {
     let Some(sub) = last_submission(ws, name) else {
         return vec![];
     };
     let mut ids: Vec<String> = sub.jobs.iter().map(|j| j.job_id.clone()).collect();
     ids.extend(sub.publish.iter().map(|j| j.job_id.clone()));
-    let live = live_jobs(&ids).unwrap_or_default();
     let mut lines = vec![format!(
         "    slurm submission {} ({} jobs, logs in {}):",
         sub.submission,
         ids.len(),
         ws.data.join("slurm").join(&sub.submission).display()
     )];
+    if let Some(why) = &sub.aborted {
+        lines.push(format!("      aborted: {why}"));
+    }
+    let live = live_jobs(&ids);
+    if let Err(e) = &live {
+        lines.push(format!(
+            "      the scheduler does not answer ({e}): job states are not known"
+        ));
+    }
     for j in sub.jobs.iter().chain(&sub.publish) {
-        let state = match live.get(&j.job_id) {
-            Some(s) => s.clone(),
-            None => {
-                let (s, code) = job_end(&j.job_id);
-                if s == "UNKNOWN" {
-                    "finished".into()
-                } else {
-                    format!("{s} (exit {code})")
-                }
+        let publish = j.key.is_empty();
+        let output = || {
+            if publish {
+                manifest_final(ws, name)
+            } else {
+                in_lake(ws, &j.key)
             }
+        };
+        let end = match &live {
+            Ok(live) => match live.get(&j.job_id) {
+                Some(s) => {
+                    lines.push(format!("      {} {} {s}", j.job_id, j.label));
+                    continue;
+                }
+                None => job_end(&j.job_id),
+            },
+            Err(e) => JobEnd::Unanswered(e.to_string()),
+        };
+        let state = match end {
+            JobEnd::Known { state, code, .. } => format!("{state} (exit {code})"),
+            JobEnd::Forgotten => match (output(), publish) {
+                (true, false) => {
+                    "done: forgotten by the scheduler, its output is in the lake".to_string()
+                }
+                (true, true) => {
+                    "done: forgotten by the scheduler, the manifest is final".to_string()
+                }
+                (false, false) => FORGOTTEN_MISSING.to_string(),
+                (false, true) => "unknown to the scheduler (forgotten after MinJobAge?) and the \
+                                  manifest is not final (`susplab publish` writes it)"
+                    .to_string(),
+            },
+            JobEnd::Unanswered(_) => format!(
+                "state not known (no answer from the scheduler); {}",
+                match (output(), publish) {
+                    (true, false) => "its output is in the lake",
+                    (false, false) => "its output is missing",
+                    (true, true) => "the manifest is final",
+                    (false, true) => "the manifest is not final",
+                }
+            ),
         };
         lines.push(format!("      {} {} {state}", j.job_id, j.label));
     }
