@@ -339,3 +339,67 @@ pub fn thresholds_from(t: &Table) -> Result<Thresholds, NodeError> {
 pub fn nan_for_null(col: &[Option<f64>]) -> Vec<f64> {
     col.iter().map(|x| x.unwrap_or(f64::NAN)).collect()
 }
+
+/// Rebuilds the profile of a `road` table (the inverse of the `road`
+/// stage's run), checking that the table is one the stage wrote. Here, not
+/// in `road`, because `events` reads it and `road` reads `events`.
+pub fn profile_from_table(t: &Table) -> Result<stages::road::Profile, NodeError> {
+    let bad = |m: &str| NodeError::Other(format!("road table: {m}"));
+    let dt = t
+        .f64s("dt_s")?
+        .first()
+        .copied()
+        .filter(|d| d.is_finite() && *d > 0.0)
+        .ok_or_else(|| bad("empty, or no positive step"))?;
+    let (seg, k, a, th) = (
+        t.i64s("segment")?,
+        t.i64s("k")?,
+        t.f64s("amplitude_m")?,
+        t.f64s("phase_rad")?,
+    );
+    let (start, end) = (t.i64s("segment_start")?, t.i64s("segment_end")?);
+    if seg.iter().chain(k).chain(start).chain(end).any(|&v| v < 0) {
+        return Err(bad("negative index"));
+    }
+    let nseg = seg
+        .iter()
+        .max()
+        .map(|m| *m as usize + 1)
+        .ok_or_else(|| bad("no rows"))?;
+    let n = *end.iter().max().unwrap_or(&0) as usize;
+    if nseg > n.max(1) {
+        return Err(bad("more segments than samples"));
+    }
+    let k_lo = *k.first().unwrap_or(&1) as usize;
+    let mut amplitudes = vec![vec![]; nseg];
+    let mut phases = vec![];
+    let mut starts = vec![0usize; nseg + 1];
+    for i in 0..seg.len() {
+        let s = seg[i] as usize;
+        amplitudes[s].push(a[i]);
+        if s == 0 {
+            phases.push(th[i]);
+        }
+        starts[s] = start[i] as usize;
+        starts[s + 1] = end[i] as usize;
+    }
+    if amplitudes.iter().any(|v| v.len() != phases.len())
+        || starts.windows(2).any(|w| w[0] > w[1])
+        || starts[nseg] != n
+        || n < 2
+        || k_lo + phases.len() > n / 2 + 1
+    {
+        return Err(bad(
+            "segments do not hold the same harmonics over increasing sample ranges",
+        ));
+    }
+    let h = stages::road::Harmonics {
+        df: 1.0 / (n as f64 * dt),
+        n,
+        k_lo,
+        phases,
+        amplitudes,
+        offsets: vec![0.0; nseg],
+    };
+    Ok(stages::road::render(h, dt, starts))
+}

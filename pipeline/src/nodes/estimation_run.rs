@@ -30,8 +30,8 @@
 //! Side output `states.parquet`: the state sequence, run-length coded, as
 //! `evaluate` writes it.
 
+use super::common::profile_from_table;
 use super::common::{SegmentP, VehicleP, designs_from, mass_tag, segments_of, thresholds_from};
-use super::road::profile_from_table;
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
 use crate::experiment::estimation::{EstimatorEntry, EstimatorKind, LoopKind, SensorCase};

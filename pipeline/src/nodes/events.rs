@@ -15,7 +15,7 @@
 //! taken here too: [`shock_rows`].
 
 use super::common::SegmentP;
-use super::road::profile_from_table;
+use super::common::profile_from_table;
 use crate::stage::NodeError;
 use crate::table::Table;
 use stages::closed_loop::LawHistory;

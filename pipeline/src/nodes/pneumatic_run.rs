@@ -35,10 +35,10 @@
 //! `unreachable_designs` (count) instead. Side output `switches.parquet`:
 //! every switch record of the semi-active run.
 
+use super::common::profile_from_table;
 use super::common::{designs_from, mass_tag, thresholds_from};
 use super::evaluate;
 use super::pneumatic_schedule::{node_error, scaled};
-use super::road::profile_from_table;
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};

@@ -2,7 +2,7 @@
 //! per segment, each harmonic's index `k`, frequency, amplitude and phase,
 //! with the segment's sample range. One node per (course, seed); the
 //! profile itself is rebuilt from these lines by whoever needs it
-//! ([`profile_from_table`]), which costs one inverse FFT. A course with
+//! ([`super::common::profile_from_table`]), which costs one inverse FFT. A course with
 //! event segments stores the harmonics of its random parts; the events are
 //! laid on by the runs (`super::events`).
 
@@ -13,7 +13,7 @@ use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
 use stages::iso8608::{self, IsoSpectrum, RandomSegment, RoadSpectrum};
-use stages::road::{self, Band, Harmonics};
+use stages::road::{self, Band};
 
 /// The stage.
 pub struct Road;
@@ -128,67 +128,4 @@ impl Stage for Road {
             .build()?;
         Ok(Output::table(table))
     }
-}
-
-/// Rebuilds the profile of a `road` table (the inverse of the stage's
-/// run), checking that the table is one the stage wrote.
-pub fn profile_from_table(t: &Table) -> Result<road::Profile, NodeError> {
-    let bad = |m: &str| NodeError::Other(format!("road table: {m}"));
-    let dt = t
-        .f64s("dt_s")?
-        .first()
-        .copied()
-        .filter(|d| d.is_finite() && *d > 0.0)
-        .ok_or_else(|| bad("empty, or no positive step"))?;
-    let (seg, k, a, th) = (
-        t.i64s("segment")?,
-        t.i64s("k")?,
-        t.f64s("amplitude_m")?,
-        t.f64s("phase_rad")?,
-    );
-    let (start, end) = (t.i64s("segment_start")?, t.i64s("segment_end")?);
-    if seg.iter().chain(k).chain(start).chain(end).any(|&v| v < 0) {
-        return Err(bad("negative index"));
-    }
-    let nseg = seg
-        .iter()
-        .max()
-        .map(|m| *m as usize + 1)
-        .ok_or_else(|| bad("no rows"))?;
-    let n = *end.iter().max().unwrap_or(&0) as usize;
-    if nseg > n.max(1) {
-        return Err(bad("more segments than samples"));
-    }
-    let k_lo = *k.first().unwrap_or(&1) as usize;
-    let mut amplitudes = vec![vec![]; nseg];
-    let mut phases = vec![];
-    let mut starts = vec![0usize; nseg + 1];
-    for i in 0..seg.len() {
-        let s = seg[i] as usize;
-        amplitudes[s].push(a[i]);
-        if s == 0 {
-            phases.push(th[i]);
-        }
-        starts[s] = start[i] as usize;
-        starts[s + 1] = end[i] as usize;
-    }
-    if amplitudes.iter().any(|v| v.len() != phases.len())
-        || starts.windows(2).any(|w| w[0] > w[1])
-        || starts[nseg] != n
-        || n < 2
-        || k_lo + phases.len() > n / 2 + 1
-    {
-        return Err(bad(
-            "segments do not hold the same harmonics over increasing sample ranges",
-        ));
-    }
-    let h = Harmonics {
-        df: 1.0 / (n as f64 * dt),
-        n,
-        k_lo,
-        phases,
-        amplitudes,
-        offsets: vec![0.0; nseg],
-    };
-    Ok(road::render(h, dt, starts))
 }
