@@ -406,6 +406,9 @@ impl Kernel {
     /// increment `dr`, on the discretisation `d` of the design `(k0, cs)`,
     /// `e` the spring at `s`; `damper` adds the coefficient's or the
     /// force's difference from `cs` as a force input held over the step.
+    /// (Eight arguments: each is a distinct input of the hot step, and a
+    /// struct around them would only move them through memory.)
+    #[allow(clippy::too_many_arguments)]
     #[inline]
     pub(crate) fn step_exponential(
         &self,
