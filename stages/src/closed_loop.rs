@@ -54,9 +54,10 @@ pub struct Sample {
 }
 
 /// The damper between law and plant: a first-order lag on the
-/// coefficient, or nothing (module doc of [`crate::hardware`]).
+/// coefficient, or nothing (module doc of [`crate::hardware`]). One per
+/// damper: the corner loop ([`crate::corners`]) holds one a corner.
 #[derive(Debug, Clone, Copy)]
-struct Actuator {
+pub(crate) struct Actuator {
     lagged: bool,
     decay: f64,
     mean: f64,
@@ -69,14 +70,27 @@ struct Actuator {
 const SNAP: f64 = 1e-6;
 
 impl Actuator {
-    /// The applied command for the step and the coefficient at its end.
+    /// The damper of `hardware` at step `dt` \[s\], starting at coefficient
+    /// `c0` \[N·s/m\].
+    pub(crate) fn new(hardware: &Hardware, dt: f64, c0: f64) -> Self {
+        let (decay, mean) = hardware.damper.step_factors(dt);
+        Actuator {
+            lagged: !hardware.damper.is_ideal(),
+            decay,
+            mean,
+            c: c0,
+        }
+    }
+
+    /// The applied command for the step and the coefficient at its end;
+    /// `cs(i)` is design `i`'s own damping \[N·s/m\].
     #[inline(always)]
-    fn apply<P: QuarterPlant>(&mut self, plant: &P, cmd: Command) -> (Command, Command) {
+    pub(crate) fn apply(&mut self, cs: impl Fn(usize) -> f64, cmd: Command) -> (Command, Command) {
         if !self.lagged {
             return (cmd, cmd);
         }
         let (design, target, exact) = match cmd {
-            Command::Design(i) => (i, plant.design(i).cs(), true),
+            Command::Design(i) => (i, cs(i), true),
             Command::Damping { design, c } => (design, c, false),
             Command::Force { .. } => return (cmd, cmd),
         };
@@ -94,12 +108,19 @@ impl Actuator {
     }
 }
 
-fn coefficient<P: QuarterPlant>(plant: &P, u: &Command) -> f64 {
+/// The damper coefficient a command holds (`cs(i)`: design `i`'s own
+/// damping; NaN for a prescribed force) \[N·s/m\].
+#[inline(always)]
+pub(crate) fn held_coefficient(cs: impl Fn(usize) -> f64, u: &Command) -> f64 {
     match *u {
-        Command::Design(i) => plant.design(i).cs(),
+        Command::Design(i) => cs(i),
         Command::Damping { c, .. } => c,
         Command::Force { .. } => f64::NAN,
     }
+}
+
+fn coefficient<P: QuarterPlant>(plant: &P, u: &Command) -> f64 {
+    held_coefficient(|i| plant.design(i).cs(), u)
 }
 
 /// Runs `law` on `plant` over `profile` through `hardware`; `sink(n,
@@ -131,7 +152,6 @@ where
     let period = every as f64 * dt;
     let mut sensors = SensorSuite::new(hardware.sensors, period, plant.sprung_mass())?;
     let ideal_sensors = hardware.sensors.is_ideal();
-    let (decay, mean) = hardware.damper.step_factors(dt);
     let first = law.start(period)?;
     if first.design() >= plant.designs() {
         return Err(ModelError {
@@ -142,12 +162,7 @@ where
             allowed: format!("below the plant's {} designs", plant.designs()),
         });
     }
-    let mut actuator = Actuator {
-        lagged: !hardware.damper.is_ideal(),
-        decay,
-        mean,
-        c: coefficient(plant, &first),
-    };
+    let mut actuator = Actuator::new(hardware, dt, coefficient(plant, &first));
     let mut x = plant.stationary_state(profile, &first);
     let r = &profile.elevation;
     let mut cmd = first;
@@ -170,7 +185,7 @@ where
             countdown = every;
         }
         countdown -= 1;
-        let (applied, end) = actuator.apply(plant, cmd);
+        let (applied, end) = actuator.apply(|i| plant.design(i).cs(), cmd);
         let ks = plant.design(applied.design()).ks();
         sink(
             n,
@@ -327,7 +342,7 @@ pub fn simulate_any_history(
 mod tests {
     use super::*;
     use crate::controller::{LookupSettings, LookupTable, Switched};
-    use crate::hardware::{Channel, Damper, Sensors, VelocityEstimate};
+    use crate::hardware::Damper;
     use crate::laws::{
         DamperRange, LookupSkyhook, LookupTableLaw, Measured, Passive, SkyhookContinuous,
         SkyhookOnOff,
@@ -635,25 +650,7 @@ mod tests {
         let p = reference_profile(0.5e-3, 30.0);
         let r = DamperRange::new(300.0, 3000.0).unwrap();
         let real = Hardware {
-            sensors: Sensors {
-                body_accel: Channel {
-                    noise_rms: 0.02,
-                    bias: 0.01,
-                },
-                wheel_accel: Channel {
-                    noise_rms: 0.2,
-                    bias: 0.0,
-                },
-                stroke: Channel {
-                    noise_rms: 1e-5,
-                    bias: 0.0,
-                },
-                velocity: VelocityEstimate::Filtered {
-                    leak_hz: 0.2,
-                    stroke_rate_cutoff_hz: Some(100.0),
-                },
-                seed: 4,
-            },
+            sensors: crate::laws::testkit::realistic_sensors(),
             ..Hardware::IDEAL
         };
         let run = |hw: &Hardware| {

@@ -407,6 +407,13 @@ impl SensorSuite {
     /// estimators).
     pub fn read(&mut self, s: &QuarterSignals) -> Measured {
         let truth = self.ideal(s);
+        self.measure(truth)
+    }
+
+    /// Reads the sensors on the true values `truth` (a corner of a
+    /// multi-corner car, whose body-point acceleration is not a force over
+    /// one mass): noise, bias and velocity estimates as [`SensorSuite::read`].
+    pub fn measure(&mut self, truth: Measured) -> Measured {
         let (wb, ww, wz) = match &mut self.noise {
             Some(g) => (g.draw(), g.draw(), g.draw()),
             None => (0.0, 0.0, 0.0),

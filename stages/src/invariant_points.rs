@@ -76,8 +76,8 @@
 
 use crate::closed_loop::{LawHistory, simulate_any_history};
 use crate::estimators::testkit;
-use crate::hardware::{Channel, Damper, Hardware, Sensors, VelocityEstimate};
-use crate::laws::testkit::{ANY_LAWS, all_laws, any_name, lookup_parts};
+use crate::hardware::Hardware;
+use crate::laws::testkit::{ANY_LAWS, all_laws, any_name, lookup_parts, realistic_hardware};
 use crate::laws::{AnyLaw, LawSpec};
 use crate::metrics::{lift_off_count, static_tire_load};
 use crate::pneumatic::plant::testkit::{thesis_car, thesis_flow};
@@ -157,29 +157,7 @@ impl Model {
 /// 500 Hz, leaky-integrated velocities (0.2 Hz leak), the stroke rate
 /// low-passed at 100 Hz, noisy and biased sensors (fixed seed).
 fn hardware() -> [(&'static str, Hardware); 2] {
-    let real = Hardware {
-        damper: Damper::from_bandwidth_hz(20.0).unwrap(),
-        sensors: Sensors {
-            body_accel: Channel {
-                noise_rms: 0.02,
-                bias: 0.01,
-            },
-            wheel_accel: Channel {
-                noise_rms: 0.2,
-                bias: 0.0,
-            },
-            stroke: Channel {
-                noise_rms: 1e-5,
-                bias: 0.0,
-            },
-            velocity: VelocityEstimate::Filtered {
-                leak_hz: 0.2,
-                stroke_rate_cutoff_hz: Some(100.0),
-            },
-            seed: 4,
-        },
-        control_rate_hz: Some(500.0),
-    };
+    let real = realistic_hardware();
     [("ideal", Hardware::IDEAL), ("realistic", real)]
 }
 

@@ -23,6 +23,7 @@ pub mod closed_loop;
 pub mod comfort;
 pub mod comparison;
 pub mod controller;
+pub mod corners;
 pub mod design;
 pub mod error;
 pub mod estimators;
@@ -35,6 +36,8 @@ pub mod hardware;
 mod invariant_points;
 pub mod iso2631;
 pub mod iso8608;
+#[cfg(test)]
+mod law_matrix;
 pub mod laws;
 pub mod metrics;
 pub mod objectives;

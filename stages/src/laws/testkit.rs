@@ -133,3 +133,40 @@ pub(crate) fn switching_thresholds() -> Thresholds {
     ])
     .unwrap()
 }
+
+/// Noisy and biased sensors with leaky-integrated velocities (0.2 Hz leak)
+/// and the stroke rate low-passed at 100 Hz, fixed seed: the realistic
+/// sensor set of the closed-loop tests.
+pub(crate) fn realistic_sensors() -> crate::hardware::Sensors {
+    use crate::hardware::{Channel, Sensors, VelocityEstimate};
+    Sensors {
+        body_accel: Channel {
+            noise_rms: 0.02,
+            bias: 0.01,
+        },
+        wheel_accel: Channel {
+            noise_rms: 0.2,
+            bias: 0.0,
+        },
+        stroke: Channel {
+            noise_rms: 1e-5,
+            bias: 0.0,
+        },
+        velocity: VelocityEstimate::Filtered {
+            leak_hz: 0.2,
+            stroke_rate_cutoff_hz: Some(100.0),
+        },
+        seed: 4,
+    }
+}
+
+/// Realistic hardware: a 20 Hz damper, the law at 500 Hz and
+/// [`realistic_sensors`].
+pub(crate) fn realistic_hardware() -> crate::hardware::Hardware {
+    use crate::hardware::{Damper, Hardware};
+    Hardware {
+        damper: Damper::from_bandwidth_hz(20.0).unwrap(),
+        sensors: realistic_sensors(),
+        control_rate_hz: Some(500.0),
+    }
+}

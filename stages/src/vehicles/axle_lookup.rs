@@ -62,16 +62,18 @@
 //! share of samples in the class state of the segment's road
 //! ([`crate::evaluation::class_state`]).
 
+use super::car_plant::HalfCarPlant;
 use super::halfcar::{HalfCar, HalfCarGrid, HalfCarHistory, check_tracks, simulate as passive};
-use super::mdof::{Discrete, Mdof};
 use super::track::Track;
 use super::weighting::{WeFilter, vibration_total_value};
-use crate::controller::{Controller, LookupSettings, LookupTable, Thresholds};
+use crate::controller::{LookupSettings, Thresholds};
+use crate::corners::{self, Classify, car_laws, plant_for};
 use crate::error::ModelError;
+use crate::hardware::Hardware;
 use crate::iso2631::WkFilter;
+use crate::laws::{LawSpec, LookupParts};
 use crate::road::{Band, RoadInput};
 use crate::select::{Rule, pick};
-use crate::sim::Outputs;
 use crate::thresholds::{Placement, boundary_roughness};
 use crate::vehicle::Suspension;
 use serde::{Deserialize, Serialize};
@@ -269,16 +271,12 @@ pub(crate) fn distances(track: &Track, speeds: &[f64]) -> Vec<f64> {
     s
 }
 
-/// A discretised pair of axle states: the step and `q'' = Σ col_j [x; r]_j`.
-struct Mode {
-    disc: Discrete,
-    model: Mdof,
-}
-
 /// Simulates `car` over the `front` and `rear` tracks (one time grid, the
 /// rear a wheelbase later, segment speeds `speeds` \[m/s\]) under the
-/// lookup table classified as `mode` (module doc). `Passive` runs the car's
-/// own suspensions ([`super::halfcar::simulate`]) and ignores `lookup`.
+/// lookup table classified as `mode` (module doc), on the corner loop
+/// ([`crate::corners::run`] with the half car's [`CarPlant`]). `Passive`
+/// runs the car's own suspensions ([`super::halfcar::simulate`]) and
+/// ignores `lookup`.
 pub fn simulate(
     car: &HalfCar,
     lookup: &AxleLookup,
@@ -317,81 +315,46 @@ pub fn simulate(
             allowed: "one per segment".into(),
         });
     }
-    let st = lookup.settings;
-    let mut ctl_f = LookupTable::new(st, lookup.front)?;
-    let mut ctl_r = LookupTable::new(st, lookup.rear)?;
-    let decimation = (1.0 / (st.sample_rate_hz * dt)).round().max(1.0) as usize;
     let d = &lookup.designs;
-    let mut modes: Vec<Option<Mode>> = (0..16).map(|_| None).collect();
-    let mode_of = |modes: &mut Vec<Option<Mode>>, sf: usize, sr: usize| -> usize {
-        let i = (sf - 1) * 4 + (sr - 1);
-        if modes[i].is_none() {
-            let model = car
-                .with_suspensions(d.front[sf - 1], d.rear[sr - 1])
-                .model();
-            modes[i] = Some(Mode {
-                disc: model.discretise(dt),
-                model,
-            });
-        }
-        i
+    let parts =
+        [(lookup.front, d.front), (lookup.rear, d.rear)].map(|(thresholds, designs)| LookupParts {
+            settings: lookup.settings,
+            thresholds,
+            designs,
+        });
+    let classify = if mode == Classification::Once {
+        Classify::Once
+    } else {
+        Classify::PerCorner
     };
-    let s0 = st.initial_state;
-    let (mut sf, mut sr) = (s0, s0);
-    let mut cur = mode_of(&mut modes, sf, sr);
+    let distance = (mode == Classification::Once).then(|| distances(front, speeds));
+    let mut laws = car_laws(car, &LawSpec::LookupTable, Some(&parts), classify, distance)?;
+    let mut plant: HalfCarPlant = plant_for(*car, &laws, dt)?;
     let n = front.steps();
-    let mut x = modes[cur]
-        .as_ref()
-        .map(|m| m.model.stationary_state(&[&front.initial, &rear.initial]))
-        .unwrap_or_default();
     let (a, b, xs) = (car.a(), car.b(), car.seat_x());
     let mut h = HalfCarHistory {
         dt,
         ..Default::default()
     };
-    let mut out = LookupRun {
-        history: HalfCarHistory::default(),
-        front_state: Vec::with_capacity(n),
-        rear_state: Vec::with_capacity(n),
+    let mut front_state = Vec::with_capacity(n);
+    let mut rear_state = Vec::with_capacity(n);
+    corners::run(
+        &mut plant,
+        [front, rear],
+        &mut laws,
+        &Hardware::IDEAL,
+        |_, s, u| {
+            h.push(&s.x, &s.acc, &s.road, a, b, xs);
+            front_state.push(u[0].design() as u8 + 1);
+            rear_state.push(u[1].design() as u8 + 1);
+        },
+    )?;
+    Ok(LookupRun {
+        history: h,
+        front_state,
+        rear_state,
         rear_damping: vec![],
-    };
-    let dist = distances(front, speeds);
-    let l = car.wheelbase();
-    let mut j = 0usize;
-    let mut next = vec![0.0; x.len()];
-    let mut acc = [0.0; 4];
-    for k in 0..n {
-        let r0 = [front.elevation[k], rear.elevation[k]];
-        let r1 = [front.elevation[k + 1], rear.elevation[k + 1]];
-        {
-            let m = modes[cur].as_ref().unwrap_or_else(|| unreachable!());
-            m.model.accelerations(&x, &r0, &mut acc);
-        }
-        if k.is_multiple_of(decimation) {
-            sf = ctl_f.update(&Outputs {
-                unsprung_accel: acc[2],
-                ..Default::default()
-            });
-            if mode == Classification::PerAxle {
-                sr = ctl_r.update(&Outputs {
-                    unsprung_accel: acc[3],
-                    ..Default::default()
-                });
-            }
-        }
-        out.front_state.push(sf as u8);
-        if mode == Classification::Once {
-            sr = state_a_wheelbase_back(&dist, k, l, s0, &out.front_state, &mut j);
-        }
-        out.rear_state.push(sr as u8);
-        h.push(&x, &acc, &r0, a, b, xs);
-        cur = mode_of(&mut modes, sf, sr);
-        let m = modes[cur].as_ref().unwrap_or_else(|| unreachable!());
-        m.disc.step(&x, &r0, &r1, &mut next);
-        std::mem::swap(&mut x, &mut next);
-    }
-    out.history = h;
-    Ok(out)
+    })
 }
 
 /// Metrics of [`part_metrics`], in row order within a part, with units.
@@ -481,29 +444,6 @@ pub fn part_metrics(
             ]
         })
         .collect()
-}
-
-/// The front axle's state where the rear wheel is at sample `k`: the
-/// state of the last sample `j` with `dist[j] <= dist[k] − l` (`dist` the
-/// distance driven \[m\], `l` the wheelbase), or `initial` before the rear
-/// reaches the start. `j` is the search's cursor, carried from sample to
-/// sample (the distance never decreases).
-pub(crate) fn state_a_wheelbase_back(
-    dist: &[f64],
-    k: usize,
-    l: f64,
-    initial: usize,
-    front: &[u8],
-    j: &mut usize,
-) -> usize {
-    let target = dist[k] - l;
-    if target < 0.0 {
-        return initial;
-    }
-    while *j < k && dist[*j + 1] <= target {
-        *j += 1;
-    }
-    front[*j] as usize
 }
 
 #[cfg(test)]

@@ -292,13 +292,14 @@ impl FullCar {
         (self.symmetric_half().body_modes(), (k / p.ix).sqrt() / TAU)
     }
 
-    /// The linear model `M q'' + C q' + K q = B r`, `q` and `r` in the order
-    /// of the module doc.
-    pub fn model(&self) -> Mdof {
+    /// Corner geometry: the stroke (suspension deflection) of corner `i`
+    /// (order of [`WHEELS`]) is `G_i · q` with `G_i = [1, −x_i, y_i, 0…,
+    /// −1 (wheel i), …]`, `(x_i, y_i)` the corner's position from the CG
+    /// (`x` forward, `y` left, pitch nose down and roll left up positive).
+    pub fn stroke_rows(&self) -> [[f64; 7]; 4] {
         let p = &self.p;
         let h = 0.5 * p.track;
-        // corner geometry rows: d_i = G_i · q
-        let corner = |i: usize| {
+        std::array::from_fn(|i| {
             let (x, y) = match i {
                 0 => (p.a, h),
                 1 => (p.a, -h),
@@ -311,13 +312,29 @@ impl FullCar {
             g[2] = y;
             g[3 + i] = -1.0;
             g
-        };
-        let rows: Vec<[f64; 7]> = (0..4).map(corner).collect();
+        })
+    }
+
+    /// The linear model `M q'' + C q' + K q = B r`, `q` and `r` in the order
+    /// of the module doc.
+    pub fn model(&self) -> Mdof {
+        let p = &self.p;
+        let (f, r) = (p.front.suspension, p.rear.suspension);
+        self.corner_model(&[f, f, r, r])
+    }
+
+    /// [`FullCar::model`] with suspension `s[i]` at corner `i` (order of
+    /// [`WHEELS`]) instead of the axles' own: the model a semi-active car
+    /// runs while its corners hold different settings. With every corner on
+    /// its axle's suspension it is [`FullCar::model`], value for value.
+    pub fn corner_model(&self, corners: &[Suspension; 4]) -> Mdof {
+        let p = &self.p;
+        let rows = self.stroke_rows();
         let axle = |i: usize| if i < 2 { &p.front } else { &p.rear };
         let mut k = DMatrix::<f64>::zeros(7, 7);
         let mut c = DMatrix::<f64>::zeros(7, 7);
         for (i, g) in rows.iter().enumerate() {
-            let (ks, cs) = (axle(i).suspension.ks(), axle(i).suspension.cs());
+            let (ks, cs) = (corners[i].ks(), corners[i].cs());
             for r in 0..7 {
                 for s in 0..7 {
                     k[(r, s)] += ks * g[r] * g[s];

@@ -250,6 +250,11 @@ impl Discrete {
         self.ns
     }
 
+    /// `[Φ, Γ1, Γ2]` by columns: column `j` is entries `j·2n .. (j+1)·2n`.
+    pub fn columns(&self) -> &[f64] {
+        &self.cols
+    }
+
     /// One step: `next = Φ x + Γ1 r0 + Γ2 (r1 − r0)`; `x` and `next` have
     /// length 2n, `r0`, `r1` length m.
     #[inline]

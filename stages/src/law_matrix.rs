@@ -1,0 +1,268 @@
+//! Every law on every model: the check that a controller added once runs
+//! on every vehicle, or is refused with a named error, and never runs on a
+//! model other than the one asked for.
+//!
+//! Models: the linear quarter car ([`crate::plant::QuarterCarPlant`]), the
+//! pneumatic quarter car ([`crate::pneumatic::PneumaticPlant`], the thesis
+//! car on its dual-chamber spring), the half car and the full car
+//! ([`crate::vehicles::car_plant`], through the per-corner adapter of
+//! [`crate::corners`], each corner's law designed for that corner's
+//! quarter car). Laws: every law of [`crate::laws::AnyLaw`]
+//! ([`all_laws`]), on ideal hardware and on the realistic set (20 Hz
+//! damper, 500 Hz control, noisy sensors with estimated velocities). The
+//! road: 40 s at 72 km/h over four 10 s stretches of ISO 8608 classes C,
+//! A, B, A (the lookup table first decides after 15 s: a 10 s window and a
+//! 5 s dead band; a class D stretch
+//! takes the pneumatic car, started in the stationary response of
+//! `c_min`, past its chambers' reach, which the pneumatic run refuses). On the cars each law runs per corner and classified once (the first
+//! corner's classification for all, the rear a wheelbase later).
+//!
+//! **The expected refusals** ([`EXPECTED_REFUSALS`]): classifying once is
+//! the lookup table's alone, so every other law is refused it on the half
+//! and the full car, naming the law and the model. Not in the matrix yet:
+//! the preview law, which lives in `vehicles::preview` with its own loop
+//! and is not a [`crate::laws::Law`].
+//!
+//! Each run must: finish; give finite signals at every sample; run on the
+//! model asked for (the plant's own name and corner count, recorded by
+//! the run itself); run the law asked for on every corner ([`any_name`] of
+//! the built laws); and, for every law but the passive one, change its
+//! command on every corner at least once.
+
+use crate::closed_loop::simulate_any_history;
+use crate::corners::{self, CarLaws, Classify, car_laws, plant_for};
+use crate::error::ModelError;
+use crate::hardware::Hardware;
+use crate::laws::testkit::{all_laws, any_name, lookup_parts, realistic_hardware, thesis_vehicle};
+use crate::laws::{LawSpec, LookupParts};
+use crate::plant::Command;
+use crate::pneumatic::plant::testkit::{thesis_car, thesis_flow};
+use crate::pneumatic::simulate_pneumatic_any;
+use crate::road::{Band, synthesize};
+use crate::vehicles::axle_lookup::distances;
+use crate::vehicles::car_plant::testkit::{course, full_tracks, half_tracks};
+use crate::vehicles::car_plant::{CarPlant, CornerModel};
+use crate::vehicles::fullcar::FullCar;
+use crate::vehicles::halfcar::HalfCar;
+use crate::vehicles::track::Track;
+
+/// Road length \[s\] and step \[s\].
+const SECONDS: f64 = 40.0;
+const DT: f64 = 1e-3;
+/// The damper range of every semi-active law \[N·s/m\].
+const DAMPER: [f64; 2] = [300.0, 4500.0];
+
+/// `(model, law, classification)` pairs refused, and nothing else.
+const EXPECTED_REFUSALS: &[(&str, &str, &str)] = &[
+    ("half_car", "passive", "once"),
+    ("half_car", "lookup_skyhook", "once"),
+    ("half_car", "skyhook_on_off", "once"),
+    ("half_car", "skyhook_continuous", "once"),
+    ("half_car", "groundhook_on_off", "once"),
+    ("half_car", "hybrid", "once"),
+    ("half_car", "add", "once"),
+    ("half_car", "sh_add", "once"),
+    ("half_car", "clipped_lqr", "once"),
+    ("full_car", "passive", "once"),
+    ("full_car", "lookup_skyhook", "once"),
+    ("full_car", "skyhook_on_off", "once"),
+    ("full_car", "skyhook_continuous", "once"),
+    ("full_car", "groundhook_on_off", "once"),
+    ("full_car", "hybrid", "once"),
+    ("full_car", "add", "once"),
+    ("full_car", "sh_add", "once"),
+    ("full_car", "clipped_lqr", "once"),
+];
+
+/// What a run reports about itself.
+#[derive(Debug)]
+struct Ran {
+    /// The model the plant says it is.
+    model: &'static str,
+    /// Law name per corner.
+    laws: Vec<&'static str>,
+    /// Command changes per corner.
+    changes: Vec<usize>,
+    /// Samples run, and whether every signal was finite.
+    samples: usize,
+    finite: bool,
+}
+
+fn quarter(spec: &LawSpec, hw: &Hardware, pneumatic: bool) -> Result<Ran, String> {
+    let v = thesis_vehicle();
+    let p = synthesize(&course(SECONDS), DT, Band::THESIS, 7).map_err(|e| e.to_string())?;
+    let mut law = spec
+        .build(&v, Some(&lookup_parts(&v)))
+        .map_err(|e| e.to_string())?;
+    let name = any_name(&law);
+    let (h, model) = if pneumatic {
+        let car = thesis_car(v, thesis_flow());
+        let h = simulate_pneumatic_any(&car, &p, &mut law, hw).map_err(|e| e.to_string())?;
+        (h, "pneumatic_quarter_car")
+    } else {
+        let h = simulate_any_history(&v, &p, &mut law, hw).map_err(|e| e.to_string())?;
+        (h, "quarter_car")
+    };
+    let finite = [
+        &h.sprung_accel,
+        &h.unsprung_accel,
+        &h.suspension_deflection,
+        &h.tire_deflection,
+    ]
+    .iter()
+    .all(|x| x.iter().all(|v| v.is_finite()));
+    let changes = (1..h.design.len())
+        .filter(|&n| {
+            h.design[n] != h.design[n - 1] || h.damping[n].to_bits() != h.damping[n - 1].to_bits()
+        })
+        .count();
+    Ok(Ran {
+        model,
+        laws: vec![name],
+        changes: vec![changes],
+        samples: h.sprung_accel.len(),
+        finite,
+    })
+}
+
+fn car<M, const N: usize, const NS: usize, const C: usize>(
+    car: M,
+    tracks: [&Track; C],
+    spec: &LawSpec,
+    hw: &Hardware,
+    classify: Classify,
+    speeds: &[f64],
+) -> Result<Ran, String>
+where
+    M: CornerModel<N, C> + Copy,
+{
+    car_run::<M, N, NS, C>(car, tracks, spec, hw, classify, speeds).map_err(|e| e.to_string())
+}
+
+fn car_run<M, const N: usize, const NS: usize, const C: usize>(
+    car: M,
+    tracks: [&Track; C],
+    spec: &LawSpec,
+    hw: &Hardware,
+    classify: Classify,
+    speeds: &[f64],
+) -> Result<Ran, ModelError>
+where
+    M: CornerModel<N, C> + Copy,
+{
+    let parts: Vec<LookupParts> = (0..C)
+        .map(|c| car.corner_vehicle(c).map(|v| lookup_parts(&v)))
+        .collect::<Result<_, _>>()?;
+    let parts: [LookupParts; C] = std::array::from_fn(|c| parts[c]);
+    let distance = Some(distances(tracks[0], speeds));
+    let mut laws = car_laws(&car, spec, Some(&parts), classify, distance)?;
+    let names = match &laws {
+        CarLaws::PerCorner(l) => l.0.iter().map(any_name).collect(),
+        CarLaws::Once(_) => vec!["lookup_table"; C],
+    };
+    let mut plant: CarPlant<M, N, NS, C> = plant_for(car, &laws, DT)?;
+    let (mut samples, mut finite) = (0, true);
+    let mut changes = vec![0; C];
+    let mut last: Option<[Command; C]> = None;
+    corners::run(&mut plant, tracks, &mut laws, hw, |_, s, u| {
+        samples += 1;
+        finite &= s.acc.iter().chain(&s.x).all(|x| x.is_finite());
+        if let Some(l) = last {
+            for c in 0..C {
+                changes[c] += usize::from(l[c] != u[c]);
+            }
+        }
+        last = Some(*u);
+    })?;
+    Ok(Ran {
+        model: M::NAME,
+        laws: names,
+        changes,
+        samples,
+        finite,
+    })
+}
+
+#[test]
+fn every_law_runs_on_every_model() {
+    let half = HalfCar::suv();
+    let (hf, hr) = half_tracks(SECONDS, DT, half.wheelbase(), 7);
+    let full = FullCar::suv();
+    let ft = full_tracks(SECONDS, DT, &full, 7);
+    let speeds = vec![72.0 / 3.6; 4];
+    let steps = hf.steps();
+    let mut refused = vec![];
+    let mut ran = 0;
+    for (hw_name, hw) in [
+        ("ideal", Hardware::IDEAL),
+        ("realistic", realistic_hardware()),
+    ] {
+        for spec in all_laws(DAMPER) {
+            let law = spec.law_name();
+            let mut cases: Vec<(&str, &str, Result<Ran, String>)> = vec![
+                ("quarter_car", "-", quarter(&spec, &hw, false)),
+                ("pneumatic_quarter_car", "-", quarter(&spec, &hw, true)),
+            ];
+            for (cl, name) in [
+                (Classify::PerCorner, "per_corner"),
+                (Classify::Once, "once"),
+            ] {
+                cases.push((
+                    "half_car",
+                    name,
+                    car::<_, 4, 8, 2>(half, [&hf, &hr], &spec, &hw, cl, &speeds),
+                ));
+                let t = [&ft[0], &ft[1], &ft[2], &ft[3]];
+                cases.push((
+                    "full_car",
+                    name,
+                    car::<_, 7, 14, 4>(full, t, &spec, &hw, cl, &speeds),
+                ));
+            }
+            for (model, cl, result) in cases {
+                match result {
+                    Err(msg) => {
+                        assert!(
+                            msg.contains(law) && msg.contains(model),
+                            "{model}/{law}/{cl}: the refusal names neither: {msg}"
+                        );
+                        refused.push((model, law, cl, hw_name));
+                    }
+                    Ok(r) => {
+                        ran += 1;
+                        let what = format!("{model}/{law}/{cl}/{hw_name}");
+                        assert_eq!(r.model, model, "{what} ran on another model");
+                        assert!(r.laws.iter().all(|l| *l == law), "{what}: {:?}", r.laws);
+                        assert_eq!(r.samples, steps, "{what}");
+                        assert!(r.finite, "{what}: non-finite signals");
+                        if law != "passive" {
+                            assert!(
+                                r.changes.iter().all(|&c| c > 0),
+                                "{what}: a corner never changed its command: {:?}",
+                                r.changes
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut got: Vec<(&str, &str, &str)> = refused
+        .iter()
+        .filter(|r| r.3 == "ideal")
+        .map(|r| (r.0, r.1, r.2))
+        .collect();
+    let mut want = EXPECTED_REFUSALS.to_vec();
+    got.sort();
+    want.sort();
+    assert_eq!(got, want, "refused pairings");
+    assert_eq!(
+        refused.len(),
+        2 * EXPECTED_REFUSALS.len(),
+        "refusals differ by hardware"
+    );
+    eprintln!(
+        "every law on every model: {ran} runs, {} refusals (as expected)",
+        refused.len()
+    );
+}
