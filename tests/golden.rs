@@ -394,15 +394,16 @@ fn differences(old: &Tab, new: &Tab, exact: bool) -> Vec<String> {
     d
 }
 
-/// Every column a node's primary table holds is documented for its stage
+/// Every column a node writes, in its primary table and its side tables, is documented for its stage
 /// (`STAGES[..].columns`, from which `docs/outputs.md` is generated) with
 /// a unit: the promise of `docs/outputs.md`, checked on every study.
 fn undocumented_columns(observed: &BTreeMap<String, Tab>) -> Vec<String> {
     let mut out = vec![];
     for (label, t) in observed {
-        if label.contains('#') {
-            continue;
-        }
+        let (label, side) = match label.split_once('#') {
+            Some((l, s)) => (l, Some(s)),
+            None => (label.as_str(), None),
+        };
         let Some(stage) = susplab::nodes::STAGES.iter().find(|s| s.name == t.stage) else {
             out.push(format!(
                 "{label}: stage {} is not in the dispatch table",
@@ -416,11 +417,27 @@ fn undocumented_columns(observed: &BTreeMap<String, Tab>) -> Vec<String> {
             .then(|| label.strip_prefix("variants/"))
             .flatten()
             .and_then(|s| susplab::nodes::STAGES.iter().find(|e| e.name == s));
-        let documented = stage
-            .columns
-            .iter()
-            .chain(stacked.into_iter().flat_map(|e| e.columns.iter()));
-        let documented: Vec<&(&str, &str)> = documented.collect();
+        let documented: Vec<&(&str, &str)> = match side {
+            None => stage
+                .columns
+                .iter()
+                .chain(stacked.into_iter().flat_map(|e| e.columns.iter()))
+                .collect(),
+            Some(side) => match stage
+                .side_tables
+                .iter()
+                .find(|t| t.side.trim_end_matches(".parquet") == side)
+            {
+                Some(t) => t.columns.iter().collect(),
+                None => {
+                    out.push(format!(
+                        "{label}: side table `{side}` of stage {} is not declared in its SIDE_TABLES",
+                        t.stage
+                    ));
+                    continue;
+                }
+            },
+        };
         for c in t.cols.keys() {
             match documented.iter().find(|(n, _)| matches_template(n, c)) {
                 None => out.push(format!(

@@ -864,7 +864,10 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
         }
         Command::Docs { which } => {
             if which == "outputs" {
-                print!("{}", crate::nodes::docs::outputs_markdown());
+                print!(
+                    "{}",
+                    crate::nodes::docs::outputs_markdown(std::path::Path::new("experiments"))
+                );
             } else {
                 print!("{}", crate::reference::markdown());
             }

@@ -17,6 +17,17 @@ use serde::de::DeserializeOwned;
 use serde_json::Value;
 use std::collections::HashMap;
 
+/// A side table a stage writes ([`Stage::SIDE_TABLES`]).
+#[derive(Debug)]
+pub struct SideTable {
+    /// Its side name in [`crate::stage::Output`] (`states.parquet`).
+    pub side: &'static str,
+    /// One line: what it holds.
+    pub about: &'static str,
+    /// Its columns and their units.
+    pub columns: &'static [(&'static str, &'static str)],
+}
+
 /// A stage (module doc).
 pub trait Stage {
     /// Name: lake folder, CLI, labels.
@@ -34,6 +45,11 @@ pub trait Stage {
     /// [`Inputs::sides`]. A side output is a function of its node's key like
     /// the primary table, so reading one keeps the key complete.
     const SIDE_INPUTS: &'static [&'static str] = &[];
+    /// Side tables the stage writes beside its primary output (e.g.
+    /// `evaluate`'s `states.parquet`), with their columns: documented in
+    /// `docs/outputs.md` and checked against what a run writes like
+    /// [`Stage::COLUMNS`]. None by default.
+    const SIDE_TABLES: &'static [SideTable] = &[];
     /// Typed parameters: what the key hashes and the run reads.
     type Params: Serialize + DeserializeOwned;
     /// Adds the stage's nodes (module doc).
@@ -74,6 +90,8 @@ pub struct StageEntry {
     pub columns: &'static [(&'static str, &'static str)],
     /// [`Stage::SIDE_INPUTS`].
     pub side_inputs: &'static [&'static str],
+    /// [`Stage::SIDE_TABLES`].
+    pub side_tables: &'static [SideTable],
     /// [`Stage::expand`].
     pub expand: fn(&Experiment, &mut DagBuilder) -> Result<(), FieldError>,
     /// Deserialises the params and calls [`Stage::run`].
@@ -111,6 +129,7 @@ pub const fn entry<S: Stage>() -> StageEntry {
         about: S::ABOUT,
         columns: S::COLUMNS,
         side_inputs: S::SIDE_INPUTS,
+        side_tables: S::SIDE_TABLES,
         expand: S::expand,
         run: run_erased::<S>,
         stable_name: S::stable_name,

@@ -361,7 +361,9 @@ mod tests {
             ("experiment.md", markdown(), "experiment"),
             (
                 "outputs.md",
-                crate::nodes::docs::outputs_markdown(),
+                crate::nodes::docs::outputs_markdown(
+                    &Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments"),
+                ),
                 "outputs",
             ),
         ] {

@@ -446,6 +446,11 @@ impl Stage for EstimationRun {
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str = "one road estimator behind one sensor over one road, closed or open loop: ride metrics, switches, detection delays, confusion shares";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
+    const SIDE_TABLES: &'static [crate::dag::SideTable] = &[crate::dag::SideTable {
+        side: "states.parquet",
+        about: "the estimator-driven table's state over time, run-length coded",
+        columns: &super::evaluate::STATES_COLUMNS,
+    }];
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {

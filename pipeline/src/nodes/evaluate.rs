@@ -17,6 +17,17 @@ use stages::controller::{LookupSettings, Thresholds};
 use stages::evaluation::{self, METRICS, PairRun, SemiActive};
 use stages::vehicle::Suspension;
 
+/// Columns of the side table `states.parquet`: the lookup table's state
+/// sequence, run-length coded.
+pub const STATES_COLUMNS: [(&str, &str); 6] = [
+    ("mass_kg", "kg"),
+    ("course", "name"),
+    ("seed", "road seed"),
+    ("t_start_s", "s, first sample of the run of equal states"),
+    ("t_end_s", "s, one past its last sample"),
+    ("state", "lookup-table state 1..4"),
+];
+
 /// The stage.
 pub struct Evaluate;
 
@@ -150,6 +161,11 @@ impl Stage for Evaluate {
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str = "passive and semi-active runs over one road: RMS metrics per part";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
+    const SIDE_TABLES: &'static [crate::dag::SideTable] = &[crate::dag::SideTable {
+        side: "states.parquet",
+        about: "the semi-active car's lookup-table state over time, run-length coded",
+        columns: &STATES_COLUMNS,
+    }];
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {

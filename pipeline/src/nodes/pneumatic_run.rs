@@ -99,6 +99,32 @@ impl Stage for PneumaticRunStage {
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str = "passive and semi-active runs on the pneumatic spring over one road: RMS metrics per part, switch records";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
+    const SIDE_TABLES: &'static [crate::dag::SideTable] = &[crate::dag::SideTable {
+        side: "switches.parquet",
+        about: "every spring switch of the semi-active run: where it happened and the force and energy steps of the pneumatic and of a linear spring",
+        columns: &[
+            ("t_s", "s, time of the decision"),
+            ("deflection_m", "m, suspension deflection at the decision"),
+            ("ks_from_n_per_m", "N/m, design stiffness before"),
+            ("ks_to_n_per_m", "N/m, design stiffness after"),
+            (
+                "force_step_n",
+                "N, F(z, Π*) − F(z, Π) of the pneumatic spring",
+            ),
+            (
+                "energy_step_j",
+                "J, E(z, Π*) − E(z, Π) of the pneumatic spring",
+            ),
+            (
+                "linear_force_step_n",
+                "N, −(ks_to − ks_from)·z of a linear spring",
+            ),
+            (
+                "linear_energy_step_j",
+                "J, ½ (ks_to − ks_from)·z² of a linear spring",
+            ),
+        ],
+    }];
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {

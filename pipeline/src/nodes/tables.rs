@@ -94,6 +94,11 @@ impl Stage for Tables {
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str = "Tables 4-4..4-30 with Monte Carlo intervals";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
+    const SIDE_TABLES: &'static [crate::dag::SideTable] = &[crate::dag::SideTable {
+        side: "all_metrics.parquet",
+        about: "every metric of the runs with its Monte Carlo interval, not only the published tables'",
+        columns: &COLUMNS,
+    }];
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
