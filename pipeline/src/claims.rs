@@ -287,13 +287,10 @@ pub fn host_name() -> String {
 pub fn process_alive(pid: u32) -> bool {
     #[cfg(unix)]
     {
-        unsafe extern "C" {
-            fn kill(pid: i32, sig: i32) -> i32;
-        }
         // SAFETY: signal 0 performs the permission and existence check only.
-        let r = unsafe { kill(pid as i32, 0) };
+        let r = unsafe { libc::kill(pid as libc::pid_t, 0) };
         // EPERM (exists, not ours) also means alive.
-        r == 0 || std::io::Error::last_os_error().raw_os_error() == Some(1)
+        r == 0 || std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM)
     }
     #[cfg(not(unix))]
     {

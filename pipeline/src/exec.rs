@@ -411,7 +411,7 @@ fn verify_cached(ws: &Workspace, dag: &Dag, plan: &mut Plan) -> Vec<(String, Str
 /// exact, since no other node runs on that pool meanwhile.
 pub struct WorkerPool {
     pool: Option<rayon::ThreadPool>,
-    clocks: std::sync::Arc<Mutex<Vec<i32>>>,
+    clocks: std::sync::Arc<Mutex<Vec<libc::clockid_t>>>,
 }
 
 impl WorkerPool {
@@ -469,27 +469,14 @@ fn wall_seconds() -> f64 {
     START.get_or_init(Instant::now).elapsed().as_secs_f64()
 }
 
-#[repr(C)]
-struct Timespec {
-    tv_sec: i64,
-    tv_nsec: i64,
-}
-
-#[cfg(target_os = "linux")]
-unsafe extern "C" {
-    fn clock_gettime(clk: i32, ts: *mut Timespec) -> i32;
-    fn pthread_self() -> usize;
-    fn pthread_getcpuclockid(thread: usize, clock: *mut i32) -> i32;
-}
-
 /// The CPU clock of the calling thread (Linux).
-fn this_thread_clock() -> Option<i32> {
+fn this_thread_clock() -> Option<libc::clockid_t> {
     #[cfg(target_os = "linux")]
     {
-        let mut c = 0i32;
+        let mut c: libc::clockid_t = 0;
         // SAFETY: pthread_self is always valid for the calling thread; the
-        // out-pointer is a valid i32.
-        (unsafe { pthread_getcpuclockid(pthread_self(), &mut c) } == 0).then_some(c)
+        // out-pointer is a valid clockid_t.
+        (unsafe { libc::pthread_getcpuclockid(libc::pthread_self(), &mut c) } == 0).then_some(c)
     }
     #[cfg(not(target_os = "linux"))]
     {
@@ -497,15 +484,15 @@ fn this_thread_clock() -> Option<i32> {
     }
 }
 
-fn clock_seconds(clock: i32) -> f64 {
+fn clock_seconds(clock: libc::clockid_t) -> f64 {
     #[cfg(target_os = "linux")]
     {
-        let mut ts = Timespec {
+        let mut ts = libc::timespec {
             tv_sec: 0,
             tv_nsec: 0,
         };
-        // SAFETY: a valid out-pointer to a timespec of the platform layout.
-        if unsafe { clock_gettime(clock, &mut ts) } == 0 {
+        // SAFETY: a valid out-pointer to a timespec.
+        if unsafe { libc::clock_gettime(clock, &mut ts) } == 0 {
             return ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9;
         }
     }
