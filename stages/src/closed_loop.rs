@@ -55,7 +55,7 @@ pub struct Sample {
 
 /// The damper between law and plant: a first-order lag on the
 /// coefficient, or nothing (module doc of [`crate::hardware`]). One per
-/// damper: the corner loop ([`crate::corners`]) holds one a corner.
+/// damper: the corner loop ([`crate::vehicles::corners`]) holds one a corner.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Actuator {
     lagged: bool,

@@ -6,7 +6,7 @@
 //! pneumatic quarter car ([`crate::pneumatic::PneumaticPlant`], the thesis
 //! car on its dual-chamber spring), the half car and the full car
 //! ([`crate::vehicles::car_plant`], through the per-corner adapter of
-//! [`crate::corners`], each corner's law designed for that corner's
+//! [`crate::vehicles::corners`], each corner's law designed for that corner's
 //! quarter car). Laws: every law of [`crate::laws::AnyLaw`]
 //! ([`all_laws`]), on ideal hardware and on the realistic set (20 Hz
 //! damper, 500 Hz control, noisy sensors with estimated velocities). The
@@ -30,7 +30,6 @@
 //! command on every corner at least once.
 
 use crate::closed_loop::simulate_any_history;
-use crate::corners::{self, CarLaws, Classify, car_laws, plant_for};
 use crate::error::ModelError;
 use crate::hardware::Hardware;
 use crate::laws::testkit::{all_laws, any_name, lookup_parts, realistic_hardware, thesis_vehicle};
@@ -42,6 +41,7 @@ use crate::road::{Band, synthesize};
 use crate::vehicles::axle_lookup::distances;
 use crate::vehicles::car_plant::testkit::{course, full_tracks, half_tracks};
 use crate::vehicles::car_plant::{CarPlant, CornerModel};
+use crate::vehicles::corners::{self, CarLaws, Classify, car_laws, plant_for};
 use crate::vehicles::fullcar::FullCar;
 use crate::vehicles::halfcar::HalfCar;
 use crate::vehicles::track::Track;

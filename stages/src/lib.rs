@@ -23,7 +23,6 @@ pub mod closed_loop;
 pub mod comfort;
 pub mod comparison;
 pub mod controller;
-pub mod corners;
 pub mod design;
 pub mod error;
 pub mod estimators;

@@ -63,11 +63,11 @@
 //! ([`crate::evaluation::class_state`]).
 
 use super::car_plant::HalfCarPlant;
+use super::corners::{self, Classify, car_laws, plant_for};
 use super::halfcar::{HalfCar, HalfCarGrid, HalfCarHistory, check_tracks, simulate as passive};
 use super::track::Track;
 use super::weighting::{WeFilter, vibration_total_value};
 use crate::controller::{LookupSettings, Thresholds};
-use crate::corners::{self, Classify, car_laws, plant_for};
 use crate::error::ModelError;
 use crate::hardware::Hardware;
 use crate::iso2631::WkFilter;
@@ -274,7 +274,7 @@ pub(crate) fn distances(track: &Track, speeds: &[f64]) -> Vec<f64> {
 /// Simulates `car` over the `front` and `rear` tracks (one time grid, the
 /// rear a wheelbase later, segment speeds `speeds` \[m/s\]) under the
 /// lookup table classified as `mode` (module doc), on the corner loop
-/// ([`crate::corners::run`] with the half car's [`CarPlant`]). `Passive`
+/// ([`crate::vehicles::corners::run`] with the half car's [`CarPlant`]). `Passive`
 /// runs the car's own suspensions ([`super::halfcar::simulate`]) and
 /// ignores `lookup`.
 pub fn simulate(

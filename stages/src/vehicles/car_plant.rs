@@ -1,5 +1,5 @@
 //! The half and the full car as a [`Plant`] with one semi-active damper per
-//! corner: [`CarPlant`], run by the corner loop of [`crate::corners`].
+//! corner: [`CarPlant`], run by the corner loop of [`crate::vehicles::corners`].
 //!
 //! **Model.** The linear `M q'' + C q' + K q = B r` of [`super::mdof`] with
 //! one road input per wheel (`r_i` under wheel `i`) and, at each corner
@@ -485,7 +485,7 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> Plan
     }
 }
 
-/// Roads and fixtures of the corner tests ([`crate::corners`], the law
+/// Roads and fixtures of the corner tests ([`crate::vehicles::corners`], the law
 /// matrix).
 #[cfg(test)]
 pub(crate) mod testkit {

@@ -13,7 +13,8 @@
 //! | [`weighting`] | ISO 2631-1 rotational weighting `We`, seat multiplying factors, vibration total value |
 //! | [`halfcar`] | bounce, pitch and two wheels: parameters, fused frequency-domain kernel, time domain, body modes |
 //! | [`fullcar`] | bounce, pitch, roll and four wheels with anti-roll bars: symmetric/antisymmetric frequency-domain kernel, general cross-spectral evaluation, time domain |
-//! | [`car_plant`] | the half and full car as a [`crate::plant::Plant`] with a design table and a command per corner (the corner loop of [`crate::corners`] runs it) |
+//! | [`car_plant`] | the half and full car as a [`crate::plant::Plant`] with a design table and a command per corner (the corner loop of [`corners`] runs it) |
+//! | [`corners`] | the closed loop of a car with several corners: one sensor set and damper per corner, quarter-car laws lifted per corner or classifying the road once |
 //! | [`axle_lookup`] | the lookup-table controller on both axles of the half car: per-axle designs from the 4-D archive, per-axle thresholds, classification once (rear a wheelbase later) or per axle |
 //! | [`preview`] | the rear axle's damper as a clipped LQR of the rear corner with the front axle's road as preview (and its no-preview twin); the rear damper's force-input path |
 //! | [`problems`] | the 4-variable half-car and 6-variable full-car design problems for [`crate::ga`] |
@@ -24,6 +25,7 @@
 
 pub mod axle_lookup;
 pub mod car_plant;
+pub mod corners;
 pub mod fullcar;
 pub mod halfcar;
 pub mod mdof;

@@ -388,7 +388,7 @@ pub fn simulate(
             });
         }
         out.front_state.push(sf as u8);
-        sr = crate::corners::state_a_wheelbase_back(&dist, k, l, s0, &out.front_state, &mut j);
+        sr = super::corners::state_a_wheelbase_back(&dist, k, l, s0, &out.front_state, &mut j);
         out.rear_state.push(sr as u8);
         h.push(&x, &acc, &r0, a, b, xs);
         cur = mode_of(&mut modes, sf, sr);

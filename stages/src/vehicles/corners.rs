@@ -36,6 +36,8 @@
 //! LQR) sees the corner it controls. Noisy sensors draw from one stream per
 //! corner (seed `seed + corner`), so the corners' noises are independent.
 
+use super::car_plant::{CarPlant, CornerModel};
+use super::track::Track;
 use crate::closed_loop::{Actuator, held_coefficient};
 use crate::controller::{Controller, LookupTable};
 use crate::error::ModelError;
@@ -43,8 +45,6 @@ use crate::hardware::{Hardware, Measured, SensorSuite};
 use crate::laws::{AnyLaw, Law, LawSpec, LookupParts, LookupTableLaw};
 use crate::plant::{Command, Plant, QuarterSignals};
 use crate::vehicle::Suspension;
-use crate::vehicles::car_plant::{CarPlant, CornerModel};
-use crate::vehicles::track::Track;
 
 /// A plant with `C` controllable corners (module doc).
 pub trait CornerPlant<const C: usize>: Plant<Road = [f64; C], Command = [Command; C]> {
