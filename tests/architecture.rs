@@ -1,18 +1,17 @@
 //! The code's own structure: import cycles between the top-level modules of
-//! each crate.
+//! each crate, and the counts of plants, controller interfaces and
+//! simulation loops in `stages`.
 
 use crate::support::*;
 use std::collections::{BTreeMap, BTreeSet};
 
 type Graph = BTreeMap<String, BTreeSet<String>>;
 
-/// The top-level modules `crate::x` named by one source text, outside
-/// comments and `#[cfg(test)]` code: `crate::x::…` and every name of a
-/// group `crate::{x, y::z, …}`.
-fn named_modules(text: &str) -> BTreeSet<String> {
-    // Test code: a `#[cfg(test)]` statement (`use …;`, `mod x;`) is left
-    // out, and a `#[cfg(test)] mod x { … }` block with everything after it
-    // (test modules close their files).
+/// A source text without its test code and comments: a `#[cfg(test)]`
+/// statement (`use …;`, `mod x;`) is left out, and a `#[cfg(test)] mod x
+/// { … }` block with everything after it (test modules close their
+/// files); lines that are comments are dropped.
+fn production_code(text: &str) -> String {
     let mut kept = String::new();
     let mut rest = text;
     while let Some(i) = rest.find("#[cfg(test)]") {
@@ -31,11 +30,17 @@ fn named_modules(text: &str) -> BTreeSet<String> {
         };
     }
     kept.push_str(rest);
-    let code: String = kept
-        .lines()
+    kept.lines()
         .filter(|l| !l.trim_start().starts_with("//"))
         .collect::<Vec<_>>()
-        .join("\n");
+        .join("\n")
+}
+
+/// The top-level modules `crate::x` named by one source text, outside
+/// comments and `#[cfg(test)]` code: `crate::x::…` and every name of a
+/// group `crate::{x, y::z, …}`.
+fn named_modules(text: &str) -> BTreeSet<String> {
+    let code = production_code(text);
     let ident = |s: &str| -> String {
         s.trim_start()
             .chars()
@@ -105,6 +110,29 @@ fn test_only_children(f: &Path, text: &str) -> Vec<PathBuf> {
 /// edge `x → y` where a file of `x` names `crate::y`; test-only module
 /// files are left out.
 fn module_graph(src: &Path) -> Graph {
+    let mut edges = Graph::new();
+    for (rel, text) in production_files(src) {
+        let module = rel
+            .components()
+            .next()
+            .unwrap()
+            .as_os_str()
+            .to_string_lossy()
+            .trim_end_matches(".rs")
+            .to_string();
+        if module == "lib" || module == "main" {
+            continue;
+        }
+        let named = named_modules(&text);
+        let out = edges.entry(module.clone()).or_default();
+        out.extend(named.into_iter().filter(|n| *n != module));
+    }
+    edges
+}
+
+/// Every source file below `src` that is not a test-only module, with its
+/// path relative to `src` and its full text, sorted by path.
+fn production_files(src: &Path) -> Vec<(PathBuf, String)> {
     let mut files = vec![];
     let mut stack = vec![src.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -128,28 +156,13 @@ fn module_graph(src: &Path) -> Graph {
         .iter()
         .flat_map(|(p, t)| test_only_children(p, t))
         .collect();
-    let mut edges = Graph::new();
-    for (p, text) in &texts {
-        if test_only.iter().any(|t| p.starts_with(t)) {
-            continue;
-        }
-        let rel = p.strip_prefix(src).unwrap();
-        let module = rel
-            .components()
-            .next()
-            .unwrap()
-            .as_os_str()
-            .to_string_lossy()
-            .trim_end_matches(".rs")
-            .to_string();
-        if module == "lib" || module == "main" {
-            continue;
-        }
-        let named = named_modules(text);
-        let out = edges.entry(module.clone()).or_default();
-        out.extend(named.into_iter().filter(|n| *n != module));
-    }
-    edges
+    let mut out: Vec<(PathBuf, String)> = texts
+        .into_iter()
+        .filter(|(p, _)| !test_only.iter().any(|t| p.starts_with(t)))
+        .map(|(p, t)| (p.strip_prefix(src).unwrap().to_path_buf(), t))
+        .collect();
+    out.sort();
+    out
 }
 
 /// Every cycle's modules, as the strongly connected components with more
@@ -279,3 +292,174 @@ fn the_cycle_guard_sees_group_imports() {
         vec![vec!["a".to_string(), "b".into(), "c".into()]]
     );
 }
+
+/// `file::fn` of the function enclosing byte `at` of `code` (the last
+/// `fn name` before it).
+fn enclosing_fn(file: &Path, code: &str, at: usize) -> String {
+    let before = &code[..at];
+    let name = before
+        .rfind("fn ")
+        .map(|i| {
+            before[i + 3..]
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect::<String>()
+        })
+        .unwrap_or_default();
+    let f = file.to_string_lossy().trim_end_matches(".rs").to_string();
+    format!("{f}::{name}")
+}
+
+/// The scenario refactor's counts in `stages` (production code), printed
+/// and held as a ratchet: each list is what the code has today, so a new
+/// plant model passes only if it implements `Plant`, a new controller
+/// interface, simulation loop or copy of the Appendix C machine fails the
+/// test, and one removed must be removed from its list too (the target is
+/// one controller trait and one loop plus the lock-step pair).
+///
+/// - **Plants**: the types that implement `Plant`, and the multi-corner
+///   models (`CornerModel`) the car plant is built on; every model of the
+///   project must be among them.
+/// - **Controller traits**: traits with a method that turns readings into
+///   a command or a state (`fn command(`, `fn decide(`, `fn update(`).
+/// - **Simulation loops**: functions that read the road at the next sample
+///   (`elevation[k + 1]`, `r[n + 1]`) to step a vehicle.
+/// - **Appendix C**: the state machine's body (the window of counts against
+///   the thresholds) is `LookupTable::push` alone; the estimators' second
+///   implementation is test-only.
+#[test]
+fn scenario_counts() {
+    let src = repo().join("stages/src");
+    let files: Vec<(PathBuf, String)> = production_files(&src)
+        .into_iter()
+        .map(|(p, t)| (p, production_code(&t)))
+        .collect();
+    let squash = |t: &str| t.split_whitespace().collect::<Vec<_>>().join(" ");
+    let implementors = |trait_name: &str| -> BTreeSet<String> {
+        let mut out = BTreeSet::new();
+        for (_, code) in &files {
+            let code = squash(code);
+            let pat = format!(" {trait_name} for ");
+            for (i, _) in code.match_indices(&pat) {
+                let head = &code[..i];
+                let start = head.rfind("impl").unwrap_or(0);
+                if head[start..].contains(['{', ';']) {
+                    continue;
+                }
+                let ty: String = code[i + pat.len()..]
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect();
+                out.insert(ty);
+            }
+        }
+        out
+    };
+    let plants = implementors("Plant");
+    let corner_models = implementors("CornerModel<4, 2>")
+        .into_iter()
+        .chain(implementors("CornerModel<7, 4>"))
+        .collect::<BTreeSet<_>>();
+    let mut traits = BTreeSet::new();
+    for (file, code) in &files {
+        for (i, _) in code.match_indices("pub trait ") {
+            let name: String = code[i + 10..]
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect();
+            let body = &code[i..];
+            let body = &body[..body.find("\n}").unwrap_or(body.len())];
+            if ["fn command(", "fn decide(", "fn update("]
+                .iter()
+                .any(|m| body.contains(m))
+            {
+                traits.insert(format!(
+                    "{}::{name}",
+                    file.to_string_lossy().trim_end_matches(".rs")
+                ));
+            }
+        }
+    }
+    let mut loops = BTreeSet::new();
+    for (file, code) in &files {
+        for pat in [
+            "elevation[k + 1]",
+            "elevation[n + 1]",
+            "r[n + 1]",
+            "r[k + 1]",
+        ] {
+            for (i, _) in code.match_indices(pat) {
+                loops.insert(enclosing_fn(file, code, i));
+            }
+        }
+    }
+    let machines: Vec<String> = files
+        .iter()
+        .filter(|(_, c)| c.contains("count_rule") && c.contains("deadband") && c.contains("window"))
+        .filter(|(_, c)| c.contains("fn push("))
+        .map(|(f, _)| f.to_string_lossy().to_string())
+        .collect();
+    eprintln!(
+        "plants ({}): {plants:?}; car models: {corner_models:?}",
+        plants.len()
+    );
+    eprintln!("controller traits ({}): {traits:?}", traits.len());
+    eprintln!("simulation loops ({}): {loops:?}", loops.len());
+    eprintln!(
+        "Appendix C state machines ({}): {machines:?}",
+        machines.len()
+    );
+    let set = |v: &[&str]| {
+        v.iter()
+            .map(|s| s.to_string())
+            .collect::<BTreeSet<String>>()
+    };
+    assert_eq!(
+        plants,
+        set(&["CarPlant", "PneumaticPlant", "QuarterCarPlant"]),
+        "plants"
+    );
+    assert_eq!(corner_models, set(&["FullCar", "HalfCar"]), "car models");
+    assert_eq!(
+        traits,
+        set(&KNOWN_CONTROLLER_TRAITS),
+        "controller traits: a new one, or one gone (then shrink the list)"
+    );
+    assert_eq!(
+        loops,
+        set(&KNOWN_LOOPS),
+        "simulation loops: a new one, or one gone (then shrink the list)"
+    );
+    assert_eq!(machines, vec!["controller.rs".to_string()], "Appendix C");
+}
+
+/// The controller interfaces `stages` has today (target: one, `Law`):
+/// `Law` (every controller of the quarter car), `CornerLaws` (a car's laws,
+/// one `Law` per corner or the lookup table classifying once),
+/// `Controller` (the lookup table and its estimator-driven twin inside
+/// their laws), `Policy` (the thesis simulator's, with the stiffness lag of
+/// the thesis' switched car) and `RoadEstimator` (a roughness estimate per
+/// sample, which the estimator policies turn into a state).
+const KNOWN_CONTROLLER_TRAITS: [&str; 5] = [
+    "controller::Controller",
+    "estimators/mod::RoadEstimator",
+    "laws/mod::Law",
+    "sim::Policy",
+    "vehicles/corners::CornerLaws",
+];
+/// The simulation loops `stages` has today (target: one loop and the
+/// lock-step pair): the quarter car's closed loop and the corner loop of
+/// the cars (the two the laws run on); the thesis simulator's sample
+/// (`sim::advance`, which its single run and the lock-step pair of two cars
+/// on one road share); the pneumatic car's own loop
+/// (which `PneumaticPlant` reproduces bit for bit); the passive multi-DOF
+/// loops (fixed-size and general); the preview law's rear-axle loop.
+const KNOWN_LOOPS: [&str; 7] = [
+    "closed_loop::run",
+    "pneumatic/quarter::simulate_pneumatic",
+    "sim::advance",
+    "vehicles/corners::run",
+    "vehicles/mdof::run_any",
+    "vehicles/mdof::run_fixed",
+    "vehicles/preview::simulate",
+];
