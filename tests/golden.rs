@@ -225,8 +225,11 @@ fn observe(study: &str) -> BTreeMap<String, Tab> {
         Some(b) => Command::new(b),
         None => bin(),
     };
+    // The events study reads the shipped profile in `experiments/`, outside
+    // its own folder: allowed explicitly, as a user would.
     let o = cmd
         .current_dir(dir.path())
+        .env("SUSPLAB_DATA_FILES", repo().join("experiments"))
         .args([
             "-q",
             "--data",

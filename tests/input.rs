@@ -575,6 +575,71 @@ fn bad_events_are_refused_in_one_line() {
     }
 }
 
+/// A data file outside the experiment's folder is refused at load with
+/// `file:line:column`, before anything is read: an absolute path
+/// (`/etc/passwd`), a `..` escape, a device (`/dev/zero`) and a symbolic
+/// link out of the folder; `SUSPLAB_DATA_FILES` allows a folder the user
+/// names, and a file inside the experiment's folder loads.
+#[test]
+fn data_files_stay_inside_the_experiments_folder() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("exp");
+    let outside = root.path().join("elsewhere");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::create_dir_all(&outside).unwrap();
+    let csv = "distance_m,elevation_m\n0,0\n1,0.001\n2,0\n3,0.001\n4,0\n";
+    std::fs::write(outside.join("road.csv"), csv).unwrap();
+    std::fs::write(dir.join("road.csv"), csv).unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(outside.join("road.csv"), dir.join("link.csv")).unwrap();
+    let seg = |f: &str| {
+        format!(
+            "name: x\ncourses:\n  c:\n    - {{event: measured, file: {f}, speed_kmh: 30, duration_s: 2}}\nsweep:\n  course: [c]\n"
+        )
+    };
+    let outside_msg: &[&str] = &[
+        "courses.c[0].file",
+        "outside the experiment's folder",
+        "SUSPLAB_DATA_FILES",
+    ];
+    let passwd = seg("/etc/passwd");
+    let escape = seg("../elsewhere/road.csv");
+    let device = seg("/dev/zero");
+    let link = seg("link.csv");
+    let mut cases: Vec<(&str, &String, &[&str])> = vec![
+        ("passwd.yaml", &passwd, outside_msg),
+        ("escape.yaml", &escape, outside_msg),
+        ("device.yaml", &device, outside_msg),
+    ];
+    if cfg!(unix) {
+        cases.push(("link.yaml", &link, outside_msg));
+    }
+    for (name, text, expect) in &cases {
+        std::fs::write(dir.join(name), text.as_str()).unwrap();
+        assert_refused(&dir, &dir.join(name), name, expect);
+        let e = stderr(&run_in(&dir, &["plan", dir.join(name).to_str().unwrap()]));
+        assert!(
+            e.contains(&format!("{name}:4:")),
+            "{name}: file:line:column in {e}"
+        );
+    }
+    // Inside the folder: loads (plan exits 0).
+    std::fs::write(dir.join("inside.yaml"), seg("road.csv")).unwrap();
+    let o = run_in(
+        &dir,
+        &["-q", "plan", dir.join("inside.yaml").to_str().unwrap()],
+    );
+    assert_eq!(o.status.code(), Some(0), "inside: {}", stderr(&o));
+    // A folder the user allows.
+    let o = bin()
+        .current_dir(&dir)
+        .env("SUSPLAB_DATA_FILES", &outside)
+        .args(["-q", "plan", dir.join("escape.yaml").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "allowed: {}", stderr(&o));
+}
+
 /// A profile in millimetres by mistake is a warning naming its file and
 /// line; `--strict` makes it an error before anything runs.
 #[test]

@@ -191,7 +191,7 @@ pub const FIELDS: &[Field] = &[
     f(
         "courses.<name>[].file",
         "path",
-        "measured profile CSV (distance_m, elevation_m[, right_elevation_m]), relative to the experiment file; its content hash is in the key",
+        "measured profile CSV (distance_m, elevation_m[, right_elevation_m]), relative to the experiment file and inside its folder (or a folder of SUSPLAB_DATA_FILES), at most 256 MiB; its content hash is in the key",
     ),
     f(
         "courses.<name>[].track",

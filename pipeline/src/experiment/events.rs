@@ -38,7 +38,7 @@ use stages::events::{
     Bump, Chirp, Edge, EventSegment, MeasuredProfile, MeasuredShape, Pothole, Ramp, Shape, Step,
     Sweep, Track,
 };
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The kinds of event segment (`event:`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -507,6 +507,66 @@ pub fn check(s: &SegmentSpec, dt_s: f64) -> Result<(), Problem> {
         .map_err(|x| (field_of_symbol(kind, x.symbol), x.to_string()))
 }
 
+/// Largest data file an experiment may name \[bytes\] (256 MiB): a measured
+/// profile of a few kilometres at millimetre spacing is tens of MB.
+pub const MAX_DATA_FILE_BYTES: u64 = 256 * 1024 * 1024;
+
+/// Folders besides the experiment's own from which `file:` may read:
+/// `SUSPLAB_DATA_FILES`, a `:`-separated list the user sets (an experiment
+/// file cannot widen its own reach).
+pub const DATA_FILES_ENV: &str = "SUSPLAB_DATA_FILES";
+
+/// The path of data file `file` named by an experiment in folder `base`,
+/// refused unless it is a regular file of at most [`MAX_DATA_FILE_BYTES`]
+/// inside `base` or a folder of [`DATA_FILES_ENV`] once every `..` and
+/// symbolic link is resolved (`/etc/passwd`, `../../x`, `/dev/zero` and a
+/// link out of the folder are all refused, before anything is read).
+pub fn confined(base: &Path, file: &str) -> Result<PathBuf, String> {
+    let joined = base.join(file);
+    let path = std::fs::canonicalize(&joined).map_err(|e| {
+        format!(
+            "cannot read the data file {}: {e}; `file` is relative to the experiment file's folder",
+            joined.display()
+        )
+    })?;
+    let folder = |p: &Path| {
+        std::fs::canonicalize(if p.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            p
+        })
+    };
+    let mut roots: Vec<PathBuf> = folder(base).into_iter().collect();
+    if let Some(extra) = std::env::var_os(DATA_FILES_ENV) {
+        roots.extend(std::env::split_paths(&extra).filter_map(|p| folder(&p).ok()));
+    }
+    if !roots.iter().any(|r| path.starts_with(r)) {
+        return Err(format!(
+            "the data file {} is outside the experiment's folder {}: put it there (or below it) and name it relative to the experiment file, or allow its folder with {DATA_FILES_ENV}=<folder>",
+            path.display(),
+            roots
+                .first()
+                .map_or_else(|| base.display().to_string(), |r| r.display().to_string())
+        ));
+    }
+    let meta = std::fs::metadata(&path)
+        .map_err(|e| format!("cannot read the data file {}: {e}", path.display()))?;
+    if !meta.is_file() {
+        return Err(format!(
+            "the data file {} is not a regular file: name a comma-separated text file",
+            path.display()
+        ));
+    }
+    if meta.len() > MAX_DATA_FILE_BYTES {
+        return Err(format!(
+            "the data file {} holds {} bytes, more than the {MAX_DATA_FILE_BYTES} bytes a data file may hold: shorten or thin the profile",
+            path.display(),
+            meta.len()
+        ));
+    }
+    Ok(path)
+}
+
 /// Reads the measured profile of segment `s` (a `file` relative to
 /// `base`, the experiment file's folder) and keeps its chosen track;
 /// the message names the path and, for a bad file, its line.
@@ -517,7 +577,7 @@ pub fn load_profile(s: &SegmentSpec, base: &Path) -> Result<Option<LoadedProfile
     let Some(file) = &s.file else {
         return Ok(None);
     };
-    let path = base.join(file);
+    let path = confined(base, file)?;
     let bytes = std::fs::read(&path).map_err(|e| {
         format!(
             "cannot read the profile file {}: {e}; `file` is relative to the experiment file's folder",

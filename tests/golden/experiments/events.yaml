@@ -1,5 +1,7 @@
 # Golden: road events and shock metrics for several laws
-# (experiments/events.yaml at smoke size; the shipped measured profile).
+# (experiments/events.yaml at smoke size; the shipped measured profile,
+# outside this folder: run it with SUSPLAB_DATA_FILES=experiments, as the
+# golden runner does).
 name: g_events
 ga:
   population: 24
