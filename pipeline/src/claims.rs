@@ -190,8 +190,13 @@ impl Claims {
     pub fn renew(&self, key: &str, label: &str) -> io::Result<()> {
         match self.read(key) {
             Some(info) if info.host == self.host && info.pid == self.pid => {
-                let tmp = self.write_temp(key, label)?;
-                std::fs::rename(&tmp, self.path(key))
+                let bytes = serde_json::to_vec(&self.info(key, label)).map_err(io::Error::other)?;
+                crate::fsutil::replace_with(
+                    &self.path(key),
+                    key,
+                    &format!("{}.{}", self.host, self.pid),
+                    |f| std::io::Write::write_all(f, &bytes),
+                )
             }
             _ => Ok(()),
         }

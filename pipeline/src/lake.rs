@@ -69,11 +69,10 @@
 //! `catch_unwind`, so even a reader bug on hostile bytes becomes an error
 //! rather than a crash.
 
-use std::fs::{self, File, OpenOptions};
+use std::fs::{self, File};
 use std::io::{self, Write};
 use std::panic::{self, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use parquet::arrow::ArrowWriter;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
@@ -262,9 +261,6 @@ fn is_key(s: &str) -> bool {
             .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
 }
 
-/// Per-process counter making temp names unique among this process's writers.
-static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
-
 /// The content-addressed Parquet lake under one root directory.
 #[derive(Debug, Clone)]
 pub struct Lake {
@@ -311,19 +307,15 @@ impl Lake {
         let dir = self.lake_dir().join(&prov.stage);
         self.ensure_dir(&dir)?;
 
-        let (tmp_path, mut file) = create_temp(&dir, &prov.key)?;
-        let result = (|| {
-            file.write_all(&bytes).map_err(io_err(&tmp_path))?;
-            file.sync_all().map_err(io_err(&tmp_path))?;
-            drop(file);
-            fs::rename(&tmp_path, &final_path).map_err(io_err(&final_path))?;
-            sync_dir(&dir)
-        })();
-        if result.is_err() {
-            // Best effort: the temp file may already have been renamed.
-            let _ = fs::remove_file(&tmp_path);
-        }
-        result.map(|()| final_path)
+        // `.<key>.<pid>.<counter>.tmp` while it is written (module doc).
+        crate::fsutil::replace_with(
+            &final_path,
+            &prov.key,
+            &std::process::id().to_string(),
+            |f| f.write_all(&bytes),
+        )
+        .map_err(io_err(&final_path))?;
+        Ok(final_path)
     }
 
     /// Creates `<root>/lake/<stage>` if needed, making the new directory
@@ -558,34 +550,9 @@ fn open(path: &Path) -> Result<File, LakeError> {
     })
 }
 
-/// Creates `<dir>/.<key>.<pid>.<counter>.tmp` exclusively.
-fn create_temp(dir: &Path, key: &str) -> Result<(PathBuf, File), LakeError> {
-    let pid = std::process::id();
-    loop {
-        let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
-        let path = dir.join(format!(".{key}.{pid}.{n}.tmp"));
-        match OpenOptions::new().write(true).create_new(true).open(&path) {
-            Ok(f) => return Ok((path, f)),
-            // A leftover from an earlier process with the same pid: try the
-            // next counter value.
-            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(io_err(&path)(e)),
-        }
-    }
-}
-
-/// Makes a directory's entries durable (a no-op where directories cannot be
-/// opened as files).
+/// Makes a directory's entries durable ([`crate::fsutil::sync_dir`]).
 fn sync_dir(dir: &Path) -> Result<(), LakeError> {
-    #[cfg(unix)]
-    {
-        File::open(dir)
-            .and_then(|d| d.sync_all())
-            .map_err(io_err(dir))?;
-    }
-    #[cfg(not(unix))]
-    let _ = dir;
-    Ok(())
+    crate::fsutil::sync_dir(dir).map_err(io_err(dir))
 }
 
 /// Runs `f`, turning a panic (e.g. inside the Parquet reader on hostile

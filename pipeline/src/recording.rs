@@ -44,10 +44,9 @@
 //! time-based id.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::fs::{File, OpenOptions};
+use std::fs::File;
 use std::io::{BufReader, Write as _};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};
@@ -819,24 +818,8 @@ pub fn rrd_layout(path: &Path) -> Result<Layout, RecordingError> {
     Ok(layout)
 }
 
-/// Distinguishes temporary files of concurrent writes from the same process.
-static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
-
-/// Removes the temporary file unless the write got as far as renaming it.
-struct TempFile {
-    path: Option<PathBuf>,
-}
-
-impl Drop for TempFile {
-    fn drop(&mut self) {
-        if let Some(path) = self.path.take() {
-            let _ = std::fs::remove_file(path);
-        }
-    }
-}
-
-/// Creates a hidden temporary file next to `path`, lets `write` fill it, syncs it to disk and
-/// renames it over `path`. `path` only ever holds its old content or the complete new one.
+/// Writes `path` through `write` atomically ([`crate::fsutil::replace_with`]): `path` only
+/// ever holds its old content or the complete new one.
 fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut File) -> std::io::Result<()>,
@@ -851,46 +834,13 @@ fn write_atomically(
             ),
         ));
     };
-    let dir = match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent,
-        _ => Path::new("."),
-    };
-
-    let mut temp_name = std::ffi::OsString::from(".");
-    temp_name.push(file_name);
-    temp_name.push(format!(
-        ".{}-{}.tmp",
-        std::process::id(),
-        TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let temp_path = dir.join(temp_name);
-
-    let mut file = OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&temp_path)
-        .map_err(|e| RecordingError::io(&temp_path, "creating the temporary file", e))?;
-    let mut guard = TempFile {
-        path: Some(temp_path.clone()),
-    };
-
-    write(&mut file)
-        .map_err(|e| RecordingError::io(&temp_path, "writing the temporary file", e))?;
-    file.sync_all()
-        .map_err(|e| RecordingError::io(&temp_path, "syncing the temporary file", e))?;
-    drop(file);
-
-    std::fs::rename(&temp_path, path)
-        .map_err(|e| RecordingError::io(path, "renaming the temporary file onto", e))?;
-    guard.path = None;
-
-    // Make the rename itself durable. Best effort: some file systems refuse to sync directories,
-    // and the data is already complete under its final name.
-    #[cfg(unix)]
-    if let Ok(dir) = File::open(dir) {
-        let _ = dir.sync_all();
-    }
-    Ok(())
+    crate::fsutil::replace_with(
+        path,
+        &file_name.to_string_lossy(),
+        &std::process::id().to_string(),
+        write,
+    )
+    .map_err(|e| RecordingError::io(path, "writing", e))
 }
 
 #[cfg(test)]

@@ -228,7 +228,7 @@ mod tests {
              \x20   {event: step, height_m: 0.1, ramp_m: 0.1, speed_kmh: 10, duration_s: 3},\n\
              \x20   {event: ramp, grade: 0.05, length_m: 2, speed_kmh: 30, duration_s: 3},\n\
              \x20   {event: chirp, amplitude_m: 0.01, f_start_hz: 1, f_end_hz: 2, sweep_s: 1, sweep: linear, taper_s: 0.1, speed_kmh: 30, duration_s: 3},\n\
-             \x20   {event: measured, file: ../experiments/profiles/generated.csv, track: left, speed_kmh: 72, duration_s: 3}]}\n\
+             \x20   {event: measured, file: profiles/generated.csv, track: left, speed_kmh: 72, duration_s: 3}]}\n\
              sweep: {course: [iso]}\n\
              targets: [controllers]\n\
              controllers:\n  baseline: p\n  damper_ns_per_m: [300, 3000]\n  ks_n_per_m: 20000\n  mass_kg: [504.5]\n\
@@ -245,7 +245,8 @@ mod tests {
              \x20   - {name: d, noise_density_ug: 150}\n    - {name: f, noise_fraction_of_class_a: 0.5}\n\
              \x20 estimators:\n    - {name: t, kind: count_rule, hysteresis: 0.1, min_dwell_s: 5, known_noise: true}\n\
              robust: {mass_kg: 504.5, stochastic: {ms: {relative_normal: {sd: 0.05}}}, statistic: {quantile: {q: 0.9}}, samples: 8, seed: 1, population: 100}\n",
-            std::path::Path::new("full.yaml"),
+            // Named as if in experiments/, where the measured profile is.
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments/full.yaml"),
         )
         .unwrap();
         leaves(
