@@ -453,13 +453,12 @@ const KNOWN_CONTROLLER_TRAITS: [&str; 5] = [
 /// (`sim::advance`, which its single run and the lock-step pair of two cars
 /// on one road share); the pneumatic car's own loop
 /// (which `PneumaticPlant` reproduces bit for bit); the passive multi-DOF
-/// loops (fixed-size and general); the preview law's rear-axle loop.
-const KNOWN_LOOPS: [&str; 7] = [
+/// loops (fixed-size and general).
+const KNOWN_LOOPS: [&str; 6] = [
     "closed_loop::run",
     "pneumatic/quarter::simulate_pneumatic",
     "sim::advance",
     "vehicles/corners::run",
     "vehicles/mdof::run_any",
     "vehicles/mdof::run_fixed",
-    "vehicles/preview::simulate",
 ];

@@ -33,8 +33,8 @@
 //! (the same columns, added in the same order).
 //!
 //! **Signals** ([`CarSignals`]): the state, the accelerations
-//! `q'' = M⁻¹ (B r − K q − C q' − Σ_i ΔF_i G_i)` (`ΔF_i` the force above the
-//! mode's damper, zero on a design, where the formula is
+//! `q'' = M⁻¹ (B r − K q − C q') − Σ_i ΔF_i M⁻¹ G_i` (`ΔF_i` the force
+//! above the mode's damper; the first term is
 //! [`super::mdof::Mdof::accelerations`] operation for operation), the road
 //! and each corner's damper force. [`CarPlant::corner`] gives one corner's
 //! view as a quarter car's [`QuarterSignals`]: body-point and wheel
@@ -158,6 +158,8 @@ struct Mode<const N: usize, const NS: usize, const C: usize> {
     g2: [[f64; NS]; C],
     /// Force-input column per corner.
     gf: [[f64; NS]; C],
+    /// `q''` per newton of damper force at each corner, `−G_i / m`.
+    accel_f: [[f64; N]; C],
     /// `K`, `C` by rows, `B` by rows, the masses.
     k: [[f64; N]; N],
     c: [[f64; N]; N],
@@ -278,16 +280,19 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
         let disc = model.discretise(self.dt);
         let cols = disc.columns();
         let col = |j: usize| -> [f64; NS] { std::array::from_fn(|i| cols[j * NS + i]) };
-        let gf = self.rows.map(|g| {
-            let neg: Vec<f64> = g.iter().map(|v| -v).collect();
-            let f = model.force_column(self.dt, &neg);
+        // `0.0 − v`, not `−v`: a zero entry stays +0.0.
+        let neg = self.rows.map(|g| g.map(|v| 0.0 - v));
+        let gf = neg.map(|g| {
+            let f = model.force_column(self.dt, &g);
             std::array::from_fn(|i| f[i])
         });
+        let accel_f = neg.map(|g| std::array::from_fn(|i| g[i] / model.mass()[i]));
         Mode {
             phi: std::array::from_fn(col),
             g1: std::array::from_fn(|j| col(NS + j)),
             g2: std::array::from_fn(|j| col(NS + C + j)),
             gf,
+            accel_f,
             k: std::array::from_fn(|i| std::array::from_fn(|j| model.stiffness()[(i, j)])),
             c: std::array::from_fn(|i| std::array::from_fn(|j| model.damping()[(i, j)])),
             b: std::array::from_fn(|i| std::array::from_fn(|j| model.input_matrix()[(i, j)])),
@@ -350,16 +355,17 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
         r: &[f64; C],
         u: &[Command; C],
     ) -> [f64; N] {
-        let mut f = Self::forces(m, x, r);
+        let f = Self::forces(m, x, r);
+        let mut a: [f64; N] = std::array::from_fn(|i| f[i] / m.mass[i]);
         let (extra, any) = self.extra(m, x, u);
         if any {
-            for (c, g) in self.rows.iter().enumerate() {
-                for i in 0..N {
-                    f[i] -= extra[c] * g[i];
+            for (e, col) in extra.iter().zip(&m.accel_f) {
+                for (ai, ci) in a.iter_mut().zip(col) {
+                    *ai += ci * e;
                 }
             }
         }
-        std::array::from_fn(|i| f[i] / m.mass[i])
+        a
     }
 
     /// Corner `c`'s view of `s` as a quarter car's signals (module doc).

@@ -76,15 +76,16 @@
 //! ([`super::axle_lookup::Classification::Once`]); the rear damper is the
 //! law's.
 //!
-//! **Force-input path** ([`ForcedStep`]). The half car is discretised
-//! exactly at the rear damper's minimum ([`Mdof::discretise`]); the rest
+//! **Force-input path** (the half car's plant, [`super::car_plant`], run by
+//! the corner loop, [`super::corners`], with [`PreviewLaws`]). The half car
+//! is discretised exactly at the rear damper's minimum ([`super::mdof::Mdof::discretise`]); the rest
 //! of the rear damper force `F̄ = (c − c_min)·ż_def` enters as a force
 //! held over the step, generalised force `g_F = [−1, −b, 0, 1]` per newton
 //! (body pulled down at the rear point, wheel up, in extension):
 //!
 //! ```text
 //! x⁺ = Φ(c_min) x + Γ1 r[k] + Γ2 (r[k+1] − r[k]) + Γ_F F̄
-//! Γ_F = ∫_0^h exp(A s) ds · [0; M⁻¹ g_F]     ([`Mdof::force_column`])
+//! Γ_F = ∫_0^h exp(A s) ds · [0; M⁻¹ g_F]     ([`super::mdof::Mdof::force_column`])
 //! ```
 //!
 //! As the quarter car's plant ([`crate::plant`]) the value held is the
@@ -97,15 +98,17 @@
 //! the step that ended there (as the plant's signals do).
 
 use super::axle_lookup::{AxleLookup, LookupRun, distances};
+use super::car_plant::HalfCarPlant;
+use super::corners::{CornerLaws, plant_for};
 use super::halfcar::{HalfCar, HalfCarHistory, check_tracks};
-use super::mdof::{Discrete, Mdof};
 use super::track::Track;
-use crate::controller::{Controller, LookupTable};
+use crate::controller::LookupTable;
 use crate::error::ModelError;
+use crate::hardware::{Hardware, Measured};
 use crate::laws::clipped_lqr::{LqrWeights, active_model, lqr_gain};
-use crate::laws::{ClippedLqr, DamperRange};
+use crate::laws::{ClippedLqr, DamperRange, Law, LookupTableLaw};
+use crate::plant::Command;
 use crate::riccati::care;
-use crate::sim::Outputs;
 use crate::vehicle::{Suspension, Vehicle};
 use nalgebra::{DMatrix, Matrix4, Vector4};
 use serde::{Deserialize, Serialize};
@@ -232,50 +235,166 @@ pub fn previewed(dist: &[f64], elev: &[f64], k: usize, wheelbase: f64, out: &mut
     }
 }
 
-/// The half car discretised at one pair of designs with the rear damper's
-/// force input (module doc).
+/// The half car's laws of this module (module doc) for the corner loop
+/// ([`super::corners::run`]): the lookup table classified once on the
+/// front wheel drives the front design at once and the rear spring a
+/// wheelbase later; the rear damper is the rear corner's clipped LQR of
+/// the rear spring in force, with the feedforward over the previewed front
+/// road when `preview` is set.
 #[derive(Debug, Clone)]
-pub struct ForcedStep {
-    /// The model (rear damper at its minimum).
-    pub model: Mdof,
-    disc: Discrete,
-    gamma_f: Vec<f64>,
-    accel_f: Vec<f64>,
+pub struct PreviewLaws {
+    front: LookupTableLaw<LookupTable>,
+    designs: [Vec<Suspension>; 2],
+    /// One rear law per rear state.
+    laws: Vec<CornerLqr>,
+    weights: Vec<Option<Vec<f64>>>,
+    law: RearLqr,
+    /// Distance driven per sample \[m\] and wheelbase \[m\].
+    distance: Vec<f64>,
+    wheelbase: f64,
+    /// The front road as measured (module doc), its segment starts and
+    /// speeds \[m/s\].
+    front_road: Vec<f64>,
+    segment_starts: Vec<usize>,
+    speeds: Vec<f64>,
+    segment: usize,
+    history: Vec<u8>,
+    initial: usize,
+    current: usize,
+    back: usize,
+    rear: Measured,
+    ahead: Vec<f64>,
 }
 
-impl ForcedStep {
-    /// `car` (its rear damper the minimum) at step `dt` \[s\].
-    pub fn new(car: &HalfCar, dt: f64) -> Self {
-        let model = car.model();
-        let g = [-1.0, -car.b(), 0.0, 1.0];
-        let gamma_f = model.force_column(dt, &g);
-        let accel_f = g.iter().zip(model.mass()).map(|(gi, m)| gi / m).collect();
-        Self {
-            disc: model.discretise(dt),
-            model,
-            gamma_f,
-            accel_f,
+impl PreviewLaws {
+    /// The laws of `law` on `car` under `lookup` over the `front` track
+    /// with segment speeds `speeds` \[m/s\].
+    pub fn new(
+        car: &HalfCar,
+        lookup: &AxleLookup,
+        law: &RearLqr,
+        front: &Track,
+        speeds: &[f64],
+    ) -> Result<Self, ModelError> {
+        if speeds.is_empty() {
+            return Err(ModelError {
+                quantity: "number of segment speeds",
+                symbol: "speeds",
+                value: 0.0,
+                unit: "",
+                allowed: "one per segment".into(),
+            });
         }
+        if law.preview_points == 0 {
+            return Err(ModelError {
+                quantity: "number of previewed stretches",
+                symbol: "preview_points",
+                value: 0.0,
+                unit: "",
+                allowed: "at least 1".into(),
+            });
+        }
+        let d = &lookup.designs;
+        let c0 = law.range.c_min();
+        let (_, mr) = car.sprung_shares();
+        let wr = car.rear().wheel;
+        let corner = Vehicle::new(mr, wr.mus(), wr.kt())?;
+        let laws = d
+            .rear
+            .iter()
+            .map(|s| CornerLqr::new(corner, s.ks(), law.range, law.weights))
+            .collect::<Result<Vec<_>, _>>()?;
+        let rear_min = d
+            .rear
+            .iter()
+            .map(|s| Suspension::new(s.ks(), c0))
+            .collect::<Result<Vec<_>, _>>()?;
+        let segments = front.segment_starts.len().saturating_sub(1).max(1);
+        let lut = LookupTable::new(lookup.settings, lookup.front)?;
+        Ok(Self {
+            front: LookupTableLaw::new(lut, d.front),
+            designs: [d.front.to_vec(), rear_min],
+            laws,
+            weights: vec![None; 4 * segments],
+            law: *law,
+            distance: distances(front, speeds),
+            wheelbase: car.wheelbase(),
+            front_road: front.elevation.clone(),
+            segment_starts: front.segment_starts.clone(),
+            speeds: speeds.to_vec(),
+            segment: 0,
+            history: vec![],
+            initial: 0,
+            current: 0,
+            back: 0,
+            rear: Measured::default(),
+            ahead: vec![0.0; law.preview_points + 1],
+        })
     }
+}
 
-    /// `q''` at state `x`, road `r` and rear force `fbar` \[N\] above the
-    /// minimum damper's, into `out`.
-    pub fn accelerations(&self, x: &[f64], r: &[f64], fbar: f64, out: &mut [f64]) {
-        self.model.accelerations(x, r, out);
-        for (o, a) in out.iter_mut().zip(&self.accel_f) {
-            *o += a * fbar;
-        }
+impl CornerLaws<2> for PreviewLaws {
+    fn designs(&self, corner: usize) -> Vec<Suspension> {
+        self.designs[corner].clone()
     }
-
-    /// One step with `fbar` \[N\] held: `next = Φ x + Γ1 r0 + Γ2 (r1 − r0)
-    /// + Γ_F fbar`.
-    pub fn step(&self, x: &[f64], r0: &[f64], r1: &[f64], fbar: f64, next: &mut [f64]) {
-        self.disc.step(x, r0, r1, next);
-        if fbar != 0.0 {
-            for (v, g) in next.iter_mut().zip(&self.gamma_f) {
-                *v += g * fbar;
-            }
+    fn start(&mut self, period: f64) -> Result<[Command; 2], ModelError> {
+        let first = self.front.start(period)?;
+        self.initial = first.design();
+        self.current = self.initial;
+        self.history.clear();
+        self.back = 0;
+        self.segment = 0;
+        Ok([
+            first,
+            Command::Damping {
+                design: self.initial,
+                c: self.law.range.c_min(),
+            },
+        ])
+    }
+    #[inline]
+    fn command(&mut self, tick: usize, m: &[Measured; 2], out: &mut [Command; 2]) {
+        self.current = self.front.command(tick, &m[0]).design();
+        out[0] = Command::Design(self.current);
+        self.rear = m[1];
+    }
+    /// The rear spring a wheelbase later and the rear damper (module doc),
+    /// from the rear readings of this sample.
+    fn follow(&mut self, n: usize, out: &mut [Command; 2]) {
+        let segments = self.segment_starts.len().saturating_sub(1).max(1);
+        while self.segment + 1 < segments && n >= self.segment_starts[self.segment + 1] {
+            self.segment += 1;
         }
+        self.history.push(self.current as u8);
+        let l = self.wheelbase;
+        let sr = super::corners::state_a_wheelbase_back(
+            &self.distance,
+            n,
+            l,
+            self.initial,
+            &self.history,
+            &mut self.back,
+        );
+        let m = &self.rear;
+        let x = [m.stroke, m.body_vel, m.tire_deflection, m.wheel_vel];
+        let seg = self.segment;
+        let ff = if self.law.preview {
+            let v = self.speeds[seg.min(self.speeds.len() - 1)];
+            let (laws, np) = (&self.laws, self.law.preview_points);
+            let w = self.weights[sr * segments + seg]
+                .get_or_insert_with(|| laws[sr].preview_weights(l / v, np));
+            previewed(&self.distance, &self.front_road, n, l, &mut self.ahead);
+            w.iter()
+                .zip(self.ahead.windows(2))
+                .map(|(wj, r)| wj * (r[1] - r[0]))
+                .sum()
+        } else {
+            0.0
+        };
+        out[1] = Command::Damping {
+            design: sr,
+            c: self.laws[sr].command(x, m.stroke_vel, ff),
+        };
     }
 }
 
@@ -284,8 +403,9 @@ impl ForcedStep {
 /// [`super::axle_lookup::simulate`] does for `once`) with the rear damper
 /// driven by `law` (module doc), over `front` and `rear` (one time grid,
 /// the rear the front's track a wheelbase later in distance), segment
-/// speeds `speeds` \[m/s\]. The run's `rear_damping` holds the commanded
-/// rear coefficient per sample.
+/// speeds `speeds` \[m/s\]: [`PreviewLaws`] on the half car's
+/// [`HalfCarPlant`] through the corner loop. The run's `rear_damping`
+/// holds the commanded rear coefficient per sample.
 pub fn simulate(
     car: &HalfCar,
     lookup: &AxleLookup,
@@ -295,63 +415,9 @@ pub fn simulate(
     speeds: &[f64],
 ) -> Result<LookupRun, ModelError> {
     let dt = check_tracks(&[front, rear])?;
-    if speeds.is_empty() {
-        return Err(ModelError {
-            quantity: "number of segment speeds",
-            symbol: "speeds",
-            value: 0.0,
-            unit: "",
-            allowed: "one per segment".into(),
-        });
-    }
-    if law.preview_points == 0 {
-        return Err(ModelError {
-            quantity: "number of previewed stretches",
-            symbol: "preview_points",
-            value: 0.0,
-            unit: "",
-            allowed: "at least 1".into(),
-        });
-    }
-    let st = lookup.settings;
-    let mut ctl_f = LookupTable::new(st, lookup.front)?;
-    let decimation = (1.0 / (st.sample_rate_hz * dt)).round().max(1.0) as usize;
-    let d = &lookup.designs;
-    let c0 = law.range.c_min();
-    let (_, mr) = car.sprung_shares();
-    let wr = car.rear().wheel;
-    let corner = Vehicle::new(mr, wr.mus(), wr.kt())?;
-    let laws = d
-        .rear
-        .iter()
-        .map(|s| CornerLqr::new(corner, s.ks(), law.range, law.weights))
-        .collect::<Result<Vec<_>, _>>()?;
-    let rear_min = d
-        .rear
-        .iter()
-        .map(|s| Suspension::new(s.ks(), c0))
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut modes: Vec<Option<ForcedStep>> = (0..16).map(|_| None).collect();
-    let mode_of = |modes: &mut Vec<Option<ForcedStep>>, sf: usize, sr: usize| -> usize {
-        let i = (sf - 1) * 4 + (sr - 1);
-        if modes[i].is_none() {
-            let c = car.with_suspensions(d.front[sf - 1], rear_min[sr - 1]);
-            modes[i] = Some(ForcedStep::new(&c, dt));
-        }
-        i
-    };
-    let segments = front.segment_starts.len().saturating_sub(1).max(1);
-    let l = car.wheelbase();
-    let np = law.preview_points;
-    let mut weights: Vec<Option<Vec<f64>>> = vec![None; 4 * segments];
-    let s0 = st.initial_state;
-    let (mut sf, mut sr) = (s0, s0);
-    let mut cur = mode_of(&mut modes, sf, sr);
+    let mut laws = PreviewLaws::new(car, lookup, law, front, speeds)?;
+    let mut plant: HalfCarPlant = plant_for(*car, &laws, dt)?;
     let n = front.steps();
-    let mut x = modes[cur]
-        .as_ref()
-        .map(|m| m.model.stationary_state(&[&front.initial, &rear.initial]))
-        .unwrap_or_default();
     let (a, b, xs) = (car.a(), car.b(), car.seat_x());
     let mut h = HalfCarHistory {
         dt,
@@ -363,64 +429,21 @@ pub fn simulate(
         rear_state: Vec::with_capacity(n),
         rear_damping: Vec::with_capacity(n),
     };
-    let dist = distances(front, speeds);
-    let mut j = 0usize;
-    let mut seg = 0usize;
-    let mut next = vec![0.0; x.len()];
-    let mut acc = [0.0; 4];
-    let mut ahead = vec![0.0; np + 1];
-    let mut c_prev = c0;
-    for k in 0..n {
-        while seg + 1 < segments && k >= front.segment_starts[seg + 1] {
-            seg += 1;
-        }
-        let r0 = [front.elevation[k], rear.elevation[k]];
-        let r1 = [front.elevation[k + 1], rear.elevation[k + 1]];
-        let zd = x[4] + b * x[5] - x[7];
-        {
-            let m = modes[cur].as_ref().unwrap_or_else(|| unreachable!());
-            m.accelerations(&x, &r0, (c_prev - c0) * zd, &mut acc);
-        }
-        if k.is_multiple_of(decimation) {
-            sf = ctl_f.update(&Outputs {
-                unsprung_accel: acc[2],
-                ..Default::default()
+    super::corners::run(
+        &mut plant,
+        [front, rear],
+        &mut laws,
+        &Hardware::IDEAL,
+        |_, s, u| {
+            h.push(&s.x, &s.acc, &s.road, a, b, xs);
+            out.front_state.push(u[0].design() as u8 + 1);
+            out.rear_state.push(u[1].design() as u8 + 1);
+            out.rear_damping.push(match u[1] {
+                Command::Damping { c, .. } => c,
+                _ => f64::NAN,
             });
-        }
-        out.front_state.push(sf as u8);
-        sr = super::corners::state_a_wheelbase_back(&dist, k, l, s0, &out.front_state, &mut j);
-        out.rear_state.push(sr as u8);
-        h.push(&x, &acc, &r0, a, b, xs);
-        cur = mode_of(&mut modes, sf, sr);
-        let corner_x = [x[0] + b * x[1] - x[3], x[4] + b * x[5], x[3] - r0[1], x[7]];
-        let ff = if law.preview {
-            let wi = (sr - 1) * segments + seg;
-            let w = weights[wi].get_or_insert_with(|| {
-                let v = speeds[seg.min(speeds.len() - 1)];
-                laws[sr - 1].preview_weights(l / v, np)
-            });
-            previewed(&dist, &front.elevation, k, l, &mut ahead);
-            w.iter()
-                .zip(ahead.windows(2))
-                .map(|(wj, r)| wj * (r[1] - r[0]))
-                .sum()
-        } else {
-            0.0
-        };
-        let c = laws[sr - 1].command(corner_x, zd, ff);
-        out.rear_damping.push(c);
-        let m = modes[cur].as_ref().unwrap_or_else(|| unreachable!());
-        let fbar = if c != c0 {
-            let mut a1 = [0.0; 4];
-            m.accelerations(&x, &r0, (c - c0) * zd, &mut a1);
-            (c - c0) * (zd + 0.5 * dt * (a1[0] + b * a1[1] - a1[3]))
-        } else {
-            0.0
-        };
-        m.step(&x, &r0, &r1, fbar, &mut next);
-        std::mem::swap(&mut x, &mut next);
-        c_prev = c;
-    }
+        },
+    )?;
     out.history = h;
     Ok(out)
 }
@@ -442,6 +465,7 @@ pub fn plain_rear_lqr(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plant::Plant;
     use crate::controller::{LookupSettings, Thresholds};
     use crate::laws::{Law, Measured};
     use crate::plant::Command;
@@ -483,10 +507,16 @@ mod tests {
         );
         let (f, r, _) = road(100.0, 5.0, 2);
         let p = passive(&car, &f, &r).unwrap();
-        let step = ForcedStep::new(&car, 1e-3);
-        let mut x = step.model.stationary_state(&[&f.initial, &r.initial]);
-        let mut next = vec![0.0; 8];
-        let mut acc = [0.0; 4];
+        // The rear on a coefficient equal to its design's: F̄ = 0.
+        let mut plant: HalfCarPlant = HalfCarPlant::passive(car, 1e-3).unwrap();
+        let u = [
+            Command::Design(0),
+            Command::Damping {
+                design: 0,
+                c: 300.0,
+            },
+        ];
+        let mut x = plant.stationary_state(&[&f, &r], &u);
         let (sb, sp, sd, sa) = (
             rms(&p.bounce),
             rms(&p.pitch),
@@ -496,14 +526,13 @@ mod tests {
         for k in 0..f.steps() {
             let r0 = [f.elevation[k], r.elevation[k]];
             let r1 = [f.elevation[k + 1], r.elevation[k + 1]];
-            step.accelerations(&x, &r0, 0.0, &mut acc);
+            let acc = plant.signals(&x, r0, &u).acc;
             assert!((x[0] - p.bounce[k]).abs() < 1e-12 * sb, "bounce {k}");
             assert!((x[1] - p.pitch[k]).abs() < 1e-12 * sp, "pitch {k}");
             let z = x[0] + car.b() * x[1] - x[3];
             assert!((z - p.rear.suspension_deflection[k]).abs() < 1e-12 * sd);
             assert!((acc[0] - p.bounce_accel[k]).abs() < 1e-12 * sa, "acc {k}");
-            step.step(&x, &r0, &r1, 0.0, &mut next);
-            std::mem::swap(&mut x, &mut next);
+            plant.step(&mut x, r0, r1, &u);
         }
     }
 
@@ -558,14 +587,19 @@ mod tests {
         };
         let scale = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let error = |h: f64| {
-            let step = ForcedStep::new(&car, h);
-            let mut x = vec![0.0; 8];
-            let mut next = vec![0.0; 8];
+            let mut plant: HalfCarPlant = HalfCarPlant::passive(car, h).unwrap();
+            let mut x = [0.0; 8];
             let steps = (t_end / h).round() as usize;
             for s in 0..steps {
                 let f = force((s as f64 + 0.5) * h);
-                step.step(&x, &[0.0, 0.0], &[0.0, 0.0], f, &mut next);
-                std::mem::swap(&mut x, &mut next);
+                let u = [
+                    Command::Design(0),
+                    Command::Force {
+                        design: 0,
+                        force: f,
+                    },
+                ];
+                plant.step(&mut x, [0.0, 0.0], [0.0, 0.0], &u);
             }
             (0..8).fold(0.0f64, |m, i| m.max((x[i] - reference[i]).abs())) / scale
         };
