@@ -1,5 +1,6 @@
 //! Half- and full-car kernels: frequency-domain evaluation per node, exact
-//! time stepping, and scrambled Sobol' sampling, with throughputs so
+//! time stepping (passive, and the corner loop with a law per corner), and
+//! scrambled Sobol' sampling, with throughputs so
 //! results read as rates.
 //!
 //! The frequency-domain kernels are measured twice: in wall time (criterion's
@@ -9,8 +10,12 @@
 
 use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use stages::hardware::Hardware;
+use stages::laws::LawSpec;
 use stages::qmc::Sobol;
 use stages::road::{Band, Course, RoadInput, Segment};
+use stages::vehicles::car_plant::{FullCarPlant, HalfCarPlant};
+use stages::vehicles::corners::{self, Classify, car_laws, plant_for};
 use stages::vehicles::fullcar::{FullCar, FullCarGrid};
 use stages::vehicles::halfcar::{self, HalfCar, HalfCarGrid};
 use stages::vehicles::track::{Coherence, segment_speeds, synthesize_pair};
@@ -181,6 +186,47 @@ fn time_domain(c: &mut Criterion) {
     });
     g.bench_function("full_car_200s_1khz", |b| {
         b.iter(|| black_box(stages::vehicles::fullcar::simulate(&full, &pair, &rear).unwrap()))
+    });
+    // The corner loop: continuous skyhook on every corner (each designed
+    // for its corner's quarter car), ideal hardware, the law every step;
+    // the force-input path on every corner at every step.
+    let sky = LawSpec::SkyhookContinuous {
+        ks: 26400.0,
+        damper: [300.0, 4500.0],
+        c_sky: 4000.0,
+    };
+    let tracks = [&pair.left, &pair.right, &rear.left, &rear.right];
+    g.bench_function("half_car_corner_loop_skyhook_200s_1khz", |b| {
+        b.iter(|| {
+            let mut laws = car_laws(&half, &sky, None, Classify::PerCorner, None).unwrap();
+            let mut plant: HalfCarPlant = plant_for(half, &laws, 1e-3).unwrap();
+            let mut sum = 0.0;
+            corners::run(
+                &mut plant,
+                [&f, &r],
+                &mut laws,
+                &Hardware::IDEAL,
+                |_, s, _| sum += s.acc[0],
+            )
+            .unwrap();
+            black_box(sum)
+        })
+    });
+    g.bench_function("full_car_corner_loop_skyhook_200s_1khz", |b| {
+        b.iter(|| {
+            let mut laws = car_laws(&full, &sky, None, Classify::PerCorner, None).unwrap();
+            let mut plant: FullCarPlant = plant_for(full, &laws, 1e-3).unwrap();
+            let mut sum = 0.0;
+            corners::run(
+                &mut plant,
+                tracks,
+                &mut laws,
+                &Hardware::IDEAL,
+                |_, s, _| sum += s.acc[0],
+            )
+            .unwrap();
+            black_box(sum)
+        })
     });
     g.finish();
 }

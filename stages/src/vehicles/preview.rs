@@ -465,10 +465,10 @@ pub fn plain_rear_lqr(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plant::Plant;
     use crate::controller::{LookupSettings, Thresholds};
     use crate::laws::{Law, Measured};
     use crate::plant::Command;
+    use crate::plant::Plant;
     use crate::road::{Band, Course, Segment};
     use crate::vehicles::axle_lookup::AxleDesigns;
     use crate::vehicles::halfcar::{simulate as passive, tracks};
