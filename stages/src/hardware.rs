@@ -80,6 +80,24 @@ pub struct Measured {
     pub tire_deflection: f64,
 }
 
+impl Measured {
+    /// What exact sensors and an ideal observer read from `s`, with the body
+    /// acceleration `body_accel` \[m/s²\] (the quarter car forms it from
+    /// the suspension force, a car's corner reads its body point's).
+    #[inline(always)]
+    pub fn exact(s: &QuarterSignals, body_accel: f64) -> Measured {
+        Measured {
+            body_accel,
+            wheel_accel: s.outputs.unsprung_accel,
+            stroke: s.outputs.suspension_deflection,
+            body_vel: s.body_vel,
+            wheel_vel: s.wheel_vel,
+            stroke_vel: s.body_vel - s.wheel_vel,
+            tire_deflection: s.outputs.tire_deflection,
+        }
+    }
+}
+
 /// Longest damper time constant accepted \[s\].
 pub const MAX_DAMPER_LAG_S: f64 = 10.0;
 
@@ -392,15 +410,7 @@ impl SensorSuite {
     /// thesis simulator gives it).
     #[inline(always)]
     pub fn ideal(&self, s: &QuarterSignals) -> Measured {
-        Measured {
-            body_accel: s.suspension_force * self.inv_ms,
-            wheel_accel: s.outputs.unsprung_accel,
-            stroke: s.outputs.suspension_deflection,
-            body_vel: s.body_vel,
-            wheel_vel: s.wheel_vel,
-            stroke_vel: s.body_vel - s.wheel_vel,
-            tire_deflection: s.outputs.tire_deflection,
-        }
+        Measured::exact(s, s.suspension_force * self.inv_ms)
     }
 
     /// Reads the sensors at one control sample (module doc for the

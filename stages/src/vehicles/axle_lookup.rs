@@ -63,7 +63,7 @@
 //! ([`crate::evaluation::class_state`]).
 
 use super::car_plant::HalfCarPlant;
-use super::corners::{self, Classify, car_laws, plant_for};
+use super::corners::{self, Classify, CornerLaws, car_laws, plant_for};
 use super::halfcar::{HalfCar, HalfCarGrid, HalfCarHistory, check_tracks, simulate as passive};
 use super::track::Track;
 use super::weighting::{WeFilter, vibration_total_value};
@@ -72,6 +72,7 @@ use crate::error::ModelError;
 use crate::hardware::Hardware;
 use crate::iso2631::WkFilter;
 use crate::laws::{LawSpec, LookupParts};
+use crate::plant::Command;
 use crate::road::{Band, RoadInput};
 use crate::select::{Rule, pick};
 use crate::thresholds::{Placement, boundary_roughness};
@@ -253,6 +254,20 @@ pub struct AxleLookup {
     pub designs: AxleDesigns,
 }
 
+/// Refuses an empty list of segment speeds \[m/s\].
+pub(crate) fn check_speeds(speeds: &[f64]) -> Result<(), ModelError> {
+    if speeds.is_empty() {
+        return Err(ModelError {
+            quantity: "number of segment speeds",
+            symbol: "speeds",
+            value: 0.0,
+            unit: "",
+            allowed: "one per segment".into(),
+        });
+    }
+    Ok(())
+}
+
 /// Distance driven \[m\] at every sample of a track with segment speeds
 /// `speeds` \[m/s\] (speed of a segment held over its steps, as
 /// [`Track::delayed`]).
@@ -306,15 +321,7 @@ pub fn simulate(
         });
     }
     let dt = check_tracks(&[front, rear])?;
-    if speeds.is_empty() {
-        return Err(ModelError {
-            quantity: "number of segment speeds",
-            symbol: "speeds",
-            value: 0.0,
-            unit: "",
-            allowed: "one per segment".into(),
-        });
-    }
+    check_speeds(speeds)?;
     let d = &lookup.designs;
     let parts =
         [(lookup.front, d.front), (lookup.rear, d.rear)].map(|(thresholds, designs)| LookupParts {
@@ -329,32 +336,51 @@ pub fn simulate(
     };
     let distance = (mode == Classification::Once).then(|| distances(front, speeds));
     let mut laws = car_laws(car, &LawSpec::LookupTable, Some(&parts), classify, distance)?;
-    let mut plant: HalfCarPlant = plant_for(*car, &laws, dt)?;
+    run_half_car(car, &mut laws, front, rear, dt, false)
+}
+
+/// Runs `laws` on the half car `car` over `front` and `rear` (step `dt`
+/// \[s\]) through the corner loop with ideal hardware, and records the
+/// histories, each axle's state per sample (design + 1) and, with
+/// `rear_damping`, the rear coefficient commanded per sample \[N·s/m\].
+pub(crate) fn run_half_car<L: CornerLaws<2>>(
+    car: &HalfCar,
+    laws: &mut L,
+    front: &Track,
+    rear: &Track,
+    dt: f64,
+    rear_damping: bool,
+) -> Result<LookupRun, ModelError> {
+    let mut plant: HalfCarPlant = plant_for(*car, laws, dt)?;
     let n = front.steps();
     let (a, b, xs) = (car.a(), car.b(), car.seat_x());
-    let mut h = HalfCarHistory {
-        dt,
-        ..Default::default()
+    let mut out = LookupRun {
+        history: HalfCarHistory {
+            dt,
+            ..Default::default()
+        },
+        front_state: Vec::with_capacity(n),
+        rear_state: Vec::with_capacity(n),
+        rear_damping: Vec::with_capacity(if rear_damping { n } else { 0 }),
     };
-    let mut front_state = Vec::with_capacity(n);
-    let mut rear_state = Vec::with_capacity(n);
     corners::run(
         &mut plant,
         [front, rear],
-        &mut laws,
+        laws,
         &Hardware::IDEAL,
         |_, s, u| {
-            h.push(&s.x, &s.acc, &s.road, a, b, xs);
-            front_state.push(u[0].design() as u8 + 1);
-            rear_state.push(u[1].design() as u8 + 1);
+            out.history.push(&s.x, &s.acc, &s.road, a, b, xs);
+            out.front_state.push(u[0].design() as u8 + 1);
+            out.rear_state.push(u[1].design() as u8 + 1);
+            if rear_damping {
+                out.rear_damping.push(match u[1] {
+                    Command::Damping { c, .. } => c,
+                    _ => f64::NAN,
+                });
+            }
         },
     )?;
-    Ok(LookupRun {
-        history: h,
-        front_state,
-        rear_state,
-        rear_damping: vec![],
-    })
+    Ok(out)
 }
 
 /// Metrics of [`part_metrics`], in row order within a part, with units.

@@ -309,18 +309,11 @@ where
     Ok(())
 }
 
-/// What ideal sensors read at a corner: its own signals.
+/// What ideal sensors read at a corner: its own signals, the body point's
+/// acceleration as the body accelerometer's.
 #[inline(always)]
 fn truth(s: &QuarterSignals) -> Measured {
-    Measured {
-        body_accel: s.outputs.sprung_accel,
-        wheel_accel: s.outputs.unsprung_accel,
-        stroke: s.outputs.suspension_deflection,
-        body_vel: s.body_vel,
-        wheel_vel: s.wheel_vel,
-        stroke_vel: s.body_vel - s.wheel_vel,
-        tire_deflection: s.outputs.tire_deflection,
-    }
+    Measured::exact(s, s.outputs.sprung_accel)
 }
 
 /// How a car's corners share the road classification of a lookup law.

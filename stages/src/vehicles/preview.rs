@@ -97,14 +97,13 @@
 //! accelerations reported at sample `k` carry the coefficient in force over
 //! the step that ended there (as the plant's signals do).
 
-use super::axle_lookup::{AxleLookup, LookupRun, distances};
-use super::car_plant::HalfCarPlant;
-use super::corners::{CornerLaws, plant_for};
-use super::halfcar::{HalfCar, HalfCarHistory, check_tracks};
+use super::axle_lookup::{AxleLookup, LookupRun, check_speeds, distances, run_half_car};
+use super::corners::CornerLaws;
+use super::halfcar::{HalfCar, check_tracks};
 use super::track::Track;
 use crate::controller::LookupTable;
 use crate::error::ModelError;
-use crate::hardware::{Hardware, Measured};
+use crate::hardware::Measured;
 use crate::laws::clipped_lqr::{LqrWeights, active_model, lqr_gain};
 use crate::laws::{ClippedLqr, DamperRange, Law, LookupTableLaw};
 use crate::plant::Command;
@@ -276,15 +275,7 @@ impl PreviewLaws {
         front: &Track,
         speeds: &[f64],
     ) -> Result<Self, ModelError> {
-        if speeds.is_empty() {
-            return Err(ModelError {
-                quantity: "number of segment speeds",
-                symbol: "speeds",
-                value: 0.0,
-                unit: "",
-                allowed: "one per segment".into(),
-            });
-        }
+        check_speeds(speeds)?;
         if law.preview_points == 0 {
             return Err(ModelError {
                 quantity: "number of previewed stretches",
@@ -404,7 +395,7 @@ impl CornerLaws<2> for PreviewLaws {
 /// driven by `law` (module doc), over `front` and `rear` (one time grid,
 /// the rear the front's track a wheelbase later in distance), segment
 /// speeds `speeds` \[m/s\]: [`PreviewLaws`] on the half car's
-/// [`HalfCarPlant`] through the corner loop. The run's `rear_damping`
+/// [`super::car_plant::HalfCarPlant`] through the corner loop. The run's `rear_damping`
 /// holds the commanded rear coefficient per sample.
 pub fn simulate(
     car: &HalfCar,
@@ -416,36 +407,7 @@ pub fn simulate(
 ) -> Result<LookupRun, ModelError> {
     let dt = check_tracks(&[front, rear])?;
     let mut laws = PreviewLaws::new(car, lookup, law, front, speeds)?;
-    let mut plant: HalfCarPlant = plant_for(*car, &laws, dt)?;
-    let n = front.steps();
-    let (a, b, xs) = (car.a(), car.b(), car.seat_x());
-    let mut h = HalfCarHistory {
-        dt,
-        ..Default::default()
-    };
-    let mut out = LookupRun {
-        history: HalfCarHistory::default(),
-        front_state: Vec::with_capacity(n),
-        rear_state: Vec::with_capacity(n),
-        rear_damping: Vec::with_capacity(n),
-    };
-    super::corners::run(
-        &mut plant,
-        [front, rear],
-        &mut laws,
-        &Hardware::IDEAL,
-        |_, s, u| {
-            h.push(&s.x, &s.acc, &s.road, a, b, xs);
-            out.front_state.push(u[0].design() as u8 + 1);
-            out.rear_state.push(u[1].design() as u8 + 1);
-            out.rear_damping.push(match u[1] {
-                Command::Damping { c, .. } => c,
-                _ => f64::NAN,
-            });
-        },
-    )?;
-    out.history = h;
-    Ok(out)
+    run_half_car(car, &mut laws, front, rear, dt, true)
 }
 
 /// The plain clipped LQR of the rear corner of `car` with rear spring `ks`
@@ -469,6 +431,7 @@ mod tests {
     use crate::laws::{Law, Measured};
     use crate::plant::Command;
     use crate::plant::Plant;
+    use crate::vehicles::car_plant::HalfCarPlant;
     use crate::road::{Band, Course, Segment};
     use crate::vehicles::axle_lookup::AxleDesigns;
     use crate::vehicles::halfcar::{simulate as passive, tracks};
