@@ -17,11 +17,17 @@
 //! `c_min`, past its chambers' reach, which the pneumatic run refuses). On the cars each law runs per corner and classified once (the first
 //! corner's classification for all, the rear a wheelbase later).
 //!
+//! The rear axle's laws of [`crate::vehicles::preview`] (the clipped LQR
+//! with the front road as preview, `preview`, and its no-preview twin,
+//! `rear_lqr`) are car laws ([`PreviewLaws`]): they run on the half and the
+//! full car (each rear wheel previewing from the front wheel on its side).
+//!
 //! **The expected refusals** ([`EXPECTED_REFUSALS`]): classifying once is
 //! the lookup table's alone, so every other law is refused it on the half
-//! and the full car, naming the law and the model. Not in the matrix yet:
-//! the preview law, which lives in `vehicles::preview` with its own loop
-//! and is not a [`crate::laws::Law`].
+//! and the full car; the rear laws need an axle ahead, so the quarter car
+//! (a one-corner model) refuses them; each refusal names the law and the
+//! model. The pneumatic quarter car is not a corner model, so the rear laws
+//! cannot be given to it at all.
 //!
 //! Each run must: finish; give finite signals at every sample; run on the
 //! model asked for (the plant's own name and corner count, recorded by
@@ -33,17 +39,20 @@ use crate::closed_loop::simulate_any_history;
 use crate::error::ModelError;
 use crate::hardware::Hardware;
 use crate::laws::testkit::{all_laws, any_name, lookup_parts, realistic_hardware, thesis_vehicle};
+use crate::laws::{DamperRange, LqrWeights};
 use crate::laws::{LawSpec, LookupParts};
 use crate::plant::Command;
 use crate::pneumatic::plant::testkit::{thesis_car, thesis_flow};
 use crate::pneumatic::simulate_pneumatic_any;
 use crate::road::{Band, synthesize};
-use crate::vehicles::axle_lookup::distances;
+use crate::vehicles::axle_lookup::{AxleDesigns, AxleLookup, distances};
+use crate::vehicles::car_plant::testkit::QuarterCorner;
 use crate::vehicles::car_plant::testkit::{course, full_tracks, half_tracks};
 use crate::vehicles::car_plant::{CarPlant, CornerModel};
 use crate::vehicles::corners::{self, CarLaws, Classify, car_laws, plant_for};
 use crate::vehicles::fullcar::FullCar;
 use crate::vehicles::halfcar::HalfCar;
+use crate::vehicles::preview::{PreviewLaws, RearLqr};
 use crate::vehicles::track::Track;
 
 /// Road length \[s\] and step \[s\].
@@ -72,6 +81,8 @@ const EXPECTED_REFUSALS: &[(&str, &str, &str)] = &[
     ("full_car", "add", "once"),
     ("full_car", "sh_add", "once"),
     ("full_car", "clipped_lqr", "once"),
+    ("quarter_car", "preview", "once"),
+    ("quarter_car", "rear_lqr", "once"),
 ];
 
 /// What a run reports about itself.
@@ -183,6 +194,67 @@ where
     })
 }
 
+/// The preview law ([`crate::vehicles::preview::PreviewLaws`], with and
+/// without its feedforward) on a car; on the quarter car (a one-corner
+/// model) it is refused: no corner runs behind another.
+fn preview<M, const N: usize, const NS: usize, const C: usize>(
+    car: M,
+    tracks: [&Track; C],
+    hw: &Hardware,
+    with_preview: bool,
+    speeds: &[f64],
+) -> Result<Ran, String>
+where
+    M: CornerModel<N, C> + Copy,
+{
+    let err = |e: ModelError| e.to_string();
+    let x = car.corner_x();
+    let rear = (0..C).find(|&c| x[c] < x[0]).unwrap_or(0);
+    let (front_parts, rear_parts) = (
+        lookup_parts(&car.corner_vehicle(0).map_err(err)?),
+        lookup_parts(&car.corner_vehicle(rear).map_err(err)?),
+    );
+    let lookup = AxleLookup {
+        settings: front_parts.settings,
+        front: front_parts.thresholds,
+        rear: rear_parts.thresholds,
+        designs: AxleDesigns {
+            front: front_parts.designs,
+            rear: rear_parts.designs,
+        },
+    };
+    let law = RearLqr {
+        weights: LqrWeights::diagonal(1.0, 1e5, 0.0, 1e-6),
+        range: DamperRange::new(DAMPER[0], DAMPER[1]).map_err(err)?,
+        preview: with_preview,
+        preview_points: 8,
+    };
+    let mut laws = PreviewLaws::new(&car, &lookup, &law, tracks, speeds).map_err(err)?;
+    let mut plant: CarPlant<M, N, NS, C> = plant_for(car, &laws, DT).map_err(err)?;
+    let (mut samples, mut finite) = (0, true);
+    let mut changes = vec![0; C];
+    let mut last: Option<[Command; C]> = None;
+    corners::run(&mut plant, tracks, &mut laws, hw, |_, s, u| {
+        samples += 1;
+        finite &= s.acc.iter().chain(&s.x).all(|x| x.is_finite());
+        if let Some(l) = last {
+            for c in 0..C {
+                changes[c] += usize::from(l[c] != u[c]);
+            }
+        }
+        last = Some(*u);
+    })
+    .map_err(err)?;
+    let name = if with_preview { "preview" } else { "rear_lqr" };
+    Ok(Ran {
+        model: M::NAME,
+        laws: vec![name; C],
+        changes,
+        samples,
+        finite,
+    })
+}
+
 #[test]
 fn every_law_runs_on_every_model() {
     let half = HalfCar::suv();
@@ -197,6 +269,38 @@ fn every_law_runs_on_every_model() {
         ("ideal", Hardware::IDEAL),
         ("realistic", realistic_hardware()),
     ] {
+        let check =
+            |model: &'static str,
+             law: &'static str,
+             cl: &'static str,
+             result: Result<Ran, String>,
+             refused: &mut Vec<(&'static str, &'static str, &'static str, &'static str)>,
+             ran: &mut usize| {
+                match result {
+                    Err(msg) => {
+                        assert!(
+                            msg.contains(law) && msg.contains(model),
+                            "{model}/{law}/{cl}: the refusal names neither: {msg}"
+                        );
+                        refused.push((model, law, cl, hw_name));
+                    }
+                    Ok(r) => {
+                        *ran += 1;
+                        let what = format!("{model}/{law}/{cl}/{hw_name}");
+                        assert_eq!(r.model, model, "{what} ran on another model");
+                        assert!(r.laws.iter().all(|l| *l == law), "{what}: {:?}", r.laws);
+                        assert_eq!(r.samples, steps, "{what}");
+                        assert!(r.finite, "{what}: non-finite signals");
+                        if law != "passive" {
+                            assert!(
+                                r.changes.iter().all(|&c| c > 0),
+                                "{what}: a corner never changed its command: {:?}",
+                                r.changes
+                            );
+                        }
+                    }
+                }
+            };
         for spec in all_laws(DAMPER) {
             let law = spec.law_name();
             let mut cases: Vec<(&str, &str, Result<Ran, String>)> = vec![
@@ -219,31 +323,31 @@ fn every_law_runs_on_every_model() {
                     car::<_, 7, 14, 4>(full, t, &spec, &hw, cl, &speeds),
                 ));
             }
-            for (model, cl, result) in cases {
-                match result {
-                    Err(msg) => {
-                        assert!(
-                            msg.contains(law) && msg.contains(model),
-                            "{model}/{law}/{cl}: the refusal names neither: {msg}"
-                        );
-                        refused.push((model, law, cl, hw_name));
-                    }
-                    Ok(r) => {
-                        ran += 1;
-                        let what = format!("{model}/{law}/{cl}/{hw_name}");
-                        assert_eq!(r.model, model, "{what} ran on another model");
-                        assert!(r.laws.iter().all(|l| *l == law), "{what}: {:?}", r.laws);
-                        assert_eq!(r.samples, steps, "{what}");
-                        assert!(r.finite, "{what}: non-finite signals");
-                        if law != "passive" {
-                            assert!(
-                                r.changes.iter().all(|&c| c > 0),
-                                "{what}: a corner never changed its command: {:?}",
-                                r.changes
-                            );
-                        }
+            if law == "passive" {
+                // The preview law and its no-preview twin, once per hardware.
+                for (name, with) in [("preview", true), ("rear_lqr", false)] {
+                    let quarter = QuarterCorner(thesis_vehicle());
+                    let t = [&ft[0], &ft[1], &ft[2], &ft[3]];
+                    for (model, result) in [
+                        (
+                            "quarter_car",
+                            preview::<_, 2, 4, 1>(quarter, [&hf], &hw, with, &speeds),
+                        ),
+                        (
+                            "half_car",
+                            preview::<_, 4, 8, 2>(half, [&hf, &hr], &hw, with, &speeds),
+                        ),
+                        (
+                            "full_car",
+                            preview::<_, 7, 14, 4>(full, t, &hw, with, &speeds),
+                        ),
+                    ] {
+                        check(model, name, "once", result, &mut refused, &mut ran);
                     }
                 }
+            }
+            for (model, cl, result) in cases {
+                check(model, law, cl, result, &mut refused, &mut ran);
             }
         }
     }

@@ -74,6 +74,9 @@ pub trait CornerModel<const N: usize, const C: usize> {
     /// Longitudinal position of each corner ahead of the CG \[m\] (the rear
     /// axle negative): which corners meet the road a wheelbase later.
     fn corner_x(&self) -> [f64; C];
+    /// For each corner, the corner whose wheel runs over the same road a
+    /// wheelbase earlier (the front wheel on its side), if any.
+    fn ahead(&self) -> [Option<usize>; C];
 }
 
 impl CornerModel<4, 2> for HalfCar {
@@ -100,6 +103,9 @@ impl CornerModel<4, 2> for HalfCar {
     }
     fn corner_x(&self) -> [f64; 2] {
         [self.a(), -self.b()]
+    }
+    fn ahead(&self) -> [Option<usize>; 2] {
+        [None, Some(0)]
     }
 }
 
@@ -130,6 +136,9 @@ impl CornerModel<7, 4> for FullCar {
     fn corner_x(&self) -> [f64; 4] {
         let p = self.params();
         [p.a, p.a, -p.b, -p.b]
+    }
+    fn ahead(&self) -> [Option<usize>; 4] {
+        [None, None, Some(0), Some(1)]
     }
 }
 
@@ -495,7 +504,46 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> Plan
 /// matrix).
 #[cfg(test)]
 pub(crate) mod testkit {
+    use super::CornerModel;
+    use crate::error::ModelError;
     use crate::road::{Band, Course, Segment};
+    use crate::vehicle::{Suspension, Vehicle};
+    use crate::vehicles::mdof::Mdof;
+    use nalgebra::DMatrix;
+
+    /// The quarter car as a one-corner car (coordinates `[z_s, z_us]`,
+    /// its own suspension the thesis' 26.4 kN/m, 3 kN·s/m).
+    #[derive(Debug, Clone, Copy)]
+    pub(crate) struct QuarterCorner(pub Vehicle);
+
+    impl CornerModel<2, 1> for QuarterCorner {
+        const NAME: &'static str = "quarter_car";
+        const CORNERS: [&'static str; 1] = ["corner"];
+        fn model_with(&self, s: &[Suspension; 1]) -> Mdof {
+            let (v, ks, cs) = (self.0, s[0].ks(), s[0].cs());
+            Mdof::new(
+                vec![v.ms(), v.mus()],
+                DMatrix::from_row_slice(2, 2, &[ks, -ks, -ks, ks + v.kt()]),
+                DMatrix::from_row_slice(2, 2, &[cs, -cs, -cs, cs]),
+                DMatrix::from_row_slice(2, 1, &[0.0, v.kt()]),
+            )
+        }
+        fn own_suspensions(&self) -> [Suspension; 1] {
+            [Suspension::new(26400.0, 3000.0).unwrap()]
+        }
+        fn stroke_rows(&self) -> [[f64; 2]; 1] {
+            [[1.0, -1.0]]
+        }
+        fn corner_vehicle(&self, _c: usize) -> Result<Vehicle, ModelError> {
+            Ok(self.0)
+        }
+        fn corner_x(&self) -> [f64; 1] {
+            [0.0]
+        }
+        fn ahead(&self) -> [Option<usize>; 1] {
+            [None]
+        }
+    }
     use crate::vehicles::fullcar::FullCar;
     use crate::vehicles::halfcar::tracks;
     use crate::vehicles::track::{Coherence, Track, TrackPair, segment_speeds, synthesize_pair};

@@ -441,40 +441,7 @@ mod tests {
     };
     use crate::road::{Band, synthesize};
     use crate::sim::rms;
-    use crate::vehicle::Vehicle;
-    use crate::vehicles::car_plant::testkit::course;
-    use crate::vehicles::mdof::Mdof;
-    use nalgebra::DMatrix;
-
-    /// The quarter car as a one-corner car (coordinates `[z_s, z_us]`).
-    #[derive(Debug, Clone, Copy)]
-    struct OneCorner(Vehicle);
-
-    impl CornerModel<2, 1> for OneCorner {
-        const NAME: &'static str = "one_corner";
-        const CORNERS: [&'static str; 1] = ["corner"];
-        fn model_with(&self, s: &[Suspension; 1]) -> Mdof {
-            let (v, ks, cs) = (self.0, s[0].ks(), s[0].cs());
-            Mdof::new(
-                vec![v.ms(), v.mus()],
-                DMatrix::from_row_slice(2, 2, &[ks, -ks, -ks, ks + v.kt()]),
-                DMatrix::from_row_slice(2, 2, &[cs, -cs, -cs, cs]),
-                DMatrix::from_row_slice(2, 1, &[0.0, v.kt()]),
-            )
-        }
-        fn own_suspensions(&self) -> [Suspension; 1] {
-            [Suspension::new(26400.0, 3000.0).unwrap()]
-        }
-        fn stroke_rows(&self) -> [[f64; 2]; 1] {
-            [[1.0, -1.0]]
-        }
-        fn corner_vehicle(&self, _c: usize) -> Result<Vehicle, ModelError> {
-            Ok(self.0)
-        }
-        fn corner_x(&self) -> [f64; 1] {
-            [0.0]
-        }
-    }
+    use crate::vehicles::car_plant::testkit::{QuarterCorner, course};
 
     /// The corner loop on a one-corner car is the quarter car's loop
     /// ([`crate::closed_loop`] on [`crate::plant::QuarterCarPlant`]: another
@@ -497,8 +464,8 @@ mod tests {
                 let name = any_name(&law);
                 let want = simulate_any_history(&v, &p, &mut law.clone(), &hw).unwrap();
                 let mut laws = PerCorner([law]);
-                let mut plant: CarPlant<OneCorner, 2, 4, 1> =
-                    plant_for(OneCorner(v), &laws, dt).unwrap();
+                let mut plant: CarPlant<QuarterCorner, 2, 4, 1> =
+                    plant_for(QuarterCorner(v), &laws, dt).unwrap();
                 let (mut acc, mut stroke, mut tyre, mut design) = (vec![], vec![], vec![], vec![]);
                 run(&mut plant, [&track], &mut laws, &hw, |_, s, u| {
                     acc.push(s.acc[0]);

@@ -1,6 +1,9 @@
 //! A fast damper law on the half car's rear axle: a clipped LQR of the rear
 //! corner with the front axle's measured road as preview of the road the
-//! rear wheel meets a wheelbase later.
+//! rear wheel meets a wheelbase later. [`PreviewLaws`] runs it on any car
+//! with corners behind others (on the full car each rear wheel previews
+//! from the front wheel on its side); the formulas below are the half
+//! car's, each rear corner of a full car being its own such corner.
 //!
 //! **Rear corner.** The law is designed on the rear corner as a quarter car
 //! ([`crate::laws::clipped_lqr`]): sprung mass the rear's static share
@@ -98,6 +101,7 @@
 //! the step that ended there (as the plant's signals do).
 
 use super::axle_lookup::{AxleLookup, LookupRun, check_speeds, distances, run_half_car};
+use super::car_plant::CornerModel;
 use super::corners::CornerLaws;
 use super::halfcar::{HalfCar, check_tracks};
 use super::track::Track;
@@ -234,26 +238,26 @@ pub fn previewed(dist: &[f64], elev: &[f64], k: usize, wheelbase: f64, out: &mut
     }
 }
 
-/// The half car's laws of this module (module doc) for the corner loop
-/// ([`super::corners::run`]): the lookup table classified once on the
-/// front wheel drives the front design at once and the rear spring a
-/// wheelbase later; the rear damper is the rear corner's clipped LQR of
-/// the rear spring in force, with the feedforward over the previewed front
-/// road when `preview` is set.
+/// The laws of this module (module doc) for the corner loop
+/// ([`super::corners::run`]) on a car with `C` corners: the lookup table
+/// classified once on corner 0 drives the front corners' designs at once
+/// and every rear corner's spring a wheelbase later; each rear corner's
+/// damper is its clipped LQR (designed for that corner's quarter car) of
+/// the rear spring in force, with the feedforward over the road its front
+/// corner on the same side has measured when `preview` is set. On the half
+/// car the rear corner follows the front; on the full car each rear wheel
+/// the front wheel on its side ([`CornerModel::ahead`]).
 #[derive(Debug, Clone)]
-pub struct PreviewLaws {
+pub struct PreviewLaws<const C: usize> {
     front: LookupTableLaw<LookupTable>,
-    designs: [Vec<Suspension>; 2],
-    /// One rear law per rear state.
-    laws: Vec<CornerLqr>,
-    weights: Vec<Option<Vec<f64>>>,
+    designs: [Vec<Suspension>; C],
+    /// Per rear corner (in corner order): its index, the corner ahead of
+    /// it, its laws (one per rear state) and their feedforward weights.
+    rears: Vec<RearCorner>,
     law: RearLqr,
     /// Distance driven per sample \[m\] and wheelbase \[m\].
     distance: Vec<f64>,
     wheelbase: f64,
-    /// The front road as measured (module doc), its segment starts and
-    /// speeds \[m/s\].
-    front_road: Vec<f64>,
     segment_starts: Vec<usize>,
     speeds: Vec<f64>,
     segment: usize,
@@ -261,18 +265,30 @@ pub struct PreviewLaws {
     initial: usize,
     current: usize,
     back: usize,
-    rear: Measured,
+    readings: [Measured; C],
     ahead: Vec<f64>,
 }
 
-impl PreviewLaws {
-    /// The laws of `law` on `car` under `lookup` over the `front` track
-    /// with segment speeds `speeds` \[m/s\].
-    pub fn new(
-        car: &HalfCar,
+/// One rear corner of [`PreviewLaws`].
+#[derive(Debug, Clone)]
+struct RearCorner {
+    corner: usize,
+    laws: Vec<CornerLqr>,
+    weights: Vec<Option<Vec<f64>>>,
+    /// The road its front corner measured \[m\] (module doc).
+    road: Vec<f64>,
+}
+
+impl<const C: usize> PreviewLaws<C> {
+    /// The laws of `law` on `car` under `lookup` (front and rear axle
+    /// designs and thresholds) over `tracks` (one per corner, one time
+    /// grid) with segment speeds `speeds` \[m/s\]. Refused: a car with no
+    /// corner behind another, a law without previewed stretches.
+    pub fn new<M: CornerModel<N, C>, const N: usize>(
+        car: &M,
         lookup: &AxleLookup,
         law: &RearLqr,
-        front: &Track,
+        tracks: [&Track; C],
         speeds: &[f64],
     ) -> Result<Self, ModelError> {
         check_speeds(speeds)?;
@@ -285,73 +301,102 @@ impl PreviewLaws {
                 allowed: "at least 1".into(),
             });
         }
+        let ahead = car.ahead();
+        let x = car.corner_x();
         let d = &lookup.designs;
         let c0 = law.range.c_min();
-        let (_, mr) = car.sprung_shares();
-        let wr = car.rear().wheel;
-        let corner = Vehicle::new(mr, wr.mus(), wr.kt())?;
-        let laws = d
-            .rear
-            .iter()
-            .map(|s| CornerLqr::new(corner, s.ks(), law.range, law.weights))
-            .collect::<Result<Vec<_>, _>>()?;
         let rear_min = d
             .rear
             .iter()
             .map(|s| Suspension::new(s.ks(), c0))
             .collect::<Result<Vec<_>, _>>()?;
-        let segments = front.segment_starts.len().saturating_sub(1).max(1);
+        let segments = tracks[0].segment_starts.len().saturating_sub(1).max(1);
+        let mut rears = vec![];
+        let mut wheelbase = f64::NAN;
+        for (c, a) in ahead.iter().enumerate() {
+            let Some(f) = *a else { continue };
+            let corner = car.corner_vehicle(c)?;
+            rears.push(RearCorner {
+                corner: c,
+                laws: d
+                    .rear
+                    .iter()
+                    .map(|s| CornerLqr::new(corner, s.ks(), law.range, law.weights))
+                    .collect::<Result<Vec<_>, _>>()?,
+                weights: vec![None; 4 * segments],
+                road: tracks[f].elevation.clone(),
+            });
+            wheelbase = x[f] - x[c];
+        }
+        if rears.is_empty() {
+            return Err(ModelError {
+                quantity: "corners behind another corner",
+                symbol: "preview",
+                value: 0.0,
+                unit: "",
+                allowed: format!(
+                    "at least one: the rear laws (rear_lqr, preview) on the {} need an axle ahead",
+                    M::NAME
+                ),
+            });
+        }
         let lut = LookupTable::new(lookup.settings, lookup.front)?;
         Ok(Self {
             front: LookupTableLaw::new(lut, d.front),
-            designs: [d.front.to_vec(), rear_min],
-            laws,
-            weights: vec![None; 4 * segments],
+            designs: std::array::from_fn(|c| match ahead[c] {
+                None => d.front.to_vec(),
+                Some(_) => rear_min.clone(),
+            }),
+            rears,
             law: *law,
-            distance: distances(front, speeds),
-            wheelbase: car.wheelbase(),
-            front_road: front.elevation.clone(),
-            segment_starts: front.segment_starts.clone(),
+            distance: distances(tracks[0], speeds),
+            wheelbase,
+            segment_starts: tracks[0].segment_starts.clone(),
             speeds: speeds.to_vec(),
             segment: 0,
             history: vec![],
             initial: 0,
             current: 0,
             back: 0,
-            rear: Measured::default(),
+            readings: [Measured::default(); C],
             ahead: vec![0.0; law.preview_points + 1],
         })
     }
 }
 
-impl CornerLaws<2> for PreviewLaws {
+impl<const C: usize> CornerLaws<C> for PreviewLaws<C> {
     fn designs(&self, corner: usize) -> Vec<Suspension> {
         self.designs[corner].clone()
     }
-    fn start(&mut self, period: f64) -> Result<[Command; 2], ModelError> {
+    fn start(&mut self, period: f64) -> Result<[Command; C], ModelError> {
         let first = self.front.start(period)?;
         self.initial = first.design();
         self.current = self.initial;
         self.history.clear();
         self.back = 0;
         self.segment = 0;
-        Ok([
-            first,
-            Command::Damping {
+        let mut out = [first; C];
+        for r in &self.rears {
+            out[r.corner] = Command::Damping {
                 design: self.initial,
                 c: self.law.range.c_min(),
-            },
-        ])
+            };
+        }
+        Ok(out)
     }
     #[inline]
-    fn command(&mut self, tick: usize, m: &[Measured; 2], out: &mut [Command; 2]) {
+    fn command(&mut self, tick: usize, m: &[Measured; C], out: &mut [Command; C]) {
         self.current = self.front.command(tick, &m[0]).design();
-        out[0] = Command::Design(self.current);
-        self.rear = m[1];
+        for (c, o) in out.iter_mut().enumerate() {
+            if !self.rears.iter().any(|r| r.corner == c) {
+                *o = Command::Design(self.current);
+            }
+        }
+        self.readings = *m;
     }
-    /// The rear spring a wheelbase later and the rear damper (module doc),
-    /// from the rear readings of this sample.
-    fn follow(&mut self, n: usize, out: &mut [Command; 2]) {
+    /// The rear springs a wheelbase later and the rear dampers (module
+    /// doc), from the rear readings of this sample.
+    fn follow(&mut self, n: usize, out: &mut [Command; C]) {
         let segments = self.segment_starts.len().saturating_sub(1).max(1);
         while self.segment + 1 < segments && n >= self.segment_starts[self.segment + 1] {
             self.segment += 1;
@@ -366,26 +411,29 @@ impl CornerLaws<2> for PreviewLaws {
             &self.history,
             &mut self.back,
         );
-        let m = &self.rear;
-        let x = [m.stroke, m.body_vel, m.tire_deflection, m.wheel_vel];
         let seg = self.segment;
-        let ff = if self.law.preview {
-            let v = self.speeds[seg.min(self.speeds.len() - 1)];
-            let (laws, np) = (&self.laws, self.law.preview_points);
-            let w = self.weights[sr * segments + seg]
-                .get_or_insert_with(|| laws[sr].preview_weights(l / v, np));
-            previewed(&self.distance, &self.front_road, n, l, &mut self.ahead);
-            w.iter()
-                .zip(self.ahead.windows(2))
-                .map(|(wj, r)| wj * (r[1] - r[0]))
-                .sum()
-        } else {
-            0.0
-        };
-        out[1] = Command::Damping {
-            design: sr,
-            c: self.laws[sr].command(x, m.stroke_vel, ff),
-        };
+        let v = self.speeds[seg.min(self.speeds.len() - 1)];
+        let np = self.law.preview_points;
+        for r in &mut self.rears {
+            let m = &self.readings[r.corner];
+            let x = [m.stroke, m.body_vel, m.tire_deflection, m.wheel_vel];
+            let ff = if self.law.preview {
+                let laws = &r.laws;
+                let w = r.weights[sr * segments + seg]
+                    .get_or_insert_with(|| laws[sr].preview_weights(l / v, np));
+                previewed(&self.distance, &r.road, n, l, &mut self.ahead);
+                w.iter()
+                    .zip(self.ahead.windows(2))
+                    .map(|(wj, r)| wj * (r[1] - r[0]))
+                    .sum()
+            } else {
+                0.0
+            };
+            out[r.corner] = Command::Damping {
+                design: sr,
+                c: r.laws[sr].command(x, m.stroke_vel, ff),
+            };
+        }
     }
 }
 
@@ -406,7 +454,7 @@ pub fn simulate(
     speeds: &[f64],
 ) -> Result<LookupRun, ModelError> {
     let dt = check_tracks(&[front, rear])?;
-    let mut laws = PreviewLaws::new(car, lookup, law, front, speeds)?;
+    let mut laws = PreviewLaws::new(car, lookup, law, [front, rear], speeds)?;
     run_half_car(car, &mut laws, front, rear, dt, true)
 }
 
@@ -431,9 +479,9 @@ mod tests {
     use crate::laws::{Law, Measured};
     use crate::plant::Command;
     use crate::plant::Plant;
-    use crate::vehicles::car_plant::HalfCarPlant;
     use crate::road::{Band, Course, Segment};
     use crate::vehicles::axle_lookup::AxleDesigns;
+    use crate::vehicles::car_plant::HalfCarPlant;
     use crate::vehicles::halfcar::{simulate as passive, tracks};
     use crate::vehicles::track::segment_speeds;
 
