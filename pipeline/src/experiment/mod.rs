@@ -883,8 +883,7 @@ impl Experiment {
         if let Some((name, law)) = laws.first() {
             let other = if let Some(vm) = &self.vehicle_model {
                 Some(format!(
-                    "vehicle_model.kind {} has no per-corner adapter for the controllers' laws yet, so they would run on the linear quarter car instead; run them in an experiment without vehicle_model (the {} lookup table runs through vehicle_model.lookup.modes)",
-                    vm.kind.name(),
+                    "the controllers section does not run its laws on vehicle_model.kind {} yet (the per-corner adapter exists in stages::vehicles::corners, but control_run takes no tracks per wheel and writes no per-corner rows), so they would run on the linear quarter car instead; run them in an experiment without vehicle_model (on the half car, the lookup table and the rear laws run through vehicle_model.lookup.modes)",
                     vm.kind.name()
                 ))
             } else if self.pneumatic.is_some() {
