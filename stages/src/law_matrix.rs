@@ -49,7 +49,7 @@ use crate::vehicles::axle_lookup::{AxleDesigns, AxleLookup, distances};
 use crate::vehicles::car_plant::testkit::QuarterCorner;
 use crate::vehicles::car_plant::testkit::{course, full_tracks, half_tracks};
 use crate::vehicles::car_plant::{CarPlant, CornerModel};
-use crate::vehicles::corners::{self, CarLaws, Classify, car_laws, plant_for};
+use crate::vehicles::corners::{self, CarLaws, Classify, CornerLaws, car_laws, plant_for};
 use crate::vehicles::fullcar::FullCar;
 use crate::vehicles::halfcar::HalfCar;
 use crate::vehicles::preview::{PreviewLaws, RearLqr};
@@ -171,11 +171,27 @@ where
         CarLaws::PerCorner(l) => l.0.iter().map(any_name).collect(),
         CarLaws::Once(_) => vec!["lookup_table"; C],
     };
-    let mut plant: CarPlant<M, N, NS, C> = plant_for(car, &laws, DT)?;
+    observe::<M, _, N, NS, C>(car, tracks, &mut laws, hw, names)
+}
+
+/// Runs `laws` on `car` through the corner loop and records what the run
+/// says of itself ([`Ran`]), `names` the law of each corner.
+fn observe<M, L, const N: usize, const NS: usize, const C: usize>(
+    car: M,
+    tracks: [&Track; C],
+    laws: &mut L,
+    hw: &Hardware,
+    names: Vec<&'static str>,
+) -> Result<Ran, ModelError>
+where
+    M: CornerModel<N, C> + Copy,
+    L: CornerLaws<C>,
+{
+    let mut plant: CarPlant<M, N, NS, C> = plant_for(car, laws, DT)?;
     let (mut samples, mut finite) = (0, true);
     let mut changes = vec![0; C];
     let mut last: Option<[Command; C]> = None;
-    corners::run(&mut plant, tracks, &mut laws, hw, |_, s, u| {
+    corners::run(&mut plant, tracks, laws, hw, |_, s, u| {
         samples += 1;
         finite &= s.acc.iter().chain(&s.x).all(|x| x.is_finite());
         if let Some(l) = last {
@@ -230,29 +246,8 @@ where
         preview_points: 8,
     };
     let mut laws = PreviewLaws::new(&car, &lookup, &law, tracks, speeds).map_err(err)?;
-    let mut plant: CarPlant<M, N, NS, C> = plant_for(car, &laws, DT).map_err(err)?;
-    let (mut samples, mut finite) = (0, true);
-    let mut changes = vec![0; C];
-    let mut last: Option<[Command; C]> = None;
-    corners::run(&mut plant, tracks, &mut laws, hw, |_, s, u| {
-        samples += 1;
-        finite &= s.acc.iter().chain(&s.x).all(|x| x.is_finite());
-        if let Some(l) = last {
-            for c in 0..C {
-                changes[c] += usize::from(l[c] != u[c]);
-            }
-        }
-        last = Some(*u);
-    })
-    .map_err(err)?;
     let name = if with_preview { "preview" } else { "rear_lqr" };
-    Ok(Ran {
-        model: M::NAME,
-        laws: vec![name; C],
-        changes,
-        samples,
-        finite,
-    })
+    observe::<M, _, N, NS, C>(car, tracks, &mut laws, hw, vec![name; C]).map_err(err)
 }
 
 #[test]
