@@ -174,7 +174,8 @@ look: thesis browserdeps viewerdeps
 	-WGPU_BACKEND=vulkan timeout 120 xvfb-run -a -s "-screen 0 1600x1000x24" \
 	  rerun --screenshot-to data/look/recording.png --window-size 1600x1000 $(LOOK_RRD) \
 	  >data/look/rerun.log 2>&1
-	@test -s data/look/recording.png && echo "viewer screenshot: data/look/recording.png" || \
+	@test -s data/look/recording.png && echo "viewer screenshot: data/look/recording.png (for the eye; \
+	  the pinned viewer exits 102 after writing it, and recording_draws_in_the_rerun_viewer judges its pixels)" || \
 	  { echo "look: the viewer wrote no screenshot (data/look/rerun.log)"; exit 1; }
 
 ## Debian's chromium and chromium-driver, and selenium, for `look` and the
@@ -209,11 +210,13 @@ test: pydeps
 	tests/run_suite.sh $(CARGO) test $(CARGO_FLAGS)
 
 ## The tests that need what a plain machine lacks: the Slurm executor's
-## (a one-node cluster, `make slurm-up`) and the report in headless
-## Chromium (`make browserdeps`). Each fails when what it needs is missing.
+## (a one-node cluster, `make slurm-up`), the report in headless Chromium
+## (`make browserdeps`) and a recording in the pinned rerun viewer under
+## Xvfb (`make viewerdeps`). Each fails when what it needs is missing.
 .PHONY: test-external
 test-external: pydeps
-	$(CARGO) test $(CARGO_FLAGS) --test tests -- --ignored slurm:: report_html_renders_in_chromium
+	$(CARGO) test $(CARGO_FLAGS) --test tests -- --ignored slurm:: report_html_renders_in_chromium \
+	  recording_draws_in_the_rerun_viewer
 
 ## A one-node Slurm cluster on this machine (root; no systemd), for the
 ## Slurm executor and its tests; state in $SUSPLAB_SLURM_DIR (/tmp/susplab-slurm).

@@ -16,3 +16,4 @@ mod studies;
 mod support;
 mod thesis;
 mod vehicles;
+mod viewer;

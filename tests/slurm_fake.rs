@@ -6,6 +6,10 @@
 
 use crate::support::*;
 
+/// How long one `susplab` run against the fake may take [s]: every run
+/// here ends in a few seconds, so this bound only ends a hang.
+const RUN_LIMIT_S: u64 = 60;
+
 /// A fake scheduler's state folder, and a scratch folder to run in.
 struct Fake {
     dir: tempfile::TempDir,
@@ -40,7 +44,9 @@ impl Fake {
     }
 
     /// `susplab --data data ARGS` with the fake scheduler first on PATH and
-    /// a 2 s limit for an unanswering scheduler.
+    /// a 2 s limit for an unanswering scheduler. A run that has not ended
+    /// after [`RUN_LIMIT_S`] is killed and fails the test (a wait that
+    /// never gives up is the failure the unanswering test looks for).
     fn run(&self, args: &[&str]) -> Output {
         let fake = repo().join("tests/slurm/fake");
         let path = format!(
@@ -48,15 +54,39 @@ impl Fake {
             fake.display(),
             std::env::var("PATH").unwrap_or_default()
         );
-        bin()
+        let child = bin()
             .current_dir(self.path())
             .env("PATH", path)
             .env("FAKE_SLURM_DIR", &self.state)
             .env("SUSPLAB_SLURM_UNANSWERED_S", "2")
             .args(["--data", "data"])
             .args(args)
-            .output()
-            .expect("susplab runs")
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("susplab runs");
+        let pid = child.id().to_string();
+        let (ended, watch) = std::sync::mpsc::channel::<()>();
+        let watchdog = std::thread::spawn(move || {
+            let late = watch
+                .recv_timeout(std::time::Duration::from_secs(RUN_LIMIT_S))
+                .is_err();
+            if late {
+                let _ = std::process::Command::new("kill")
+                    .args(["-KILL", &pid])
+                    .status();
+            }
+            late
+        });
+        let out = child.wait_with_output().expect("susplab ends");
+        let _ = ended.send(());
+        let killed = watchdog.join().unwrap();
+        assert!(
+            !killed,
+            "susplab {args:?} had not ended after {RUN_LIMIT_S} s and was killed; stderr: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        out
     }
 
     fn status(&self) -> String {
