@@ -148,9 +148,10 @@ check-timing: build
 
 ## Records the golden values of every study (tests/golden/values/, from
 ## tests/golden/experiments/) after a deliberate change of a stage's output
-## (bump its VERSION first).
+## (bump its VERSION first); prints each node whose stage version or values
+## moved, new nodes and gone ones.
 golden: build
-	SUSPLAB_REFRESH_GOLDEN=1 $(CARGO) test $(CARGO_FLAGS) --test tests -- golden::
+	SUSPLAB_REFRESH_GOLDEN=1 $(CARGO) test $(CARGO_FLAGS) --test tests -- golden:: --nocapture 2>&1 | grep "^golden"
 
 ## Every shipped experiment against a build of BASE (default 6494af3): the
 ## published tables keep every row and value (tests/golden/all.sh).

@@ -215,7 +215,10 @@ fn tab(stage: &str, version: &str, t: &Table) -> Tab {
 /// Runs `tests/golden/experiments/<study>.yaml` in a scratch folder and
 /// records every node's tables, keyed `<label>` (primary) and
 /// `<label>#<side>` (side tables).
-fn observe(study: &str) -> BTreeMap<String, Tab> {
+/// Every node's decoded tables (primary and side) of a golden study's run,
+/// and the Parquet files its experiment folder publishes (paths relative to
+/// `data/experiments/g_<study>/`).
+fn observe(study: &str) -> (BTreeMap<String, Tab>, Vec<String>) {
     let dir = tempfile::tempdir().unwrap();
     let exp = repo().join(format!("tests/golden/experiments/{study}.yaml"));
     let data = dir.path().join("data");
@@ -270,6 +273,113 @@ fn observe(study: &str) -> BTreeMap<String, Tab> {
             let side = f[prefix.len()..].trim_end_matches(".parquet").to_string();
             let (t, _, _) = Lake::read_path(&p).unwrap_or_else(|e| panic!("{label}#{side}: {e}"));
             out.insert(format!("{label}#{side}"), tab(stage, &version, &t));
+        }
+    }
+    let root = data.join(format!("experiments/{name}"));
+    let mut published = vec![];
+    let mut todo = vec![root.clone()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                todo.push(p);
+            } else if p.extension().is_some_and(|x| x == "parquet") {
+                let rel = p.strip_prefix(&root).unwrap();
+                published.push(rel.to_string_lossy().replace('\\', "/"));
+            }
+        }
+    }
+    published.sort();
+    (out, published)
+}
+
+/// The file names `docs/outputs.md` gives each stage: its primary table's
+/// (one or two forms, "`a` or `b`") and its side tables'.
+fn documented_paths() -> BTreeMap<String, (Vec<String>, Vec<String>)> {
+    let text = std::fs::read_to_string(repo().join("docs/outputs.md")).unwrap();
+    let ticked = |s: &str| -> Vec<String> {
+        s.split('`')
+            .enumerate()
+            .filter(|(i, _)| i % 2 == 1)
+            .map(|(_, t)| t.to_string())
+            .collect()
+    };
+    let mut out: BTreeMap<String, (Vec<String>, Vec<String>)> = BTreeMap::new();
+    let mut stage = String::new();
+    for line in text.lines() {
+        if let Some(h) = line.strip_prefix("## `") {
+            let (name, rest) = h.split_once('`').unwrap();
+            stage = name.to_string();
+            let files = rest
+                .split_once(" — ")
+                .map(|(_, f)| ticked(f))
+                .unwrap_or_default();
+            out.entry(stage.clone()).or_default().0.extend(files);
+        } else if let Some(h) = line.strip_prefix("### side table ") {
+            let files = h
+                .split_once(" — ")
+                .map(|(_, f)| ticked(f))
+                .unwrap_or_default();
+            out.entry(stage.clone()).or_default().1.extend(files);
+        }
+    }
+    out
+}
+
+/// The promise of `docs/outputs.md` about file names, on one study's run:
+/// every file the experiment folder publishes is named there for a stage
+/// the run has, and every stage (and side table) the run wrote has a
+/// documented name that exists.
+fn misnamed_paths(observed: &BTreeMap<String, Tab>, published: &[String]) -> Vec<String> {
+    let docs = documented_paths();
+    let mut out = vec![];
+    // A field sweep's named variants publish under `<sweep variant>/`.
+    let forms = |f: &str| -> Vec<String> {
+        let mut v = vec![f.to_string()];
+        if let Some((_, rest)) = f.split_once('/') {
+            v.push(rest.to_string());
+        }
+        v
+    };
+    let published: Vec<Vec<String>> = published.iter().map(|f| forms(f)).collect();
+    let hit = |t: &str, f: &[String]| f.iter().any(|g| matches_template(t, g));
+    let named = |templates: &[String]| -> bool {
+        templates
+            .iter()
+            .any(|t| published.iter().any(|f| hit(t, f)))
+    };
+    let mut stages: BTreeMap<&str, bool> = BTreeMap::new();
+    for (label, t) in observed {
+        let side = label.contains('#');
+        let e = stages.entry(t.stage.as_str()).or_default();
+        *e |= side;
+    }
+    for (stage, has_sides) in &stages {
+        let Some((primary, sides)) = docs.get(*stage) else {
+            out.push(format!("stage {stage}: no section in docs/outputs.md"));
+            continue;
+        };
+        if !named(primary) {
+            out.push(format!(
+                "stage {stage}: docs/outputs.md names {primary:?}, none of which the run published"
+            ));
+        }
+        if *has_sides && !named(sides) {
+            out.push(format!(
+                "stage {stage}: docs/outputs.md names side tables {sides:?}, none of which the run published"
+            ));
+        }
+    }
+    for f in &published {
+        let known = stages.keys().any(|s| {
+            docs.get(*s)
+                .is_some_and(|(p, sd)| p.iter().chain(sd).any(|t| hit(t, f)))
+        });
+        if !known {
+            out.push(format!(
+                "{}: published, but docs/outputs.md names no such file for the run's stages",
+                f[0]
+            ));
         }
     }
     out
@@ -508,15 +618,54 @@ fn matches_template(doc: &str, c: &str) -> bool {
 
 fn check(study: &str) {
     let path = repo().join(format!("tests/golden/values/{study}.tsv"));
-    let observed = observe(study);
+    let (observed, published) = observe(study);
     let undocumented = undocumented_columns(&observed);
     assert!(
         undocumented.is_empty(),
         "golden {study}: columns missing from docs/outputs.md:\n{}",
         undocumented.join("\n")
     );
+    let misnamed = misnamed_paths(&observed, &published);
+    assert!(
+        misnamed.is_empty(),
+        "golden {study}: file names in docs/outputs.md:\n{}",
+        misnamed.join("\n")
+    );
     let cpu = cpu_class();
     if std::env::var_os("SUSPLAB_REFRESH_GOLDEN").is_some() {
+        // Say what the refresh moves: stage versions, and values.
+        if let Ok(text) = std::fs::read_to_string(&path) {
+            let (class, golden) = parse(&text);
+            for (label, new) in &observed {
+                match golden.get(label) {
+                    None => eprintln!("golden {study}: {label}: new node (stage {})", new.stage),
+                    Some(old) => {
+                        let moved = !differences(old, new, class == cpu).is_empty();
+                        if old.version != new.version {
+                            eprintln!(
+                                "golden {study}: {label}: stage {} version {} -> {}{}",
+                                new.stage,
+                                old.version,
+                                new.version,
+                                if moved {
+                                    ", values moved"
+                                } else {
+                                    ", values kept"
+                                }
+                            );
+                        } else if moved {
+                            eprintln!(
+                                "golden {study}: {label}: values moved, stage {} kept version {}",
+                                new.stage, new.version
+                            );
+                        }
+                    }
+                }
+            }
+            for label in golden.keys().filter(|l| !observed.contains_key(*l)) {
+                eprintln!("golden {study}: {label}: node gone");
+            }
+        }
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         std::fs::write(&path, render(&cpu, &observed)).unwrap();
         eprintln!("golden: recorded {}", path.display());
