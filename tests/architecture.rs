@@ -435,13 +435,13 @@ fn scenario_counts() {
 
 /// The controller interfaces `stages` has today (target: one, `Law`):
 /// `Law` (every controller of the quarter car), `CornerLaws` (a car's laws,
-/// one `Law` per corner or the lookup table classifying once),
-/// `Controller` (the lookup table and its estimator-driven twin inside
-/// their laws), `Policy` (the thesis simulator's, with the stiffness lag of
-/// the thesis' switched car) and `RoadEstimator` (a roughness estimate per
-/// sample, which the estimator policies turn into a state).
-const KNOWN_CONTROLLER_TRAITS: [&str; 5] = [
-    "controller::Controller",
+/// one `Law` per corner or the lookup table classifying once), `Policy`
+/// (the thesis simulator's, with the stiffness lag of the thesis' switched
+/// car) and `RoadEstimator` (a roughness estimate per sample, which the
+/// estimator policies turn into a state). The lookup table is a type with
+/// its own methods (`controller::LookupTable`), no longer behind a trait
+/// of one implementation.
+const KNOWN_CONTROLLER_TRAITS: [&str; 4] = [
     "estimators/mod::RoadEstimator",
     "laws/mod::Law",
     "sim::Policy",

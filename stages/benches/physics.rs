@@ -2,6 +2,8 @@
 //! synthesis and the GA, with throughputs so results read as rates.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use stages::controller::{LookupSettings, Thresholds};
+use stages::evaluation::{SemiActive, part_metrics_pair, parts, simulate_pair};
 use stages::freq::SpectralGrid;
 use stages::objectives;
 use stages::road::{Band, Course, RoadInput, Segment, synthesize};
@@ -61,6 +63,47 @@ fn time_domain(c: &mut Criterion) {
             .unwrap();
             black_box(acc)
         })
+    });
+    // One node of the thesis' `evaluate`: the passive and the lookup-table
+    // car in lock step over a 200 s course (100 s of class A, then 100 s of
+    // class D, 100 km/h), every history recorded; then the metrics of the
+    // pair (ISO 2631 Wk weighting and RMS per part). The designs and
+    // thresholds are inputs only, of the order of the thesis' (a switch
+    // from state 4 to state 1 half-way).
+    let thesis = Course {
+        segments: vec![
+            Segment::new(4e-6, 100.0, 100.0).unwrap(),
+            Segment::new(256e-6, 100.0, 100.0).unwrap(),
+        ],
+    };
+    let p = synthesize(&thesis, 1e-3, Band::THESIS, 1).unwrap();
+    let v = Vehicle::new(504.5, 45.45, 170e3).unwrap();
+    let design = |ks: f64, cs: f64| Suspension::new(ks, cs).unwrap();
+    let semi = SemiActive {
+        lookup: LookupSettings::default(),
+        thresholds: Thresholds::new([
+            [20.0, 10.0, 5.0],
+            [16.0, 8.0, 4.0],
+            [15.0, 7.5, 3.75],
+            [12.0, 6.0, 3.0],
+        ])
+        .unwrap(),
+        designs: [
+            design(40000.0, 3500.0),
+            design(30000.0, 2500.0),
+            design(22000.0, 1800.0),
+            design(15000.0, 1200.0),
+        ],
+        stiffness_lag_s: None,
+    };
+    g.throughput(Throughput::Elements(2 * p.steps() as u64));
+    g.bench_function("thesis_pair_200s_1khz", |b| {
+        b.iter(|| black_box(simulate_pair(&v, s, &semi, &p, &mut |_, _| {}).unwrap()))
+    });
+    let run = simulate_pair(&v, s, &semi, &p, &mut |_, _| {}).unwrap();
+    let parts = parts(&p);
+    g.bench_function("thesis_pair_metrics_200s_1khz", |b| {
+        b.iter(|| black_box(part_metrics_pair(&run.passive, &run.semi_active, &parts)))
     });
     g.finish();
 }

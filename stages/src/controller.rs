@@ -1,5 +1,7 @@
-//! The lookup-table controller of the thesis (§3.3, Appendix C), behind a
-//! [`Controller`] trait so other strategies can join.
+//! The lookup-table controller of the thesis (§3.3, Appendix C). Every
+//! other controller is a [`crate::laws::Law`]; the lookup table is one too
+//! ([`crate::laws::LookupTableLaw`]), and [`Switched`] runs it in the thesis
+//! simulator with the stiffness lag.
 //!
 //! Semantics (reading notes §5), at a sample rate of 100 Hz on the unsprung
 //! acceleration `u`:
@@ -37,17 +39,6 @@ use crate::sim::{Outputs, Policy};
 use crate::vehicle::Suspension;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
-
-/// A controller samples the car's outputs at its own rate and commands one
-/// of a fixed set of suspension states.
-pub trait Controller {
-    /// Sample period \[s\].
-    fn sample_period(&self) -> f64;
-    /// The commanded state (an index into the design table).
-    fn state(&self) -> usize;
-    /// Feeds one sample; returns the commanded state after it.
-    fn update(&mut self, out: &Outputs) -> usize;
-}
 
 /// Settings of the lookup-table controller (defaults are Appendix C's).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -258,16 +249,21 @@ impl LookupTable {
     }
 }
 
-impl Controller for LookupTable {
-    fn sample_period(&self) -> f64 {
+impl LookupTable {
+    /// Sample period \[s\]: the controller samples the car's outputs at its
+    /// own rate.
+    pub fn sample_period(&self) -> f64 {
         1.0 / self.settings.sample_rate_hz
     }
 
-    fn state(&self) -> usize {
+    /// The commanded state (1 = class D design … 4 = class A).
+    pub fn state(&self) -> usize {
         self.state
     }
 
-    fn update(&mut self, out: &Outputs) -> usize {
+    /// Feeds one sample of the outputs (the unsprung acceleration is what
+    /// the table reads); returns the commanded state after it.
+    pub fn update(&mut self, out: &Outputs) -> usize {
         self.push(out.unsprung_accel);
         self.state
     }
@@ -331,23 +327,23 @@ impl StiffnessLag {
     }
 }
 
-/// A [`Policy`] that runs a [`Controller`] at its sample rate and applies
-/// its state's design, optionally with a first-order lag on stiffness
-/// ([`StiffnessLag`]).
+/// A [`Policy`] that runs the [`LookupTable`] at its sample rate and
+/// applies its state's design, optionally with a first-order lag on
+/// stiffness ([`StiffnessLag`]).
 #[derive(Debug, Clone)]
-pub struct Switched<C: Controller> {
+pub struct Switched {
     /// The controller.
-    pub controller: C,
+    pub controller: LookupTable,
     designs: [Suspension; 4],
     decimation: usize,
     lag: StiffnessLag,
 }
 
-impl<C: Controller> Switched<C> {
+impl Switched {
     /// `designs[state-1]` is applied in each state; `dt` is the simulation
     /// step \[s\]; `stiffness_lag_s` an optional time constant \[s\].
     pub fn new(
-        controller: C,
+        controller: LookupTable,
         designs: [Suspension; 4],
         dt: f64,
         stiffness_lag_s: Option<f64>,
@@ -371,7 +367,7 @@ impl<C: Controller> Switched<C> {
     }
 }
 
-impl<C: Controller> Policy for Switched<C> {
+impl Policy for Switched {
     fn decide(&mut self, n: usize, out: &Outputs) -> (Suspension, u8) {
         if n.is_multiple_of(self.decimation) {
             let state = self.controller.update(out);

@@ -162,7 +162,7 @@ mod tests {
     use super::super::table_rule::TableRule;
     use super::super::testkit::{self, designs, vehicle};
     use super::*;
-    use crate::controller::{Controller, Switched};
+    use crate::controller::Switched;
     use crate::road::{Band, Course, Segment, synthesize};
     use crate::sensors::SensorSpec;
     use crate::sim::{Outputs, simulate_history};

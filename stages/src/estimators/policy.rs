@@ -20,7 +20,7 @@
 //! first-order lag of [`crate::controller::Switched`].
 //!
 //! With an ideal sensor and [`super::table_rule::TableRule`] this is the
-//! same loop as `Switched<LookupTable>`, step for step (tested there).
+//! same loop as `Switched`, step for step (tested there).
 
 use super::{Conditions, Estimate, RoadEstimator};
 use crate::controller::StiffnessLag;
@@ -141,7 +141,7 @@ impl<E: RoadEstimator> EstimatorPolicy<E> {
     /// as [`crate::controller::Switched`] steps it at every controller
     /// sample ([`StiffnessLag`]); the damping still switches at once. With
     /// an ideal sensor at the controller's rate, `TableRule` under this lag
-    /// is `Switched<LookupTable>` with the same lag, step for step.
+    /// is `Switched` with the same lag, step for step.
     pub fn with_stiffness_lag(mut self, stiffness_lag_s: Option<f64>) -> Result<Self, ModelError> {
         self.lag = StiffnessLag::new(self.lag.ks(), self.sensor.sample_period(), stiffness_lag_s)?;
         Ok(self)

@@ -15,28 +15,28 @@
 
 use super::lookup_table::{as_outputs, decimation};
 use super::{DamperRange, Law, Measured};
-use crate::controller::Controller;
+use crate::controller::LookupTable;
 use crate::error::{ModelError, positive};
 use crate::plant::Command;
 use crate::vehicle::Suspension;
 
 /// Lookup-table stiffness with continuous-skyhook damping (module doc).
 #[derive(Debug, Clone)]
-pub struct LookupSkyhook<C: Controller> {
+pub struct LookupSkyhook {
     /// The classifier (its switch count is the law's stiffness switches).
-    pub controller: C,
+    pub controller: LookupTable,
     designs: [Suspension; 4],
     range: DamperRange,
     c_sky: f64,
     decimation: usize,
 }
 
-impl<C: Controller> LookupSkyhook<C> {
+impl LookupSkyhook {
     /// The springs of `designs[s - 1]` (their damping is replaced by
     /// `c_min`), the damper `range`, the skyhook gain `c_sky` \[N·s/m\]
     /// (> 0).
     pub fn new(
-        controller: C,
+        controller: LookupTable,
         designs: [Suspension; 4],
         range: DamperRange,
         c_sky: f64,
@@ -55,7 +55,7 @@ impl<C: Controller> LookupSkyhook<C> {
     }
 }
 
-impl<C: Controller> Law for LookupSkyhook<C> {
+impl Law for LookupSkyhook {
     fn designs(&self) -> Vec<Suspension> {
         self.designs.to_vec()
     }

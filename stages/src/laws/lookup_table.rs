@@ -15,7 +15,7 @@
 //! controller's sample period, `T` the control period).
 
 use super::{Law, Measured};
-use crate::controller::Controller;
+use crate::controller::LookupTable;
 use crate::error::ModelError;
 use crate::plant::Command;
 use crate::sim::Outputs;
@@ -23,16 +23,16 @@ use crate::vehicle::Suspension;
 
 /// The lookup-table controller as a law (module doc).
 #[derive(Debug, Clone)]
-pub struct LookupTableLaw<C: Controller> {
+pub struct LookupTableLaw {
     /// The controller (its switch count is the law's stiffness switches).
-    pub controller: C,
+    pub controller: LookupTable,
     designs: [Suspension; 4],
     decimation: usize,
 }
 
-impl<C: Controller> LookupTableLaw<C> {
+impl LookupTableLaw {
     /// `designs[s - 1]` is applied in state `s`.
-    pub fn new(controller: C, designs: [Suspension; 4]) -> Self {
+    pub fn new(controller: LookupTable, designs: [Suspension; 4]) -> Self {
         Self {
             controller,
             designs,
@@ -57,7 +57,7 @@ pub(crate) fn decimation(controller_period: f64, period: f64) -> usize {
     (controller_period / period).round().max(1.0) as usize
 }
 
-impl<C: Controller> Law for LookupTableLaw<C> {
+impl Law for LookupTableLaw {
     fn designs(&self) -> Vec<Suspension> {
         self.designs.to_vec()
     }

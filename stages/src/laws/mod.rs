@@ -69,7 +69,6 @@ pub use skyhook_continuous::SkyhookContinuous;
 pub use skyhook_on_off::SkyhookOnOff;
 pub use spec::{LawSpec, LookupParts};
 
-use crate::controller::LookupTable;
 use crate::error::{ModelError, non_negative, positive};
 pub use crate::hardware::Measured;
 use crate::plant::Command;
@@ -155,7 +154,7 @@ any_law! {
     /// [`passive`].
     Passive(Passive),
     /// [`lookup_table`].
-    LookupTable(LookupTableLaw<LookupTable>),
+    LookupTable(LookupTableLaw),
     /// [`skyhook_on_off`].
     SkyhookOnOff(SkyhookOnOff),
     /// [`skyhook_continuous`].
@@ -171,7 +170,7 @@ any_law! {
     /// [`clipped_lqr`].
     ClippedLqr(ClippedLqr),
     /// [`lookup_skyhook`].
-    LookupSkyhook(LookupSkyhook<LookupTable>),
+    LookupSkyhook(LookupSkyhook),
 }
 
 /// The damper's coefficient range `[c_min, c_max]` \[N·s/m\].

@@ -39,7 +39,7 @@
 use super::car_plant::{CarPlant, CornerModel};
 use super::track::Track;
 use crate::closed_loop::{Actuator, held_coefficient};
-use crate::controller::{Controller, LookupTable};
+use crate::controller::LookupTable;
 use crate::error::ModelError;
 use crate::hardware::{Hardware, Measured, SensorSuite};
 use crate::laws::{AnyLaw, Law, LawSpec, LookupParts, LookupTableLaw};
@@ -118,8 +118,8 @@ impl<L: Law, const C: usize> CornerLaws<C> for PerCorner<L, C> {
 /// The lookup table classifying the road once, on the first corner, the
 /// corners behind it following a wheelbase later (module doc).
 #[derive(Debug, Clone)]
-pub struct ClassifyOnce<T: Controller, const C: usize> {
-    leader: LookupTableLaw<T>,
+pub struct ClassifyOnce<const C: usize> {
+    leader: LookupTableLaw,
     designs: [Vec<Suspension>; C],
     behind: [bool; C],
     distance: Vec<f64>,
@@ -130,12 +130,12 @@ pub struct ClassifyOnce<T: Controller, const C: usize> {
     back: usize,
 }
 
-impl<T: Controller, const C: usize> ClassifyOnce<T, C> {
+impl<const C: usize> ClassifyOnce<C> {
     /// `leader` on corner 0; state `s` of corner `i` is `designs[i][s]`;
     /// `behind[i]` marks the corners a `wheelbase` \[m\] behind the leader;
     /// `distance[n]` is the distance driven at sample `n` \[m\].
     pub fn new(
-        leader: LookupTableLaw<T>,
+        leader: LookupTableLaw,
         designs: [Vec<Suspension>; C],
         behind: [bool; C],
         distance: Vec<f64>,
@@ -155,7 +155,7 @@ impl<T: Controller, const C: usize> ClassifyOnce<T, C> {
     }
 }
 
-impl<T: Controller, const C: usize> CornerLaws<C> for ClassifyOnce<T, C> {
+impl<const C: usize> CornerLaws<C> for ClassifyOnce<C> {
     fn designs(&self, corner: usize) -> Vec<Suspension> {
         self.designs[corner].clone()
     }
@@ -332,7 +332,7 @@ pub enum CarLaws<const C: usize> {
     /// One law per corner.
     PerCorner(PerCorner<AnyLaw, C>),
     /// The lookup table classifying once.
-    Once(Box<ClassifyOnce<LookupTable, C>>),
+    Once(Box<ClassifyOnce<C>>),
 }
 
 impl<const C: usize> CornerLaws<C> for CarLaws<C> {

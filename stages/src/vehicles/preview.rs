@@ -249,7 +249,7 @@ pub fn previewed(dist: &[f64], elev: &[f64], k: usize, wheelbase: f64, out: &mut
 /// the front wheel on its side ([`CornerModel::ahead`]).
 #[derive(Debug, Clone)]
 pub struct PreviewLaws<const C: usize> {
-    front: LookupTableLaw<LookupTable>,
+    front: LookupTableLaw,
     designs: [Vec<Suspension>; C],
     /// Per rear corner (in corner order): its index, the corner ahead of
     /// it, its laws (one per rear state) and their feedforward weights.
