@@ -153,6 +153,33 @@ impl<const C: usize> ClassifyOnce<C> {
             back: 0,
         }
     }
+
+    /// The state of the corners behind the leader at sample `n`: the
+    /// leader's a wheelbase back (its state of this sample recorded first).
+    /// [`CornerLaws::follow`] applies it; the preview law picks its rear
+    /// damper law by it.
+    #[inline]
+    pub(crate) fn behind_state(&mut self, n: usize) -> usize {
+        self.history.push(self.current as u8);
+        state_a_wheelbase_back(
+            &self.distance,
+            n,
+            self.wheelbase,
+            self.initial,
+            &self.history,
+            &mut self.back,
+        )
+    }
+
+    /// Distance driven at each sample \[m\].
+    pub(crate) fn distance(&self) -> &[f64] {
+        &self.distance
+    }
+
+    /// The wheelbase the corners behind follow at \[m\].
+    pub(crate) fn wheelbase(&self) -> f64 {
+        self.wheelbase
+    }
 }
 
 impl<const C: usize> CornerLaws<C> for ClassifyOnce<C> {
@@ -178,15 +205,7 @@ impl<const C: usize> CornerLaws<C> for ClassifyOnce<C> {
     }
     #[inline]
     fn follow(&mut self, n: usize, out: &mut [Command; C]) {
-        self.history.push(self.current as u8);
-        let s = state_a_wheelbase_back(
-            &self.distance,
-            n,
-            self.wheelbase,
-            self.initial,
-            &self.history,
-            &mut self.back,
-        );
+        let s = self.behind_state(n);
         for (o, &behind) in out.iter_mut().zip(&self.behind) {
             if behind {
                 *o = Command::Design(s);

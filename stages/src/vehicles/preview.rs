@@ -102,14 +102,14 @@
 
 use super::axle_lookup::{AxleLookup, LookupRun, check_speeds, distances, run_half_car};
 use super::car_plant::CornerModel;
-use super::corners::CornerLaws;
+use super::corners::{ClassifyOnce, CornerLaws};
 use super::halfcar::{HalfCar, check_tracks};
 use super::track::Track;
 use crate::controller::LookupTable;
 use crate::error::ModelError;
 use crate::hardware::Measured;
 use crate::laws::clipped_lqr::{LqrWeights, active_model, lqr_gain};
-use crate::laws::{ClippedLqr, DamperRange, Law, LookupTableLaw};
+use crate::laws::{ClippedLqr, DamperRange, LookupTableLaw};
 use crate::plant::Command;
 use crate::riccati::care;
 use crate::vehicle::{Suspension, Vehicle};
@@ -249,22 +249,16 @@ pub fn previewed(dist: &[f64], elev: &[f64], k: usize, wheelbase: f64, out: &mut
 /// the front wheel on its side ([`CornerModel::ahead`]).
 #[derive(Debug, Clone)]
 pub struct PreviewLaws<const C: usize> {
-    front: LookupTableLaw,
-    designs: [Vec<Suspension>; C],
+    /// The springs: the lookup table classified once on corner 0, the rear
+    /// corners a wheelbase later (rear designs at `c_min`).
+    springs: ClassifyOnce<C>,
     /// Per rear corner (in corner order): its index, the corner ahead of
     /// it, its laws (one per rear state) and their feedforward weights.
     rears: Vec<RearCorner>,
     law: RearLqr,
-    /// Distance driven per sample \[m\] and wheelbase \[m\].
-    distance: Vec<f64>,
-    wheelbase: f64,
     segment_starts: Vec<usize>,
     speeds: Vec<f64>,
     segment: usize,
-    history: Vec<u8>,
-    initial: usize,
-    current: usize,
-    back: usize,
     readings: [Measured; C],
     ahead: Vec<f64>,
 }
@@ -342,22 +336,21 @@ impl<const C: usize> PreviewLaws<C> {
         }
         let lut = LookupTable::new(lookup.settings, lookup.front)?;
         Ok(Self {
-            front: LookupTableLaw::new(lut, d.front),
-            designs: std::array::from_fn(|c| match ahead[c] {
-                None => d.front.to_vec(),
-                Some(_) => rear_min.clone(),
-            }),
+            springs: ClassifyOnce::new(
+                LookupTableLaw::new(lut, d.front),
+                std::array::from_fn(|c| match ahead[c] {
+                    None => d.front.to_vec(),
+                    Some(_) => rear_min.clone(),
+                }),
+                std::array::from_fn(|c| ahead[c].is_some()),
+                distances(tracks[0], speeds),
+                wheelbase,
+            ),
             rears,
             law: *law,
-            distance: distances(tracks[0], speeds),
-            wheelbase,
             segment_starts: tracks[0].segment_starts.clone(),
             speeds: speeds.to_vec(),
             segment: 0,
-            history: vec![],
-            initial: 0,
-            current: 0,
-            back: 0,
             readings: [Measured::default(); C],
             ahead: vec![0.0; law.preview_points + 1],
         })
@@ -366,19 +359,15 @@ impl<const C: usize> PreviewLaws<C> {
 
 impl<const C: usize> CornerLaws<C> for PreviewLaws<C> {
     fn designs(&self, corner: usize) -> Vec<Suspension> {
-        self.designs[corner].clone()
+        self.springs.designs(corner)
     }
     fn start(&mut self, period: f64) -> Result<[Command; C], ModelError> {
-        let first = self.front.start(period)?;
-        self.initial = first.design();
-        self.current = self.initial;
-        self.history.clear();
-        self.back = 0;
+        let mut out = self.springs.start(period)?;
+        let initial = out[0].design();
         self.segment = 0;
-        let mut out = [first; C];
         for r in &self.rears {
             out[r.corner] = Command::Damping {
-                design: self.initial,
+                design: initial,
                 c: self.law.range.c_min(),
             };
         }
@@ -386,12 +375,7 @@ impl<const C: usize> CornerLaws<C> for PreviewLaws<C> {
     }
     #[inline]
     fn command(&mut self, tick: usize, m: &[Measured; C], out: &mut [Command; C]) {
-        self.current = self.front.command(tick, &m[0]).design();
-        for (c, o) in out.iter_mut().enumerate() {
-            if !self.rears.iter().any(|r| r.corner == c) {
-                *o = Command::Design(self.current);
-            }
-        }
+        self.springs.command(tick, m, out);
         self.readings = *m;
     }
     /// The rear springs a wheelbase later and the rear dampers (module
@@ -401,16 +385,8 @@ impl<const C: usize> CornerLaws<C> for PreviewLaws<C> {
         while self.segment + 1 < segments && n >= self.segment_starts[self.segment + 1] {
             self.segment += 1;
         }
-        self.history.push(self.current as u8);
-        let l = self.wheelbase;
-        let sr = super::corners::state_a_wheelbase_back(
-            &self.distance,
-            n,
-            l,
-            self.initial,
-            &self.history,
-            &mut self.back,
-        );
+        let sr = self.springs.behind_state(n);
+        let l = self.springs.wheelbase();
         let seg = self.segment;
         let v = self.speeds[seg.min(self.speeds.len() - 1)];
         let np = self.law.preview_points;
@@ -421,7 +397,7 @@ impl<const C: usize> CornerLaws<C> for PreviewLaws<C> {
                 let laws = &r.laws;
                 let w = r.weights[sr * segments + seg]
                     .get_or_insert_with(|| laws[sr].preview_weights(l / v, np));
-                previewed(&self.distance, &r.road, n, l, &mut self.ahead);
+                previewed(self.springs.distance(), &r.road, n, l, &mut self.ahead);
                 w.iter()
                     .zip(self.ahead.windows(2))
                     .map(|(wj, r)| wj * (r[1] - r[0]))
