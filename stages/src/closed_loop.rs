@@ -22,6 +22,9 @@
 //!
 //! The run starts in the stationary response to the first segment of the
 //! car under the law's initial command ([`QuarterPlant::stationary_state`]).
+//! It stops with the plant's error at the first sample the plant does not
+//! admit ([`QuarterPlant::admits`]: the pneumatic spring past a chamber's
+//! reach), so no caller sees values the model does not describe.
 //!
 //! The loop is generic over the plant: the same laws run on the pneumatic
 //! quarter car ([`crate::pneumatic::PneumaticPlant`]), where the lookup
@@ -171,6 +174,7 @@ where
     let mut countdown = 0usize;
     for n in 0..profile.steps() {
         let signals = plant.signals(&x, r[n], &in_force);
+        plant.admits(&signals)?;
         if countdown == 0 {
             // Two calls rather than one on a merged value: the ideal
             // readings can then stay in registers when the law is inlined

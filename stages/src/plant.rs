@@ -189,6 +189,15 @@ pub trait QuarterPlant: Plant<Road = f64, Command = Command, Signals = QuarterSi
     /// The state at `t = 0` for a start in the stationary response to the
     /// profile's first segment, with `u` in force.
     fn stationary_state(&self, profile: &Profile, u: &Command) -> Self::State;
+    /// Whether the model holds at a sample with `signals`: the closed loop
+    /// stops at the first sample it refuses, with this error, rather than
+    /// run on with values the model does not describe (the pneumatic
+    /// spring past a chamber's reach). The linear car holds everywhere.
+    #[inline(always)]
+    fn admits(&self, signals: &QuarterSignals) -> Result<(), ModelError> {
+        let _ = signals;
+        Ok(())
+    }
 }
 
 /// One design of [`QuarterCarPlant`]: its exact discretisation and the

@@ -86,10 +86,12 @@
 //! and [`crate::controller::Switched`] (no stiffness lag) bit for bit, for
 //! [`Valving::Instant`] and [`Valving::Flow`] and both integrators.
 //!
-//! **Not here.** [`Plant::step`] cannot fail: a deflection at which a
-//! chamber volume vanishes gives NaN pressures from then on;
-//! [`simulate_pneumatic_law`] reports it as [`super::simulate_pneumatic`]
-//! does. The switch records and the damper energy of
+//! **Past the chambers' reach.** [`Plant::step`] cannot fail: a deflection
+//! at which a chamber volume vanishes would give NaN pressures from then on.
+//! The plant refuses such a sample instead ([`QuarterPlant::admits`]), so
+//! [`crate::closed_loop::run`] stops there with the error
+//! [`super::simulate_pneumatic`] gives (the deflection and the open range).
+//! The switch records and the damper energy of
 //! [`super::PneumaticRun`] are not kept. The stiffness the loop records
 //! ([`crate::closed_loop::Sample::ks`]) is the commanded design's `ks`;
 //! with [`Valving::Flow`] the charge's ride-height stiffness lags it
@@ -168,6 +170,9 @@ pub struct PneumaticPlant {
     kernel: Kernel,
     dt: f64,
     designs: Vec<PlantDesign>,
+    /// Deflections \[m\] strictly inside which both chamber volumes are
+    /// positive ([`super::quarter`]'s `open_deflections`).
+    open: (f64, f64),
 }
 
 impl PneumaticPlant {
@@ -207,6 +212,7 @@ impl PneumaticPlant {
             kernel,
             dt,
             designs,
+            open: open_deflections(car),
         })
     }
 
@@ -336,6 +342,18 @@ impl QuarterPlant for PneumaticPlant {
     /// design (with its coefficient for a [`Command::Damping`]; rest if the
     /// profile has no harmonics), with that design's charge in place
     /// (module doc).
+    /// Refuses a deflection outside the chambers' reach (or NaN), with the
+    /// error [`super::simulate_pneumatic`] gives for it.
+    #[inline(always)]
+    fn admits(&self, signals: &QuarterSignals) -> Result<(), ModelError> {
+        let z = signals.outputs.suspension_deflection;
+        if z > self.open.0 && z < self.open.1 {
+            Ok(())
+        } else {
+            Err(closed_chamber(z, self.open))
+        }
+    }
+
     fn stationary_state(&self, profile: &Profile, u: &Command) -> PneumaticState {
         let i = u.design();
         let d = &self.designs[i];
@@ -356,24 +374,12 @@ impl QuarterPlant for PneumaticPlant {
     }
 }
 
-/// The first recorded deflection at which a chamber volume vanished.
-fn check_deflections(car: &PneumaticCar, h: &LawHistory) -> Result<(), PneumaticError> {
-    let range = open_deflections(car);
-    match h
-        .suspension_deflection
-        .iter()
-        .find(|&&z| !(z > range.0 && z < range.1))
-    {
-        Some(&z) => Err(closed_chamber(z, range).into()),
-        None => Ok(()),
-    }
-}
-
 /// Runs `law` on `car` over `profile` through `hardware` (the plant built
 /// from the law's designs at the profile's step, [`crate::closed_loop::run`])
 /// and records every sample. Errors: a design out of the spring's reach, the
-/// loop's own errors, and (as [`super::simulate_pneumatic`]) a deflection
-/// at which a chamber volume vanishes.
+/// loop's own errors, among them (from the plant, as
+/// [`super::simulate_pneumatic`] gives it) a deflection at which a chamber
+/// volume vanishes.
 pub fn simulate_pneumatic_law<L: Law + ?Sized>(
     car: &PneumaticCar,
     profile: &Profile,
@@ -381,9 +387,7 @@ pub fn simulate_pneumatic_law<L: Law + ?Sized>(
     hardware: &Hardware,
 ) -> Result<LawHistory, PneumaticError> {
     let mut plant = PneumaticPlant::new(car, &law.designs(), profile.dt)?;
-    let h = plant_history(&mut plant, profile, law, hardware)?;
-    check_deflections(car, &h)?;
-    Ok(h)
+    Ok(plant_history(&mut plant, profile, law, hardware)?)
 }
 
 /// [`simulate_pneumatic_law`] for an [`AnyLaw`], through
@@ -395,9 +399,7 @@ pub fn simulate_pneumatic_any(
     hardware: &Hardware,
 ) -> Result<LawHistory, PneumaticError> {
     let mut plant = PneumaticPlant::new(car, &law.designs(), profile.dt)?;
-    let h = plant_any_history(&mut plant, profile, law, hardware)?;
-    check_deflections(car, &h)?;
-    Ok(h)
+    Ok(plant_any_history(&mut plant, profile, law, hardware)?)
 }
 
 /// Fixtures shared by the tests of this module and of
@@ -711,5 +713,44 @@ mod tests {
             Err(PneumaticError::Model(e)) => assert_eq!(e.symbol, "dt"),
             other => panic!("{other:?}"),
         }
+    }
+
+    /// Past the chambers' reach the loop itself stops: the soft 26.4 kN/m
+    /// spring at 300 N·s/m on a road of 2048e-6 m³ (the bound of classes E and F) at 72 km/h
+    /// strokes beyond the chambers. `closed_loop::run` on the plant returns
+    /// the deflection error at the first sample outside the open range,
+    /// every sample it reported before is finite and inside it, and the
+    /// error is the one `simulate_pneumatic` (the second method) gives for
+    /// the same run, deflection and range alike.
+    #[test]
+    fn the_loop_stops_past_the_chambers_reach() {
+        let car = thesis_car(thesis_vehicle(), Valving::Instant);
+        let soft = Suspension::new(26400.0, 300.0).unwrap();
+        let course = Course {
+            segments: vec![Segment::new(2048e-6, 72.0, 20.0).unwrap()],
+        };
+        let p = synthesize(&course, 1e-3, Band::THESIS, 1).unwrap();
+        let open = open_deflections(&car);
+        let mut plant = PneumaticPlant::new(&car, &[soft], p.dt).unwrap();
+        let mut seen = 0usize;
+        let err = crate::closed_loop::run(
+            &mut plant,
+            &p,
+            &mut Passive::new(soft),
+            &crate::hardware::Hardware::IDEAL,
+            |_, s| {
+                let z = s.signals.outputs.suspension_deflection;
+                assert!(z.is_finite() && z > open.0 && z < open.1, "{z}");
+                assert!(s.signals.outputs.sprung_accel.is_finite());
+                seen += 1;
+            },
+        )
+        .expect_err("the stroke passes the chambers' reach");
+        assert!(seen > 0 && seen < p.steps(), "{seen} of {}", p.steps());
+        assert_eq!(err.quantity, "suspension deflection", "{err}");
+        assert!(!(err.value > open.0 && err.value < open.1), "{err}");
+        let old = super::super::simulate_pneumatic(&car, &p, &mut sim::Passive(soft))
+            .expect_err("the old loop refuses it too");
+        assert_eq!(old.to_string(), PneumaticError::from(err).to_string());
     }
 }
