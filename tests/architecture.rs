@@ -133,18 +133,7 @@ fn module_graph(src: &Path) -> Graph {
 /// Every source file below `src` that is not a test-only module, with its
 /// path relative to `src` and its full text, sorted by path.
 fn production_files(src: &Path) -> Vec<(PathBuf, String)> {
-    let mut files = vec![];
-    let mut stack = vec![src.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.extension().is_some_and(|x| x == "rs") {
-                files.push(p);
-            }
-        }
-    }
+    let files = files_below(src, "rs");
     let texts: Vec<(PathBuf, String)> = files
         .into_iter()
         .map(|p| {

@@ -276,20 +276,15 @@ fn observe(study: &str) -> (BTreeMap<String, Tab>, Vec<String>) {
         }
     }
     let root = data.join(format!("experiments/{name}"));
-    let mut published = vec![];
-    let mut todo = vec![root.clone()];
-    while let Some(d) = todo.pop() {
-        for e in std::fs::read_dir(&d).unwrap().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                todo.push(p);
-            } else if p.extension().is_some_and(|x| x == "parquet") {
-                let rel = p.strip_prefix(&root).unwrap();
-                published.push(rel.to_string_lossy().replace('\\', "/"));
-            }
-        }
-    }
-    published.sort();
+    let published = files_below(&root, "parquet")
+        .iter()
+        .map(|p| {
+            p.strip_prefix(&root)
+                .unwrap()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect();
     (out, published)
 }
 

@@ -165,28 +165,40 @@ pub fn pneumatic_variant(dir: &Path, name: &str, extra: &str) -> PathBuf {
     })
 }
 
-/// The content hashes of every Parquet table under an experiment folder
-/// (decoded values, not file bytes, which carry provenance), by stable name.
-pub fn content_hashes(exp_dir: &Path) -> std::collections::BTreeMap<String, String> {
-    let mut out = std::collections::BTreeMap::new();
-    let mut stack = vec![exp_dir.to_path_buf()];
+/// Every file below `dir` (links followed) whose extension is `ext`,
+/// sorted by path.
+pub fn files_below(dir: &Path, ext: &str) -> Vec<PathBuf> {
+    let mut files = vec![];
+    let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
         for e in std::fs::read_dir(&d).unwrap().flatten() {
             let p = e.path();
             if p.is_dir() {
                 stack.push(p);
-            } else if p.extension().is_some_and(|x| x == "parquet") {
-                let (t, _, _) = Lake::read_path(&p).unwrap();
-                let name = p
-                    .strip_prefix(exp_dir)
-                    .unwrap()
-                    .to_string_lossy()
-                    .into_owned();
-                out.insert(name, t.fingerprint());
+            } else if p.extension().is_some_and(|x| x == ext) {
+                files.push(p);
             }
         }
     }
-    out
+    files.sort();
+    files
+}
+
+/// The content hashes of every Parquet table under an experiment folder
+/// (decoded values, not file bytes, which carry provenance), by stable name.
+pub fn content_hashes(exp_dir: &Path) -> std::collections::BTreeMap<String, String> {
+    files_below(exp_dir, "parquet")
+        .into_iter()
+        .map(|p| {
+            let (t, _, _) = Lake::read_path(&p).unwrap();
+            let name = p
+                .strip_prefix(exp_dir)
+                .unwrap()
+                .to_string_lossy()
+                .into_owned();
+            (name, t.fingerprint())
+        })
+        .collect()
 }
 
 /// Writes the release file of a test pause point when dropped, so a

@@ -131,39 +131,27 @@ fn viewer_judge_refuses_empty_and_partial_screens() {
         judge(&empty, 4).unwrap_err().contains("no plot"),
         "{empty:?}"
     );
-    let trace = |x: u32, y: u32, rows: &[u32]| {
-        let wave = ((x as f64 / 9.0).sin() * 3.0) as i64;
-        rows.iter()
-            .any(|&r| (y as i64 - r as i64 - wave).abs() <= 1 && x > 200)
+    // Orange sine traces (the viewer's second series colour) centred on
+    // `rows`, from x = 200 to the right edge, on the dark background.
+    let traces = |w: u32, h: u32, rows: &[u32]| {
+        let on = |x: u32, y: u32| {
+            let wave = ((x as f64 / 9.0).sin() * 3.0) as i64;
+            x > 200
+                && rows
+                    .iter()
+                    .any(|&r| (y as i64 - r as i64 - wave).abs() <= 1)
+        };
+        measure(&synthetic(w, h, |x, y| {
+            if on(x, y) { [231, 128, 79] } else { dark(x, y) }
+        }))
+        .unwrap()
     };
-    let orange = [231, 128, 79];
-    let one = measure(&synthetic(1600, 1000, |x, y| {
-        if trace(x, y, &[100]) {
-            orange
-        } else {
-            dark(x, y)
-        }
-    }))
-    .unwrap();
+    let one = traces(1600, 1000, &[100]);
     assert!(judge(&one, 4).is_err(), "{one:?}");
-    let four = measure(&synthetic(1600, 1000, |x, y| {
-        if trace(x, y, &[100, 350, 600, 850]) {
-            orange
-        } else {
-            dark(x, y)
-        }
-    }))
-    .unwrap();
+    let four = traces(1600, 1000, &[100, 350, 600, 850]);
     assert_eq!(four.panels, 4, "{four:?}");
     judge(&four, 4).unwrap();
-    let small = measure(&synthetic(800, 600, |x, y| {
-        if trace(x, y, &[100, 250, 400, 550]) {
-            orange
-        } else {
-            dark(x, y)
-        }
-    }))
-    .unwrap();
+    let small = traces(800, 600, &[100, 250, 400, 550]);
     assert!(
         judge(&small, 4).unwrap_err().contains("800×600"),
         "{small:?}"

@@ -384,16 +384,7 @@ impl Policy for Switched {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn thresholds() -> Thresholds {
-        Thresholds::new([
-            [20.0, 10.0, 5.0],
-            [16.0, 8.0, 4.0],
-            [15.0, 7.5, 3.75],
-            [12.0, 6.0, 3.0],
-        ])
-        .unwrap()
-    }
+    use crate::laws::testkit::switching_thresholds as thresholds;
 
     fn feed(c: &mut LookupTable, amp: f64, n: usize) -> Vec<usize> {
         // A deterministic signal whose |u| exceeds `amp` on exactly half the

@@ -475,18 +475,9 @@ pub fn part_metrics(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::laws::testkit::switching_thresholds as thesis_thresholds;
     use crate::road::{Course, Segment};
     use crate::vehicles::halfcar::tracks;
-
-    fn thesis_thresholds() -> Thresholds {
-        Thresholds::new([
-            [20.0, 10.0, 5.0],
-            [16.0, 8.0, 4.0],
-            [15.0, 7.5, 3.75],
-            [12.0, 6.0, 3.0],
-        ])
-        .unwrap()
-    }
 
     fn road(s0: f64, v_kmh: f64, t: f64, seed: u64) -> (Track, Track, Vec<f64>) {
         let course = Course {
