@@ -337,6 +337,9 @@ pub struct Switched {
     designs: [Suspension; 4],
     decimation: usize,
     lag: StiffnessLag,
+    /// The setting in force: [`Self::setting`] of the last controller
+    /// sample (it changes only there).
+    now: Suspension,
 }
 
 impl Switched {
@@ -354,12 +357,15 @@ impl Switched {
             decimation as f64 * dt,
             stiffness_lag_s,
         )?;
-        Ok(Self {
+        let mut s = Self {
             controller,
             designs,
             decimation,
             lag,
-        })
+            now: designs[0],
+        };
+        s.now = s.setting();
+        Ok(s)
     }
 
     fn setting(&self) -> Suspension {
@@ -372,12 +378,13 @@ impl Policy for Switched {
         if n.is_multiple_of(self.decimation) {
             let state = self.controller.update(out);
             self.lag.step(self.designs[state - 1].ks());
+            self.now = self.setting();
         }
-        (self.setting(), self.controller.state() as u8)
+        (self.now, self.controller.state() as u8)
     }
 
     fn decide_initial(&mut self) -> (Suspension, u8) {
-        (self.setting(), self.controller.state() as u8)
+        (self.now, self.controller.state() as u8)
     }
 }
 

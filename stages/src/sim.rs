@@ -218,15 +218,15 @@ pub fn simulate(
 /// One simulation in progress: the discretisations met so far, the one in
 /// force and the state. [`simulate`]'s loop body, factored so that
 /// [`simulate_histories_lockstep`] can advance several runs per sample.
-struct Run<'p> {
-    policy: &'p mut dyn Policy,
+struct Run<'p, P: Policy + ?Sized> {
+    policy: &'p mut P,
     cache: Vec<Discrete>,
     current: usize,
     x: [f64; 4],
 }
 
-impl<'p> Run<'p> {
-    fn start(vehicle: &Vehicle, profile: &Profile, policy: &'p mut dyn Policy, dt: f64) -> Self {
+impl<'p, P: Policy + ?Sized> Run<'p, P> {
+    fn start(vehicle: &Vehicle, profile: &Profile, policy: &'p mut P, dt: f64) -> Self {
         let (first, _) = policy.decide_initial();
         let car0 = QuarterCar::new(*vehicle, first);
         let x = stationary_state(&car0, profile).unwrap_or([0.0; 4]);
@@ -279,12 +279,14 @@ impl History {
 /// bit-identical to a separate run (tested); what changes is only that the
 /// two runs' serial dependency chains (the state update, ~25 cycles of
 /// latency per step) overlap in the processor. `observe` gets the simulated
-/// time once per simulated second.
-pub fn simulate_histories_lockstep(
+/// time once per simulated second. Generic over the two policies, so that
+/// concrete ones (the thesis' passive car and [`crate::controller::Switched`])
+/// are inlined into the loop; `dyn Policy` works too.
+pub fn simulate_histories_lockstep<A: Policy + ?Sized, B: Policy + ?Sized>(
     vehicle: &Vehicle,
     profile: &Profile,
-    a: &mut dyn Policy,
-    b: &mut dyn Policy,
+    a: &mut A,
+    b: &mut B,
     observe: &mut dyn FnMut(f64),
 ) -> Result<[History; 2], ModelError> {
     let dt = within("time step", "dt", profile.dt, "s", 1e-6, MAX_DT)?;
