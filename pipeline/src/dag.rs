@@ -346,8 +346,17 @@ impl DagBuilder {
             format!("{}/{variant}", S::NAME)
         };
         let id = self.nodes.len();
-        let previous = self.index.insert(label.clone(), id);
-        assert!(previous.is_none(), "node {label} added twice");
+        if self.index.contains_key(&label) {
+            // The load-time checks refuse repeated list entries with their
+            // positions; this is the net under any list they do not know.
+            return Err(FieldError::new(
+                "sweep",
+                format!(
+                    "two nodes would both be {label}: a list the experiment expands over repeats an entry; make each entry of the sweep's lists (and of the sections' own lists) distinct"
+                ),
+            ));
+        }
+        self.index.insert(label.clone(), id);
         self.nodes.push(Node {
             stage,
             variant,

@@ -714,6 +714,26 @@ impl Seeds {
     }
 }
 
+/// Refuses the second of two equal entries of the list at `path` (an
+/// expanded list with a repeat would make one node twice), naming both
+/// positions.
+fn repeated<T: PartialEq + std::fmt::Debug>(
+    path: &str,
+    items: &[T],
+) -> Result<(), (String, String)> {
+    for (j, b) in items.iter().enumerate() {
+        if let Some(i) = items[..j].iter().position(|a| a == b) {
+            return Err((
+                format!("{path}[{j}]"),
+                format!(
+                    "{b:?} repeats {path}[{i}]: each entry must be distinct (the same node would be made twice); remove one"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The cartesian sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -897,6 +917,9 @@ impl Experiment {
                     format!("law {} ({name:?}): {why}", law.law_name()),
                 ));
             }
+        }
+        if let Some(ms) = &self.controllers.mass_kg {
+            repeated("controllers.mass_kg", ms)?;
         }
         for (i, m) in self.controller_masses().iter().enumerate() {
             if !self.sweep.mass_kg.contains(m) {
@@ -1151,6 +1174,12 @@ impl Experiment {
                 .map_err(|e| err("controller.stiffness_lag_s", e))?;
         }
         let s = &self.sweep;
+        repeated("sweep.mass_kg", &s.mass_kg)?;
+        repeated("sweep.course", &s.course)?;
+        if let Seeds::List(seeds) = &s.seed {
+            repeated("sweep.seed", seeds)?;
+        }
+        repeated("outputs.rrd_seeds", &self.outputs.rrd_seeds)?;
         if s.mass_kg.is_empty() {
             return Err((
                 "sweep.mass_kg".into(),

@@ -1,0 +1,5 @@
+# kind: error
+# expect: "course1" repeats sweep.course[0]
+name: m
+sweep:
+  course: [course1, course2, course1]

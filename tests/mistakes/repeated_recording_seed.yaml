@@ -1,0 +1,5 @@
+# kind: error
+# expect: 0 repeats outputs.rrd_seeds[0]
+name: m
+outputs:
+  rrd_seeds: [0, 0]
