@@ -1337,23 +1337,29 @@ impl Experiment {
             }
         }
         let speeds = e.speeds_kmh.len().max(1);
-        let runs = e.estimators.len()
-            * e.sensors().len()
-            * e.loops().len()
-            * speeds
-            * self.estimation_masses().len()
-            * courses.len()
-            * self.estimation_seeds().len();
-        if runs > estimation::MAX_RUNS {
+        // Counted, not listed: a seed range is checked before any list of
+        // it is built (`{count: 1e12}` would be 8 TB).
+        let seeds = e.seeds.as_ref().unwrap_or(&self.sweep.seed).count();
+        let runs = [
+            e.estimators.len(),
+            e.sensors().len(),
+            e.loops().len(),
+            speeds,
+            self.estimation_masses().len(),
+            courses.len(),
+        ]
+        .iter()
+        .fold(seeds as f64, |n, &k| n * k as f64);
+        if runs > estimation::MAX_RUNS as f64 {
             return Err((
                 "estimation.estimators".into(),
                 format!(
-                    "{runs} estimation runs (estimators × sensors × loops × speeds × masses × courses × seeds): the limit is {}; split the study",
+                    "{runs:.0} estimation runs (estimators × sensors × loops × speeds × masses × courses × seeds): the limit is {}; split the study",
                     estimation::MAX_RUNS
                 ),
             ));
         }
-        if self.estimation_seeds().is_empty() {
+        if seeds == 0 {
             return Err((
                 "estimation.seeds".into(),
                 "no seeds: give at least one, e.g. {count: 4}".into(),
