@@ -897,6 +897,25 @@ impl Experiment {
         hw.decimation(self.simulation.dt_s)
             .map_err(|e| err("controllers.hardware.control_rate_hz".into(), e))?;
         let laws = self.controller_laws()?;
+        // Settling that leaves no sample of some course would write an
+        // empty comparison table.
+        let settle = c.metrics.settle_s;
+        if !laws.is_empty() && settle > 0.0 {
+            for name in &self.sweep.course {
+                let Some(segs) = self.courses.get(name) else {
+                    continue;
+                };
+                let total: f64 = segs.iter().map(|s| s.duration_s).sum();
+                if settle >= total {
+                    return Err((
+                        "controllers.metrics.settle_s".into(),
+                        format!(
+                            "{settle} s: course {name:?} lasts {total} s, so no sample would be left to measure and controllers.parquet would have no rows; give a settling time shorter than every course the controllers run on"
+                        ),
+                    ));
+                }
+            }
+        }
         // The laws run on the linear quarter car alone: a vehicle model or a
         // spring they cannot drive is refused rather than silently replaced
         // by the quarter car.

@@ -260,11 +260,15 @@ impl PneumaticSpec {
                 ),
             ));
         }
-        stages::error::positive(
+        // Bounded: one switch's transient is seconds; an hour is far past
+        // any, and keeps the transition's samples countable.
+        stages::error::within(
             "transition duration",
             "transition_duration_s",
             self.transition_duration_s,
             "s",
+            1e-3,
+            3600.0,
         )
         .map_err(|e| ("pneumatic.transition_duration_s".into(), e.to_string()))?;
         stages::error::within(
@@ -276,6 +280,16 @@ impl PneumaticSpec {
             0.1 * self.transition_duration_s,
         )
         .map_err(|e| ("pneumatic.transition_dt_s".into(), e.to_string()))?;
+        let samples = self.transition_duration_s / self.transition_dt_s;
+        if samples > 1e7 {
+            return Err((
+                "pneumatic.transition_dt_s".into(),
+                format!(
+                    "{} s over {} s is {samples:.0} samples per transition: at most 10,000,000; give a coarser step or a shorter transition_duration_s",
+                    self.transition_dt_s, self.transition_duration_s
+                ),
+            ));
+        }
         if !(self.pressure_sensor_sd_pa.is_finite() && self.pressure_sensor_sd_pa >= 0.0) {
             return Err((
                 "pneumatic.pressure_sensor_sd_pa".into(),
