@@ -213,11 +213,13 @@ test: pydeps
 ## The tests that need what a plain machine lacks: the Slurm executor's
 ## (a one-node cluster, `make slurm-up`), the report in headless Chromium
 ## (`make browserdeps`) and a recording in the pinned rerun viewer under
-## Xvfb (`make viewerdeps`). Each fails when what it needs is missing.
+## Xvfb (`make viewerdeps`); and the lake's own Python-reader test (polars,
+## pandas, pyarrow: `make pydeps`). Each fails when what it needs is missing.
 .PHONY: test-external
 test-external: pydeps
 	$(CARGO) test $(CARGO_FLAGS) --test tests -- --ignored slurm:: report_html_renders_in_chromium \
 	  recording_draws_in_the_rerun_viewer
+	$(CARGO) test $(CARGO_FLAGS) --lib -- --ignored python_reader
 
 ## A one-node Slurm cluster on this machine (root; no systemd), for the
 ## Slurm executor and its tests; state in $SUSPLAB_SLURM_DIR (/tmp/susplab-slurm).
