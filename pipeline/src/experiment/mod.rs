@@ -716,13 +716,16 @@ impl Seeds {
 
 /// Refuses the second of two equal entries of the list at `path` (an
 /// expanded list with a repeat would make one node twice), naming both
-/// positions.
-fn repeated<T: PartialEq + std::fmt::Debug>(
+/// positions. One pass with a map of the entries seen, so a long list costs
+/// linear time; `key` gives an entry's identity (an `f64` by its bits).
+fn repeated<T: std::fmt::Debug, K: std::hash::Hash + Eq>(
     path: &str,
     items: &[T],
+    key: impl Fn(&T) -> K,
 ) -> Result<(), (String, String)> {
+    let mut seen = std::collections::HashMap::with_capacity(items.len());
     for (j, b) in items.iter().enumerate() {
-        if let Some(i) = items[..j].iter().position(|a| a == b) {
+        if let Some(i) = seen.insert(key(b), j) {
             return Err((
                 format!("{path}[{j}]"),
                 format!(
@@ -938,7 +941,7 @@ impl Experiment {
             }
         }
         if let Some(ms) = &self.controllers.mass_kg {
-            repeated("controllers.mass_kg", ms)?;
+            repeated("controllers.mass_kg", ms, |m| m.to_bits())?;
         }
         for (i, m) in self.controller_masses().iter().enumerate() {
             if !self.sweep.mass_kg.contains(m) {
@@ -1193,12 +1196,12 @@ impl Experiment {
                 .map_err(|e| err("controller.stiffness_lag_s", e))?;
         }
         let s = &self.sweep;
-        repeated("sweep.mass_kg", &s.mass_kg)?;
-        repeated("sweep.course", &s.course)?;
+        repeated("sweep.mass_kg", &s.mass_kg, |m| m.to_bits())?;
+        repeated("sweep.course", &s.course, String::clone)?;
         if let Seeds::List(seeds) = &s.seed {
-            repeated("sweep.seed", seeds)?;
+            repeated("sweep.seed", seeds, |&x| x)?;
         }
-        repeated("outputs.rrd_seeds", &self.outputs.rrd_seeds)?;
+        repeated("outputs.rrd_seeds", &self.outputs.rrd_seeds, |&x| x)?;
         if s.mass_kg.is_empty() {
             return Err((
                 "sweep.mass_kg".into(),
