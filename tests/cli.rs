@@ -95,6 +95,15 @@ fn metrics_rejects_bad_input() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--frobnicate"));
     assert_eq!(stderr(&o).trim().lines().count(), 1, "{}", stderr(&o));
+    // A near miss keeps clap's suggestion, still on one line.
+    let o = bin()
+        .args(["run", "--job", "2", "x.yaml"])
+        .output()
+        .unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("'--job'") && e.contains("'--jobs'"), "{e}");
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
 }
 
 /// A run whose results no real car would give (a class-H-and-beyond road

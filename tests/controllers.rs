@@ -482,3 +482,68 @@ fn thesis_and_laws_share_one_controllers_table() {
     );
     assert_eq!(e.trim_end().lines().count(), 1, "{e}");
 }
+
+/// `compare` on two variants of a sweep of an experiment with a
+/// `controllers:` section: the paired table, each law against the
+/// baseline entry named in the run (read from its manifest), and each
+/// side's mean improvement equal to the `improvement_pct` of that
+/// variant's `controllers.parquet` (the same per-seed formula, printed to
+/// 0.1 %).
+#[test]
+fn compare_pairs_two_variants_of_a_controllers_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "cs.yaml", |t| {
+        t.replace("name: quick", "name: csweep")
+            .replace("seed: [0, 1]", "seed: [0, 1, 2]\n  names: [soft, stiff]\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 190000]")
+            + "targets: [controllers]\ncontrollers:\n  baseline: base\n  metrics: {settle_s: 5}\n  laws:\n    - {name: base, law: passive, cs_ns_per_m: 3000}\n    - {name: sky, law: skyhook_on_off}\n"
+    });
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cmp = run_in(
+        dir.path(),
+        &[
+            "compare",
+            "csweep/soft",
+            "csweep/stiff",
+            "--metric",
+            "sprung_accel_rms",
+        ],
+    );
+    let text = String::from_utf8_lossy(&cmp.stdout).into_owned();
+    assert!(cmp.status.success(), "{}", stderr(&cmp));
+    assert!(text.contains("entry `base`"), "{text}");
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("| sky | 504.5 | short | sprung_accel_rms |"))
+        .unwrap_or_else(|| panic!("no skyhook row: {text}"));
+    assert!(row.ends_with("| paired |"), "{row}");
+    assert!(
+        !text.contains("| base |"),
+        "the baseline is not compared with itself: {text}"
+    );
+    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+    for (variant, cell) in [("soft", cells[5]), ("stiff", cells[6])] {
+        let shown: f64 = cell.split_whitespace().next().unwrap().parse().unwrap();
+        let (t, _, _) = Lake::read_path(
+            &dir.path()
+                .join("data/experiments/csweep")
+                .join(variant)
+                .join("controllers.parquet"),
+        )
+        .unwrap();
+        let (c, p, m, imp) = (
+            t.strs("controller").unwrap(),
+            t.strs("part").unwrap(),
+            t.strs("metric").unwrap(),
+            t.opt_f64s("improvement_pct").unwrap(),
+        );
+        let i = (0..t.num_rows())
+            .find(|&i| c[i] == "sky" && p[i] == "whole" && m[i] == "sprung_accel_rms")
+            .unwrap();
+        let want = imp[i].unwrap();
+        assert!(
+            (shown - want).abs() <= 0.051,
+            "{variant}: {shown} against {want}"
+        );
+    }
+}

@@ -236,16 +236,14 @@ pub fn main_with(args: impl IntoIterator<Item = String>) -> ExitCode {
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) if e.use_stderr() => {
-            // One line, like every other input error: clap's first line
-            // names the argument; the usage is a --help away.
+            // One line, like every other input error: clap's first
+            // paragraph names the argument, its `tip:` lines suggest the
+            // nearest one (`--job` → `--jobs`); the usage is a --help away.
             let text = e.render().to_string();
-            let first: Vec<&str> = text
-                .lines()
-                .map(str::trim)
-                .skip_while(|l| l.is_empty())
-                .take_while(|l| !l.is_empty())
-                .collect();
-            eprintln!("{} (see `susplab --help`)", first.join(" "));
+            let mut lines = text.lines().map(str::trim).skip_while(|l| l.is_empty());
+            let mut one: Vec<&str> = lines.by_ref().take_while(|l| !l.is_empty()).collect();
+            one.extend(lines.filter(|l| l.starts_with("tip:")));
+            eprintln!("{} (see `susplab --help`)", one.join("; "));
             return ExitCode::from(2);
         }
         Err(e) => {
@@ -709,14 +707,7 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
                 metric
             };
             let rows = crate::compare::compare(&sa, &sb, &metrics, &part);
-            print!(
-                "{}",
-                crate::compare::markdown(
-                    &da.display().to_string(),
-                    &db.display().to_string(),
-                    &rows
-                )
-            );
+            print!("{}", crate::compare::markdown(&sa, &sb, &rows));
             Ok(())
         }
         Command::Verify => {

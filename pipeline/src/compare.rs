@@ -41,6 +41,8 @@ type Key = (String, u64, String, String, String);
 pub struct Side {
     /// Folder read.
     pub dir: PathBuf,
+    /// The baseline entry of its `controllers:` section, if it has one.
+    pub baseline: Option<String>,
     /// Per-seed improvements.
     pub runs: BTreeMap<Key, BTreeMap<i64, (f64, Option<String>)>>,
 }
@@ -69,6 +71,47 @@ fn road_key(dir: &Path, course: &str, seed: i64) -> Option<String> {
     let link = dir.join("road").join(format!("{course}_s{seed}.parquet"));
     let target = std::fs::read_link(&link).ok()?;
     Some(target.file_stem()?.to_string_lossy().into_owned())
+}
+
+/// The baseline entry of the `controllers` node that published into `dir`
+/// (`data/experiments/<name>` or a sweep variant's folder below it), read
+/// from the run's `manifest.json`: the node `controllers`, or
+/// `controllers/<variant>` for a variant, holds it in its parameters.
+fn controllers_baseline(dir: &Path) -> Result<String, String> {
+    let (manifest, node) = if dir.join("manifest.json").is_file() {
+        (dir.join("manifest.json"), "controllers".to_string())
+    } else {
+        let variant = dir
+            .file_name()
+            .map(|v| v.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let parent = dir.parent().unwrap_or(Path::new(""));
+        (
+            parent.join("manifest.json"),
+            format!("controllers/{variant}"),
+        )
+    };
+    let text = std::fs::read_to_string(&manifest).map_err(|e| {
+        format!(
+            "{}: {e}: the run's manifest names the controllers' baseline; run the experiment first",
+            manifest.display()
+        )
+    })?;
+    let json: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| format!("{}: not a manifest: {e}", manifest.display()))?;
+    json.get("nodes")
+        .and_then(|n| n.get(&node))
+        .and_then(|n| n.get("params"))
+        .and_then(|p| p.get("baseline"))
+        .and_then(|b| b.as_str())
+        .map(str::to_string)
+        .ok_or_else(|| {
+            format!(
+                "{}: no node `{node}` with a baseline: is {} the folder of a run with a `controllers:` section?",
+                manifest.display(),
+                dir.display()
+            )
+        })
 }
 
 impl Side {
@@ -120,12 +163,8 @@ impl Side {
         // Every control law against the baseline law.
         let runs = parquet_files(&dir.join("control_run"));
         if !runs.is_empty() {
-            let summary = read(&dir.join("controllers.parquet"))?;
-            let baseline = summary
-                .strs("baseline")
-                .ok()
-                .and_then(|b| b.first().cloned())
-                .ok_or_else(|| format!("{}: no baseline column", dir.display()))?;
+            let baseline = controllers_baseline(dir)?;
+            side.baseline = Some(baseline.clone());
             // (controller, mass, course, seed, part, metric) → value
             let mut vals: BTreeMap<(String, u64, String, i64, String, String), f64> =
                 BTreeMap::new();
@@ -288,9 +327,14 @@ pub fn compare(a: &Side, b: &Side, metrics: &[String], part: &str) -> Vec<Row> {
 }
 
 /// The rows as a Markdown table with a header naming both sides.
-pub fn markdown(a_name: &str, b_name: &str, rows: &[Row]) -> String {
+pub fn markdown(a: &Side, b: &Side, rows: &[Row]) -> String {
+    let name = |s: &Side| match &s.baseline {
+        Some(b) => format!("{} (the laws' baseline: entry `{b}`)", s.dir.display()),
+        None => s.dir.display().to_string(),
+    };
+    let (a_name, b_name) = (name(a), name(b));
     let mut s = format!(
-        "Improvement over the passive baseline [%], mean over seeds [95 % interval]; B − A paired seed by seed where both ran the same roads.\n\nA = {a_name}, B = {b_name}\n\n| controller | mass [kg] | course | metric | A | B | B − A | |\n|---|---:|---|---|---:|---:|---:|---|\n"
+        "Improvement over the baseline [%] (the thesis controller's over the passive car; each control law's over its side's baseline entry), mean over seeds [95 % interval]; B − A paired seed by seed where both ran the same roads.\n\nA = {a_name}, B = {b_name}\n\n| controller | mass [kg] | course | metric | A | B | B − A | |\n|---|---:|---|---|---:|---:|---:|---|\n"
     );
     for r in rows {
         let d = if r.diff.1.is_finite() {
@@ -369,6 +413,6 @@ mod tests {
         let m = vec!["sprung_accel_rms".to_string()];
         let r = &compare(&a, &a, &m, "whole")[0];
         assert!(!r.paired);
-        assert!(markdown("a", "b", std::slice::from_ref(r)).contains("n=1, no interval"));
+        assert!(markdown(&a, &a, std::slice::from_ref(r)).contains("n=1, no interval"));
     }
 }

@@ -20,8 +20,15 @@ pub struct Index {
 }
 
 enum Frame {
-    Map { path: String, key: Option<String> },
-    Seq { path: String, next: usize },
+    Map {
+        path: String,
+        key: Option<String>,
+        first: bool,
+    },
+    Seq {
+        path: String,
+        next: usize,
+    },
 }
 
 #[derive(Default)]
@@ -42,6 +49,12 @@ impl Builder {
     /// The path of the node starting now, and records its position if it
     /// is a sequence item; for a mapping key, records the key and returns
     /// `None` (keys are not nodes of their own here).
+    ///
+    /// A list item that is a mapping is reported where its first key is:
+    /// the parser marks a block mapping's start after that key. Events come
+    /// in document order, so the first key is the earliest position below
+    /// the item, and the item's position is corrected when that key is
+    /// seen (one lookup per mapping: linear in the document's length).
     fn node_path(&mut self, scalar: Option<&str>, mark: Marker) -> Option<String> {
         let pos = (mark.line(), mark.col() + 1);
         match self.stack.last_mut() {
@@ -52,12 +65,18 @@ impl Builder {
                 self.at.entry(p.clone()).or_insert(pos);
                 Some(p)
             }
-            Some(Frame::Map { path, key }) => match key.take() {
+            Some(Frame::Map { path, key, first }) => match key.take() {
                 Some(k) => Some(join(path, &k)),
                 None => {
                     // This scalar is a key.
                     let k = scalar.unwrap_or("").to_string();
                     self.at.entry(join(path, &k)).or_insert(pos);
+                    if std::mem::take(first)
+                        && path.ends_with(']')
+                        && let Some(item) = self.at.get_mut(path.as_str())
+                    {
+                        *item = (*item).min(pos);
+                    }
                     *key = Some(k);
                     None
                 }
@@ -77,7 +96,11 @@ impl MarkedEventReceiver for Builder {
             }
             Event::MappingStart(..) => {
                 let path = self.node_path(None, mark).unwrap_or_default();
-                self.stack.push(Frame::Map { path, key: None });
+                self.stack.push(Frame::Map {
+                    path,
+                    key: None,
+                    first: true,
+                });
             }
             Event::SequenceStart(..) => {
                 let path = self.node_path(None, mark).unwrap_or_default();
@@ -98,23 +121,7 @@ impl Index {
         let mut b = Builder::default();
         let mut parser = Parser::new_from_str(text);
         let _ = parser.load(&mut b, false);
-        // A list item that is a mapping is reported where its first key is
-        // (the parser marks a block mapping's start after that key).
-        let mut at = b.at.clone();
-        for (p, pos) in at.iter_mut() {
-            if p.ends_with(']') {
-                let prefix = format!("{p}.");
-                if let Some(first) =
-                    b.at.iter()
-                        .filter(|(q, _)| q.starts_with(&prefix))
-                        .map(|(_, v)| *v)
-                        .min()
-                {
-                    *pos = (*pos).min(first);
-                }
-            }
-        }
-        Self { at }
+        Self { at: b.at }
     }
 
     /// The position of `path`, or of its nearest ancestor present in the
@@ -153,6 +160,35 @@ mod tests {
         assert_eq!(ix.locate("courses.c1[0].speed_kmh"), Some((11, 20)));
         assert_eq!(ix.locate("courses.c1[1].speed_kmh"), Some((13, 7)));
         assert_eq!(ix.locate("courses.c1[1]"), Some((12, 7)));
+    }
+
+    /// A long list of mappings: every item is found at its first key, in
+    /// one pass (the index was quadratic in the list's length: 200,000
+    /// items took minutes).
+    #[test]
+    fn long_lists_are_indexed_item_by_item() {
+        let n = 50_000;
+        let mut doc = String::from("courses:\n  c:\n");
+        for i in 0..n {
+            doc.push_str(&format!(
+                "    - {{s0: {i}, speed_kmh: 1}}\n    -\n      s0: {i}\n"
+            ));
+        }
+        let ix = Index::new(&doc);
+        for i in [0, 1, n / 2, n - 1] {
+            assert_eq!(
+                ix.locate(&format!("courses.c[{}]", 2 * i)),
+                Some((3 + 3 * i, 7))
+            );
+            assert_eq!(
+                ix.locate(&format!("courses.c[{}]", 2 * i + 1)),
+                Some((5 + 3 * i, 7))
+            );
+            assert_eq!(
+                ix.locate(&format!("courses.c[{}].s0", 2 * i + 1)),
+                Some((5 + 3 * i, 7))
+            );
+        }
     }
 
     #[test]
