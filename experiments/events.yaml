@@ -60,3 +60,8 @@ controllers:
     - {name: wide_add, law: add, damper_ns_per_m: [300, 4500]}
     - {name: wide_sh_add, law: sh_add, crossover_hz: 1.5, damper_ns_per_m: [300, 4500]}
     - {name: wide_clipped_lqr, law: clipped_lqr, lqr: {q_accel: 1, q_tire: 1.0e5, q_stroke: 0, r: 1.0e-6}, damper_ns_per_m: [300, 4500]}
+acknowledge:
+  - field: thresholds.speed_kmh
+    reason: the lookup table is the thesis controller as the thesis tuned it (thresholds derived at 100 km/h on random road); here it drives events at 10-72 km/h, off the speed its thresholds were derived for, so its rows compare the thesis controller as built, not one tuned per event
+  - field: sweep.seed
+    reason: the events are deterministic profiles, so one seed gives their values exactly; only the mixed course has a random part, and its rows carry no interval

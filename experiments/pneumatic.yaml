@@ -48,3 +48,6 @@ pneumatic:
   # use, and one per load picked by the load estimate from the pressures.
   ga:
     volume_factor: 2.0
+acknowledge:
+  - field: design_space.ks_n_per_m
+    reason: the dead-volume sweep's ×2 spring is meant to be too soft for part of the thesis box; the study reports those designs as unreachable, which is one of its findings

@@ -21,3 +21,6 @@ sweep:
   seed: [0, 1]
 outputs:
   rrd_seeds: [0]
+acknowledge:
+  - field: sweep.seed
+    reason: a smoke test of every stage in seconds; its tables show means without intervals

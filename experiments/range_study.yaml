@@ -39,3 +39,6 @@ sweep:
     design_space.ks_n_per_m: [[17600, 35200], [17600, 35200], [12400, 49800]]
 outputs:
   rrd_seeds: [0]
+acknowledge:
+  - field: design_space.ks_n_per_m
+    reason: the wide_ks variant widens the stiffness range on purpose; its softest designs sag more than a real suspension's travel, which bounds what that variant's gains mean

@@ -42,3 +42,8 @@ estimation:
     - {name: thesis, kind: count_rule}
     - {name: rms_hd, kind: rms_corrected, hysteresis: 0.25, min_dwell_s: 10}
   check: {duration_s: 150, seeds: 2}
+acknowledge:
+  - field: thresholds.mass_kg
+    reason: as in the full study (road_estimation.yaml), the thresholds are derived at the thesis' middle mass, 504.5 kg; this reduced benchmark runs only the two outer masses, so both run off the derivation mass, as the full study's outer masses do
+  - field: sweep.seed
+    reason: the suite's reduced benchmark; the full study (road_estimation.yaml) runs enough seeds for intervals

@@ -197,7 +197,7 @@ fn show_status_and_gc() {
     );
     let o = run_in(dir.path(), &["status"]);
     assert!(
-        String::from_utf8_lossy(&o.stdout).contains("quick: complete: 17 nodes, 17 in the lake")
+        String::from_utf8_lossy(&o.stdout).contains("quick: complete: 18 nodes, 18 in the lake")
     );
     // An orphan is collected, referenced files are kept.
     let orphan = dir

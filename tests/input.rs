@@ -846,3 +846,90 @@ fn controllers_on_a_model_they_cannot_drive_are_refused() {
     ];
     assert_each_refused(dir.path(), cases);
 }
+
+/// Every shipped experiment passes `plan --strict`: its warnings are
+/// either absent or acknowledged in the file with a reason.
+#[test]
+fn every_shipped_experiment_passes_strict() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = files_below(&repo().join("experiments"), "yaml");
+    assert!(files.len() >= 18, "{}", files.len());
+    for f in files
+        .iter()
+        .filter(|f| !f.starts_with(repo().join("experiments/profiles")))
+    {
+        let o = run_in(dir.path(), &["plan", "--strict", f.to_str().unwrap()]);
+        assert!(o.status.success(), "{}: {}", f.display(), stderr(&o));
+    }
+}
+
+/// A warning is stored with the results and printed next to the tables it
+/// qualifies: `quick`'s two seeds, acknowledged in the file, are a row of
+/// `warnings.parquet` with the reason, a note above Tables 4-x (not above
+/// Table 3-1, which no seed qualifies) and a block quote in `report.html`.
+/// Without the acknowledgement `--strict` refuses the file and the row
+/// says so; an acknowledgement of a warning that does not come is itself
+/// warned about.
+#[test]
+fn warnings_are_stored_and_printed_next_to_their_tables() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = write_quick_variant(dir.path(), "quick.yaml", |t| t);
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/quick");
+    let (t, _, _) = Lake::read_path(&out.join("warnings.parquet")).unwrap();
+    assert_eq!(t.num_rows(), 1);
+    assert_eq!(t.strs("field").unwrap()[0], "sweep.seed");
+    assert_eq!(t.strs("scope").unwrap()[0], "runs");
+    assert!(t.bools("acknowledged").unwrap()[0]);
+    assert!(t.strs("reason").unwrap()[0].contains("smoke test"));
+    let md = std::fs::read_to_string(out.join("tables.md")).unwrap();
+    let section = |title: &str| {
+        let at = md.find(title).unwrap_or_else(|| panic!("no {title}"));
+        let rest = &md[at + title.len()..];
+        rest[..rest.find("\n## ").unwrap_or(rest.len())].to_string()
+    };
+    let note = "> *Warning, acknowledged:* `sweep.seed`: 2 road seed(s)";
+    assert!(section("## Tables 4-4..4-30").contains(note), "{md}");
+    assert!(!section("## Table 3-1").contains("> *Warning"), "{md}");
+    assert!(md.contains("*Warnings:* 1 about this experiment's input, 1 of them acknowledged"));
+    let page = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        page.contains(
+            "<blockquote class=\"warning\"><em>Warning, acknowledged:</em> <code>sweep.seed</code>"
+        ),
+        "no warning in report.html"
+    );
+    // Not acknowledged: refused under --strict, stored as such.
+    let bare = write_quick_variant(dir.path(), "bare.yaml", |t| {
+        let t = t.replace("name: quick", "name: bare");
+        t[..t.find("acknowledge:").unwrap()].to_string()
+    });
+    let o = run_in(dir.path(), &["plan", "--strict", bare.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("field `sweep.seed`: 2 road seed(s)"),
+        "{}",
+        stderr(&o)
+    );
+    let o = run_in(dir.path(), &["-q", "run", bare.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (t, _, _) =
+        Lake::read_path(&dir.path().join("data/experiments/bare/warnings.parquet")).unwrap();
+    assert_eq!(
+        (t.num_rows(), t.bools("acknowledged").unwrap()[0]),
+        (1, false)
+    );
+    // Three seeds: the acknowledgement has nothing left to acknowledge.
+    let stale = write_quick_variant(dir.path(), "stale.yaml", |t| {
+        t.replace("seed: [0, 1]", "seed: [0, 1, 2]")
+    });
+    let o = run_in(dir.path(), &["plan", "--strict", stale.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o)
+            .contains("field `acknowledge[0].field`: no warning of `sweep.seed` to acknowledge"),
+        "{}",
+        stderr(&o)
+    );
+}

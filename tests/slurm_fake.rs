@@ -171,7 +171,7 @@ fn slurm_fake_forgotten_jobs_are_decided_by_the_lake() {
     assert!(o.status.success(), "{}", stderr(&o));
     let rec = &records(&fake.data())[0];
     let jobs = rec["jobs"].as_array().unwrap();
-    assert_eq!(jobs.len(), 17, "{rec}");
+    assert_eq!(jobs.len(), 18, "{rec}");
     // The scheduler forgets every ended job; one node's output goes.
     fake.set("forget", Some(""));
     let victim = jobs.last().unwrap();
@@ -312,7 +312,7 @@ fn slurm_fake_failed_sbatch_cancels_the_queued_jobs() {
     let o = fake.run(&["run", "--executor", "slurm", e]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("17 of 17 node jobs succeeded"),
+        stderr(&o).contains("18 of 18 node jobs succeeded"),
         "{}",
         stderr(&o)
     );
@@ -342,7 +342,7 @@ fn slurm_fake_unanswering_scheduler_ends_the_wait_after_the_limit() {
     assert!(
         err.contains("the scheduler has not answered for 2 s")
             && err.contains("Unable to contact slurm controller")
-            && err.contains("18 of 18 jobs had not ended"),
+            && err.contains("19 of 19 jobs had not ended"),
         "{err}"
     );
     let rec = &records(&fake.data())[0];

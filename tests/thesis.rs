@@ -81,7 +81,8 @@ fn iso_roads_and_targets() {
             "controllers",
             "controllers_report",
             "html",
-            "road"
+            "road",
+            "warnings"
         ]
     );
     let page = std::fs::read_to_string(out.join("report.html")).unwrap();
@@ -374,7 +375,7 @@ fn a_field_sweep_shares_nodes_and_compares_paired() {
     assert!(plan.status.success(), "{}", stderr(&plan));
     assert!(
         text.contains("3 variants (sweep.fields)")
-            && text.contains("3 are shared by every variant"),
+            && text.contains("4 are shared by every variant"),
         "{text}"
     );
     let run = run_in(dir.path(), &["run", e]);

@@ -263,23 +263,54 @@ pub fn main_with(args: impl IntoIterator<Item = String>) -> ExitCode {
 /// Loads an experiment (the embedded default when none is named) and
 /// expands it; every error names the file, the field's position and the
 /// fix, before any stage runs.
-/// Loads as [`load_text`] and prints the plausibility warnings (errors with
-/// `strict`); returns them as lines for the manifest.
+/// Loads as [`load_text`] and prints the plausibility warnings of its
+/// `warnings` nodes (the values its reports print); under `strict` one not
+/// acknowledged in the file is an error. Returns them as lines for the
+/// manifest.
 fn load_checked(
     path: &Option<PathBuf>,
     strict: bool,
 ) -> Result<(Experiment, Dag, Vec<String>), Failure> {
     let (exp, dag, text, file) = load_text(path)?;
-    let lines: Vec<String> = exp
-        .warnings()
-        .into_iter()
-        .map(|(field, message)| ExperimentError::at(&file, &text, field, message).to_string())
-        .collect();
-    if strict && !lines.is_empty() {
+    let mut seen = std::collections::BTreeSet::new();
+    let mut open = vec![];
+    let mut lines = vec![];
+    let mut fields = vec![];
+    for node in dag.nodes.iter().filter(|n| n.stage.name == "warnings") {
+        let p: crate::nodes::warnings::Params = serde_json::from_value(node.params.clone())
+            .map_err(|e| Failure::run(format!("warnings node: {e}")))?;
+        for w in p.warnings {
+            if !seen.insert((w.field.clone(), w.message.clone())) {
+                continue;
+            }
+            fields.push(w.field.clone());
+            // A variant's own warning says which variant has it.
+            let message = if node.variant.is_empty() {
+                w.message.clone()
+            } else {
+                format!("variant `{}`: {}", node.variant, w.message)
+            };
+            let at = ExperimentError::at(&file, &text, w.field.clone(), message);
+            match &w.acknowledged {
+                Some(why) => lines.push(format!("{at} (acknowledged: {why})")),
+                None => {
+                    open.push(at.to_string());
+                    lines.push(at.to_string());
+                }
+            }
+        }
+    }
+    let fields: Vec<&str> = fields.iter().map(String::as_str).collect();
+    for (field, message) in exp.stale_acknowledgements(&fields) {
+        let at = ExperimentError::at(&file, &text, field, message).to_string();
+        open.push(at.clone());
+        lines.push(at);
+    }
+    if strict && !open.is_empty() {
         return Err(Failure::input(format!(
-            "{} (--strict: {} warning(s) in all)",
-            lines[0],
-            lines.len()
+            "{} (--strict: {} warning(s) not acknowledged in the file's `acknowledge:` in all)",
+            open[0],
+            open.len()
         )));
     }
     for l in &lines {

@@ -400,6 +400,21 @@ pub const FIELDS: &[Field] = &[
         "keep only these stages' nodes, what they read and their presentation (empty: every stage)",
     ),
     f(
+        "acknowledge",
+        "list",
+        "plausibility warnings the file expects: `--strict` accepts them and the reports print them with the reason (empty: none)",
+    ),
+    f(
+        "acknowledge[].field",
+        "field path",
+        "the field the warning names (`sweep.seed`); a list's name covers all its items",
+    ),
+    f(
+        "acknowledge[].reason",
+        "text",
+        "why the warning is intended; printed with it",
+    ),
+    f(
         "controllers",
         "section",
         "control laws compared on the sweep's roads, seed by seed, against a passive baseline",

@@ -301,6 +301,10 @@ mod tests {
             have.push(format!("vehicle_model.lookup.rear_lqr{p}"));
         }
         have.push("sweep.seed.start".into());
+        // Acknowledged warnings: none by default.
+        for p in ["acknowledge", "acknowledge[].field", "acknowledge[].reason"] {
+            have.push(p.into());
+        }
         // The field sweep is skipped when empty (every shipped experiment
         // but the studies); its entries are user paths.
         for p in ["sweep.fields", "sweep.mode", "sweep.names"] {

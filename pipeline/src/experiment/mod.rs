@@ -28,9 +28,11 @@ pub use controllers::{ControllerEntry, ControllersSpec, LawKind};
 pub mod pneumatic;
 pub mod preview;
 pub mod vehicle_model;
+pub mod warnings;
 use stages::laws::LawSpec;
 pub use variants::{SweepMode, Variant};
 pub use vehicle_model::VehicleModelSpec;
+pub use warnings::{Acknowledgement, Scope, Warning};
 
 /// A located problem with an experiment file.
 #[derive(Debug, Clone, PartialEq)]
@@ -151,6 +153,11 @@ pub struct Experiment {
     /// stage).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub targets: Vec<String>,
+    /// Plausibility warnings the file expects, each with its reason
+    /// ([`warnings`]): `--strict` accepts them and the reports print them
+    /// with the reason.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub acknowledge: Vec<Acknowledgement>,
     /// The variants of `sweep.fields`, expanded at load (empty without a
     /// field sweep); see [`variants`].
     #[serde(skip)]
@@ -1388,121 +1395,6 @@ impl Experiment {
             ));
         }
         Ok(())
-    }
-
-    /// Plausibility warnings: values that validate but that no real car of
-    /// the thesis' kind has, or settings that do not fit the sweep. Each is
-    /// `(field, message)`; `--strict` turns them into errors.
-    ///
-    /// | check | warned when |
-    /// |---|---|
-    /// | body natural frequency of the passive car | outside 0.7–2.5 Hz at a swept mass |
-    /// | static sag `m g / ks` | above 0.35 m at the softest design and the heaviest mass |
-    /// | tire against spring | tire stiffness below the stiffest design's |
-    /// | roughness `s0` | outside 1e-7 .. 1e-2 m³ (classes A..H span 1e-6 .. 6.6e-2) |
-    /// | sprung mass | outside 50 .. 20,000 kg; unsprung/sprung outside 0.02 .. 0.5 |
-    /// | thresholds | derived at a mass or speed the sweep never runs |
-    /// | seeds | fewer than 3 (no confidence interval) |
-    pub fn warnings(&self) -> Vec<(String, String)> {
-        use stages::vehicle::{QuarterCar, Suspension, Vehicle};
-        let mut w = vec![];
-        let v = &self.vehicle;
-        for (i, &m) in self.sweep.mass_kg.iter().enumerate() {
-            if let (Ok(car), Ok(s)) = (
-                Vehicle::new(m, v.unsprung_mass_kg, v.tire_stiffness_n_per_m),
-                Suspension::new(v.passive_ks_n_per_m, v.passive_cs_ns_per_m),
-            ) {
-                let f = QuarterCar::new(car, s).sprung_natural_frequency_hz();
-                if !(0.7..=2.5).contains(&f) {
-                    w.push((
-                        format!("sweep.mass_kg[{i}]"),
-                        format!("the passive car's body frequency at {m} kg is {f:.2} Hz, outside the 0.7–2.5 Hz of road vehicles"),
-                    ));
-                }
-            }
-            if !(50.0..=20_000.0).contains(&m) {
-                w.push((format!("sweep.mass_kg[{i}]"), format!("{m} kg is not the sprung mass of one corner of a road vehicle (50 .. 20,000 kg)")));
-            }
-            let ratio = v.unsprung_mass_kg / m;
-            if !(0.02..=0.5).contains(&ratio) {
-                w.push((
-                    "vehicle.unsprung_mass_kg".into(),
-                    format!(
-                        "unsprung/sprung mass ratio {ratio:.3} at {m} kg is outside 0.02 .. 0.5"
-                    ),
-                ));
-            }
-        }
-        let ks_min = self.design_space.ks_n_per_m[0];
-        if let Some(&m_max) = self.sweep.mass_kg.iter().max_by(|a, b| a.total_cmp(b)) {
-            let sag = m_max * 9.80665 / ks_min;
-            if sag > 0.35 {
-                w.push((
-                    "design_space.ks_n_per_m".into(),
-                    format!("the softest design ({ks_min} N/m) sags {sag:.2} m under {m_max} kg: more than a suspension's travel"),
-                ));
-            }
-        }
-        let ks_max = self.design_space.ks_n_per_m[1].max(v.passive_ks_n_per_m);
-        if v.tire_stiffness_n_per_m < ks_max {
-            w.push((
-                "vehicle.tire_stiffness_n_per_m".into(),
-                format!("the tire ({} N/m) is softer than the stiffest spring ({ks_max} N/m); tires are 5–10 times stiffer", v.tire_stiffness_n_per_m),
-            ));
-        }
-        for (name, segs) in &self.courses {
-            for (i, seg) in segs.iter().enumerate() {
-                for m in seg.profile.iter().flat_map(|p| &p.warnings) {
-                    w.push((format!("courses.{name}[{i}].file"), m.clone()));
-                }
-                if seg.event.is_none() && seg.gd_n0.is_none() && !(1e-7..=1e-2).contains(&seg.s0) {
-                    w.push((
-                        format!("courses.{name}[{i}].s0"),
-                        format!("s0 = {} m³ is outside 1e-7 .. 1e-2 m³ (class A's mean is 4e-6, H's 65536e-6)", seg.s0),
-                    ));
-                }
-            }
-        }
-        let t = &self.thresholds;
-        if t.source == ThresholdSource::Model && !self.sweep.mass_kg.contains(&t.mass_kg) {
-            w.push((
-                "thresholds.mass_kg".into(),
-                format!(
-                    "thresholds are derived at {} kg, a mass the sweep never runs ({:?} kg)",
-                    t.mass_kg, self.sweep.mass_kg
-                ),
-            ));
-        }
-        let speeds: Vec<f64> = self
-            .sweep
-            .course
-            .iter()
-            .filter_map(|c| self.courses.get(c))
-            .flatten()
-            .map(|s| s.speed_kmh)
-            .collect();
-        if t.source == ThresholdSource::Model
-            && !speeds.is_empty()
-            && !speeds.contains(&t.speed_kmh)
-        {
-            w.push((
-                "thresholds.speed_kmh".into(),
-                format!(
-                    "thresholds are derived at {} km/h, a speed no swept course drives",
-                    t.speed_kmh
-                ),
-            ));
-        }
-        if self.sweep.seed.count() < 3 {
-            w.push((
-                "sweep.seed".into(),
-                format!("{} road seed(s): a Monte Carlo interval from fewer than 3 seeds says little (this is a smoke test)", self.sweep.seed.count()),
-            ));
-        }
-        if let Some(p) = &self.pneumatic {
-            w.extend(p.warnings(&self.sweep.mass_kg, self.design_space.ks_n_per_m));
-        }
-        w
     }
 
     /// The GA configuration.

@@ -8,7 +8,7 @@
 
 use super::common::nan_for_null;
 use crate::dag::{DagBuilder, Stage};
-use crate::experiment::Experiment;
+use crate::experiment::{Experiment, Scope};
 use crate::plot::{Figure, PALETTE, Panel, Series, Style};
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
 use crate::table::Table;
@@ -39,8 +39,9 @@ const SHOWN: [(&str, &str); 5] = [
 
 impl Stage for ControllersReport {
     const NAME: &'static str = "controllers_report";
-    // 2: the shared plot's legend margin follows its labels.
-    const VERSION: u32 = 2;
+    // 2: the shared plot's legend margin follows its labels. 3: the
+    // experiment's warnings first.
+    const VERSION: u32 = 3;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str =
         "controllers.md and a comfort / road-holding trade-off figure per course";
@@ -71,7 +72,9 @@ impl Stage for ControllersReport {
             experiment: exp.name.clone(),
             passive,
         };
-        dag.add::<ControllersReport>("", &p, vec![("controllers".into(), c)])?;
+        let mut inputs = vec![("controllers".into(), c)];
+        inputs.extend(super::warnings::input(dag));
+        dag.add::<ControllersReport>("", &p, inputs)?;
         Ok(())
     }
 
@@ -97,7 +100,9 @@ impl Stage for ControllersReport {
             .push("improvement of comfort and road holding per law and course".into());
         index.2.push(head.len() as i64);
         out.sides.push(("headline.md".into(), Side::Text(head)));
-        let md = markdown(&p, &rows);
+        let warned = super::warnings::header(inputs)?
+            + &super::warnings::notes(inputs, &[Scope::Thresholds, Scope::Runs])?;
+        let md = markdown(&p, &rows, &warned);
         index.0.push("controllers.md".into());
         index.1.push("improvements over the baseline".into());
         index.2.push(md.len() as i64);
@@ -311,9 +316,10 @@ pub fn section(t: &Table) -> Result<String, NodeError> {
 }
 
 /// `controllers.md`: per (course, mass), one line per controller.
-fn markdown(p: &Params, rows: &Rows) -> String {
+/// `warned`: the experiment's warnings that qualify it, printed first.
+fn markdown(p: &Params, rows: &Rows, warned: &str) -> String {
     format!(
-        "# {}: controllers against the baseline\n\n{}",
+        "# {}: controllers against the baseline\n\n{warned}{}",
         p.experiment,
         body(rows)
     )

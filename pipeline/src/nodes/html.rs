@@ -85,7 +85,8 @@ pub const PAGE: &str = "report.html";
 impl Stage for Html {
     const NAME: &'static str = "html";
     // 2: its list of items names the objective maps, improvement and road-PSD figures.
-    const VERSION: u32 = 2;
+    // 3: block quotes (the reports' warnings) and `code` spans.
+    const VERSION: u32 = 3;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str =
         "report.html: tables, figures, YAML, files and provenance in one page";
@@ -234,6 +235,28 @@ pub fn escape(s: &str) -> String {
 
 /// Escapes `s` and turns `*text*` into `<em>text</em>`.
 fn inline(s: &str) -> String {
+    // `code` spans first: their text is shown as it is.
+    let spans: Vec<&str> = s.split('`').collect();
+    if spans.len() >= 3 {
+        let paired = (spans.len() - 1) / 2 * 2;
+        let mut out = String::new();
+        for (i, part) in spans.iter().enumerate() {
+            if i % 2 == 1 && i <= paired {
+                let _ = write!(out, "<code>{}</code>", escape(part));
+            } else {
+                if i > paired {
+                    out.push('`');
+                }
+                out.push_str(&emphasis(part));
+            }
+        }
+        return out;
+    }
+    emphasis(s)
+}
+
+/// `*emphasis*` of escaped text.
+fn emphasis(s: &str) -> String {
     let e = escape(s);
     let mut out = String::with_capacity(e.len());
     let mut parts = e.split('*');
@@ -354,6 +377,14 @@ pub fn markdown_to_html(md: &str, shift: usize) -> String {
                 slug(text),
                 inline(text)
             );
+        } else if let Some(quote) = l.trim_start().strip_prefix("> ") {
+            // A block quote: the reports' warnings, one per line.
+            flush(&mut para, &mut out);
+            let _ = writeln!(
+                out,
+                "<blockquote class=\"warning\">{}</blockquote>",
+                inline(quote)
+            );
         } else if l.trim().is_empty() {
             flush(&mut para, &mut out);
         } else {
@@ -393,6 +424,7 @@ const STYLE: &str = r#"
 body{font-family:sans-serif;margin:0 auto;max-width:1200px;padding:0 16px 48px;color:#222;line-height:1.4}
 h1{margin-top:24px}h2{border-bottom:1px solid #ccc;padding-bottom:4px;margin-top:36px}
 nav a{margin-right:12px}
+blockquote.warning{margin:8px 0;padding:6px 10px;border-left:4px solid #c80;background:#fff6e5}
 pre{background:#f6f6f6;padding:8px;overflow:auto;max-height:420px;font-size:12px}
 .scroll{overflow-x:auto}
 table{border-collapse:collapse;margin:8px 0 16px;font-size:13px}

@@ -100,6 +100,7 @@ pub mod selection;
 pub mod tables;
 pub mod thresholds;
 pub mod variants;
+pub mod warnings;
 
 use crate::dag::{Dag, DagBuilder};
 use crate::dag::{StageEntry, entry};
@@ -107,7 +108,7 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 43] = [
+pub static STAGES: [StageEntry; 44] = [
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -138,6 +139,7 @@ pub static STAGES: [StageEntry; 43] = [
     entry::<estimation_check::EstimationCheck>(),
     entry::<robust_pareto::RobustPareto>(),
     entry::<robust_evaluate::RobustEvaluate>(),
+    entry::<warnings::Warnings>(),
     entry::<figures::Figures>(),
     entry::<record::Record>(),
     entry::<report::Report>(),
@@ -479,6 +481,7 @@ mod tests {
                 "road",
                 "control_run",
                 "controllers",
+                "warnings",
                 "controllers_report",
                 "control_record",
                 "html"
@@ -586,7 +589,7 @@ mod tests {
             ),
             (
                 "report",
-                "c65bd642f7d424b5ccf88fb3d7024172f4fb285de4f8211e9283d1d540a04d80",
+                "bdf8bba3e9ba62a26624b453cdccb5e0fc372aefb1af597afe14aba0c86200a7",
             ),
         ];
         let got: Vec<(String, String)> = pinned

@@ -1,11 +1,15 @@
 //! `tables.md`: every table in the thesis' numbering, rendered from the
-//! run's own lake tables, with published values in labelled columns. A
+//! run's own lake tables, with published values in labelled columns, and
+//! the experiment's warnings (the `warnings` table) above the tables they
+//! qualify. A
 //! presentation stage: nothing reads it but a person.
 
 use super::common::{mass_tag, nan_for_null};
 use super::invariance::per_mass;
+use super::warnings;
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
+use crate::experiment::Scope;
 use crate::published;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
 use crate::table::Table;
@@ -37,8 +41,9 @@ pub struct Params {
 impl Stage for Report {
     const NAME: &'static str = "report";
     // 2: Tables 4-x in the thesis' layout. 3: means only below three seeds.
-    // 4: published cells their own row contradicts are marked.
-    const VERSION: u32 = 4;
+    // 4: published cells their own row contradicts are marked. 5: the
+    // experiment's warnings next to the tables they qualify.
+    const VERSION: u32 = 5;
     const KIND: Kind = Kind::Presentation;
     const ABOUT: &'static str = "tables.md: every table in the thesis' numbering";
     const COLUMNS: &'static [(&'static str, &'static str)] =
@@ -65,6 +70,7 @@ impl Stage for Report {
         if let Some(c) = dag.find("controllers", "") {
             inputs.push(("controllers".into(), c));
         }
+        inputs.extend(warnings::input(dag));
         inputs.extend(per_mass(dag, exp, "extremes"));
         inputs.extend(per_mass(dag, exp, "ga_quality"));
         let p = Params {
@@ -107,12 +113,14 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
             "**Not the thesis' car:** {why}, so Tables 4-x show none; the published columns of Tables 3-x describe the thesis' car, not this one.\n"
         );
     }
+    md.push_str(&warnings::header(inputs)?);
 
     // Table 3-1.
     let _ = writeln!(
         md,
         "## Table 3-1 – Design values at each objective's extremes\n"
     );
+    md.push_str(&warnings::notes(inputs, &[Scope::Designs])?);
     let _ = writeln!(
         md,
         "| mass (kg) | objective | extreme | value | ks (N/m) | cs (N·s/m) |\n|---|---|---|---|---|---|"
@@ -198,6 +206,7 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         md,
         "\n## Tables 3-3..3-6 – Selected designs and normalised objectives\n"
     );
+    md.push_str(&warnings::notes(inputs, &[Scope::Designs])?);
     let _ = writeln!(
         md,
         "| scope | mass (kg) | class | ks | cs | comfort | rattle | handling | nat. freq. | published ks | published cs |\n|---|---|---|---|---|---|---|---|---|---|---|"
@@ -240,6 +249,7 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         md,
         "\n## Tables 3-7 and 3-8 – Unsprung RMS acceleration and thresholds (m/s²)\n"
     );
+    md.push_str(&warnings::notes(inputs, &[Scope::Thresholds])?);
     let _ = writeln!(
         md,
         "| table | state | mass (kg) | road / boundary | model, class mean | model, class bound | used | published |\n|---|---|---|---|---|---|---|---|"
@@ -269,6 +279,7 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         md,
         "\n## Tables 4-4..4-30 – Passive against semi-active, Monte Carlo over road seeds\n"
     );
+    md.push_str(&warnings::notes(inputs, &[Scope::Thresholds, Scope::Runs])?);
     let (c, m, p, s, me) = (
         t4.strs("course")?,
         t4.f64s("mass_kg")?,
@@ -451,6 +462,7 @@ fn render(p: &Params, inputs: &Inputs) -> Result<Output, NodeError> {
         md,
         "## Controller behaviour (semi-active runs, over the road seeds)\n"
     );
+    md.push_str(&warnings::notes(inputs, &[Scope::Thresholds, Scope::Runs])?);
     let _ = writeln!(
         md,
         "State switches per part, and the time from a segment's start until the controller first holds the segment's own class state (A → 4 … D → 1; NaN: never).\n"
