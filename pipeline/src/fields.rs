@@ -1041,3 +1041,145 @@ pub fn generalise(path: &str) -> String {
     }
     out
 }
+
+/// A field's physical range: a value outside it is no vehicle's and no
+/// road's (most often a unit slip: a stiffness in kN/m, a mass in tonnes,
+/// a speed in m/s read as km/h), so it is an error at load, not a
+/// warning. The ranges are wide on purpose: the plausibility warnings
+/// ([`crate::experiment::warnings`]) flag what is merely unusual inside
+/// them.
+#[derive(Debug, Clone, Copy)]
+pub struct Range {
+    /// Field path as in [`FIELDS`] (a list's items share it).
+    pub path: &'static str,
+    /// Smallest accepted value, in the field's unit.
+    pub min: f64,
+    /// Largest accepted value.
+    pub max: f64,
+    /// The likely slip, said in the error.
+    pub hint: &'static str,
+}
+
+const fn r(path: &'static str, min: f64, max: f64, hint: &'static str) -> Range {
+    Range {
+        path,
+        min,
+        max,
+        hint,
+    }
+}
+
+const SPRUNG: &str = "a corner's sprung mass in kg (a mass in tonnes?)";
+const SPRING: &str = "a stiffness in N/m (a value in kN/m?)";
+const DAMPER: &str = "a damping rate in N·s/m (a value in kN·s/m?)";
+const SPEED: &str = "a speed in km/h (a value in m/s is 3.6 times smaller)";
+
+/// Every field with a physical range (module doc of [`Range`]).
+pub const RANGES: &[Range] = &[
+    r("sweep.mass_kg", 10.0, 100_000.0, SPRUNG),
+    r("thresholds.mass_kg", 10.0, 100_000.0, SPRUNG),
+    r("controllers.mass_kg", 10.0, 100_000.0, SPRUNG),
+    r("estimation.mass_kg", 10.0, 100_000.0, SPRUNG),
+    r("robust.mass_kg", 10.0, 100_000.0, SPRUNG),
+    r("pneumatic.ga.nominal_mass_kg", 10.0, 100_000.0, SPRUNG),
+    r(
+        "vehicle.unsprung_mass_kg",
+        1.0,
+        10_000.0,
+        "a wheel's mass in kg",
+    ),
+    r(
+        "vehicle_model.unsprung_mass_kg",
+        1.0,
+        10_000.0,
+        "a wheel's mass in kg",
+    ),
+    r(
+        "vehicle_model.sprung_mass_kg",
+        20.0,
+        400_000.0,
+        "a vehicle's sprung mass in kg (a mass in tonnes?)",
+    ),
+    r(
+        "vehicle_model.pitch_inertia_kg_m2",
+        1.0,
+        1.0e8,
+        "an inertia in kg·m²",
+    ),
+    r(
+        "vehicle_model.roll_inertia_kg_m2",
+        1.0,
+        1.0e8,
+        "an inertia in kg·m²",
+    ),
+    r(
+        "vehicle_model.wheelbase_m",
+        0.3,
+        30.0,
+        "a wheelbase in m (a value in mm or km?)",
+    ),
+    r(
+        "vehicle_model.track_m",
+        0.3,
+        10.0,
+        "a track width in m (a value in mm or km?)",
+    ),
+    r(
+        "vehicle.tire_stiffness_n_per_m",
+        1.0e4,
+        1.0e8,
+        "a tire's stiffness in N/m (a value in kN/m?)",
+    ),
+    r(
+        "vehicle_model.tire_stiffness_n_per_m",
+        1.0e4,
+        1.0e8,
+        "a tire's stiffness in N/m (a value in kN/m?)",
+    ),
+    r("vehicle.passive_ks_n_per_m", 500.0, 1.0e8, SPRING),
+    r("design_space.ks_n_per_m", 500.0, 1.0e8, SPRING),
+    r("controllers.ks_n_per_m", 500.0, 1.0e8, SPRING),
+    r("controllers.laws[].ks_n_per_m", 500.0, 1.0e8, SPRING),
+    r("vehicle.passive_cs_ns_per_m", 10.0, 1.0e6, DAMPER),
+    r("design_space.cs_ns_per_m", 10.0, 1.0e6, DAMPER),
+    r("controllers.damper_ns_per_m", 10.0, 1.0e6, DAMPER),
+    r("controllers.laws[].cs_ns_per_m", 10.0, 1.0e6, DAMPER),
+    r("controllers.laws[].damper_ns_per_m", 10.0, 1.0e6, DAMPER),
+    r("controllers.laws[].c_sky_ns_per_m", 0.0, 1.0e6, DAMPER),
+    r("controllers.laws[].gain_ns_per_m", 0.0, 1.0e6, DAMPER),
+    r(
+        "vehicle_model.lookup.rear_lqr.damper_ns_per_m",
+        10.0,
+        1.0e6,
+        DAMPER,
+    ),
+    r("objectives.speed_kmh", 1.0, 500.0, SPEED),
+    r("courses.<name>[].speed_kmh", 1.0, 500.0, SPEED),
+    r("thresholds.speed_kmh", 1.0, 500.0, SPEED),
+    r("estimation.speeds_kmh", 1.0, 500.0, SPEED),
+    r(
+        "pneumatic.air_temperature_k",
+        150.0,
+        500.0,
+        "a temperature in kelvin (a value in °C?)",
+    ),
+    r(
+        "pneumatic.p_ambient_pa",
+        1.0e3,
+        1.0e6,
+        "a pressure in Pa (a value in bar or kPa?)",
+    ),
+    r(
+        "pneumatic.p_supply_pa",
+        1.0e4,
+        1.0e8,
+        "a pressure in Pa (a value in bar or kPa?)",
+    ),
+];
+
+/// The physical range of the field at the generalised `path` (a list's
+/// items, `design_space.ks_n_per_m[]`, share their list's range).
+pub fn range(path: &str) -> Option<&'static Range> {
+    let own = path.strip_suffix("[]").unwrap_or(path);
+    RANGES.iter().find(|r| r.path == path || r.path == own)
+}

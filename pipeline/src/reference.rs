@@ -166,9 +166,18 @@ pub fn markdown() -> String {
         "# Experiment files\n\nGenerated from the schema by `susplab docs experiment` (a test keeps this file in step). An experiment is one YAML document; every field has a default (the thesis' setting), so a minimal file is `name: mine`. Unknown fields are errors with the nearest valid name suggested; every value is validated before anything runs, and an error names the file, the line and column, the field, the value and the allowed range.\n\n| field | unit | meaning |\n|---|---|---|"
     );
     for f in FIELDS {
+        let accepted = crate::fields::range(f.path)
+            .map(|r| {
+                format!(
+                    " (accepted: {} .. {}; outside it an error)",
+                    num(r.min),
+                    num(r.max)
+                )
+            })
+            .unwrap_or_default();
         let _ = writeln!(
             out,
-            "| `{}` | {} | {} |",
+            "| `{}` | {} | {}{accepted} |",
             f.path,
             f.unit,
             f.doc.replace('|', "\\|")
@@ -322,6 +331,22 @@ mod tests {
                 f.path
             );
             assert!(!f.unit.is_empty() && !f.doc.is_empty(), "{}", f.path);
+        }
+    }
+
+    /// Every physical range is of a documented field and printed with it;
+    /// the defaults are inside every range.
+    #[test]
+    fn every_range_is_of_a_documented_field() {
+        let md = markdown();
+        for r in crate::fields::RANGES {
+            assert!(FIELDS.iter().any(|f| f.path == r.path), "{}", r.path);
+            assert!(r.min < r.max, "{}", r.path);
+            let line = md
+                .lines()
+                .find(|l| l.starts_with(&format!("| `{}` |", r.path)))
+                .unwrap();
+            assert!(line.contains("(accepted: "), "{line}");
         }
     }
 

@@ -592,6 +592,17 @@ pub fn load_profile(s: &SegmentSpec, base: &Path) -> Result<Option<LoadedProfile
     })?;
     let p = MeasuredProfile::parse_csv(&text)
         .map_err(|e| format!("profile file {}: {e}", path.display()))?;
+    // A profile shorter than a metre is no road measurement: most likely
+    // its distances are in km (1000 times too short), refused here.
+    let d = p.distance();
+    let span = d.last().copied().unwrap_or(0.0) - d.first().copied().unwrap_or(0.0);
+    if span < 1.0 {
+        return Err(format!(
+            "profile file {} spans {span} m of road over {} samples: distances must be in metres (a file in km spans 1000 times less); convert the first column",
+            path.display(),
+            d.len()
+        ));
+    }
     let track = match s.track.unwrap_or(TrackKind::Left) {
         TrackKind::Left => Track::Left,
         TrackKind::Right => Track::Right,

@@ -817,6 +817,7 @@ impl Experiment {
             .and_then(|()| exp.resolve_segments())
             .and_then(|()| exp.controller.resolve())
             .and_then(|()| exp.validate())
+            .and_then(|()| exp.check_ranges())
             .map_err(|(field, message)| ExperimentError::at(path, text, field, message))?;
         exp.variants = variants::expand(&exp, text, path)?;
         Ok(exp)
@@ -1334,6 +1335,11 @@ impl Experiment {
         let e = &self.estimation;
         if let Some(r) = &self.robust {
             r.validate(&self.sweep.mass_kg)?;
+            r.validate_reach(
+                self.vehicle.tire_stiffness_n_per_m,
+                self.design_space.ks_n_per_m[0],
+                self.design_space.cs_ns_per_m[0],
+            )?;
         }
         e.validate(self.simulation.dt_s)?;
         if e.is_empty() {
@@ -1393,6 +1399,79 @@ impl Experiment {
                 "estimation.seeds".into(),
                 "no seeds: give at least one, e.g. {count: 4}".into(),
             ));
+        }
+        Ok(())
+    }
+
+    /// Every number against its field's physical range
+    /// ([`crate::fields::RANGES`]), and the passive car's body mode at
+    /// every swept mass against 0.1 .. 50 Hz: a value far outside is a
+    /// unit slip or a typo, refused at load with the range and the likely
+    /// slip (the plausibility warnings flag what is merely unusual).
+    fn check_ranges(&self) -> Result<(), (String, String)> {
+        fn walk(v: &serde_json::Value, path: &str, out: &mut Result<(), (String, String)>) {
+            if out.is_err() {
+                return;
+            }
+            match v {
+                serde_json::Value::Object(m) => {
+                    for (k, x) in m {
+                        let p = if path.is_empty() {
+                            k.clone()
+                        } else {
+                            format!("{path}.{k}")
+                        };
+                        walk(x, &p, out);
+                    }
+                }
+                serde_json::Value::Array(a) => {
+                    for (i, x) in a.iter().enumerate() {
+                        walk(x, &format!("{path}[{i}]"), out);
+                    }
+                }
+                serde_json::Value::Number(n) => {
+                    let Some(x) = n.as_f64() else { return };
+                    if let Some(r) = crate::fields::range(&crate::fields::generalise(path))
+                        && !(r.min..=r.max).contains(&x)
+                    {
+                        *out = Err((
+                            path.to_string(),
+                            format!(
+                                "{x} is outside the physical range {} .. {} of {}: check the unit",
+                                r.min, r.max, r.hint
+                            ),
+                        ));
+                    }
+                }
+                _ => {}
+            }
+        }
+        let json = serde_json::to_value(self).map_err(|e| {
+            (
+                "name".to_string(),
+                format!("the experiment does not serialise: {e}"),
+            )
+        })?;
+        let mut out = Ok(());
+        walk(&json, "", &mut out);
+        out?;
+        use stages::vehicle::{QuarterCar, Suspension, Vehicle};
+        let v = &self.vehicle;
+        for (i, &m) in self.sweep.mass_kg.iter().enumerate() {
+            if let (Ok(car), Ok(s)) = (
+                Vehicle::new(m, v.unsprung_mass_kg, v.tire_stiffness_n_per_m),
+                Suspension::new(v.passive_ks_n_per_m, v.passive_cs_ns_per_m),
+            ) {
+                let f = QuarterCar::new(car, s).sprung_natural_frequency_hz();
+                if !(0.1..=50.0).contains(&f) {
+                    return Err((
+                        format!("sweep.mass_kg[{i}]"),
+                        format!(
+                            "the passive car's body mode at {m} kg is {f:.3} Hz, outside 0.1 .. 50 Hz (road vehicles: 0.7 .. 2.5 Hz): check the units of the mass and of vehicle.passive_ks_n_per_m"
+                        ),
+                    ));
+                }
+            }
         }
         Ok(())
     }

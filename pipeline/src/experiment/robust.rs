@@ -63,6 +63,44 @@ impl Default for RobustDesignSpec {
 }
 
 impl RobustDesignSpec {
+    /// Every perturbed car is a car: the lowest value each spread can
+    /// give (`Distribution::lowest`, four standard deviations below for a
+    /// normal spread) stays above zero at the nominal sprung mass and tire
+    /// and at the box's softest spring and damper. An absolute spread
+    /// wider than its nominal would otherwise fail in the robust GA's
+    /// node, after the stages before it ran.
+    pub fn validate_reach(
+        &self,
+        tire: f64,
+        ks_min: f64,
+        cs_min: f64,
+    ) -> Result<(), (String, String)> {
+        let s = &self.stochastic;
+        for (d, x0, field, what, unit) in [
+            (s.ms, self.mass_kg, "ms", "sprung mass", "kg"),
+            (s.kt, tire, "kt", "tire stiffness", "N/m"),
+            (
+                s.ks,
+                ks_min,
+                "ks",
+                "spring rate of the softest design",
+                "N/m",
+            ),
+            (s.cs, cs_min, "cs", "damping of the softest design", "N·s/m"),
+        ] {
+            let low = d.lowest(x0);
+            if low <= 0.0 {
+                return Err((
+                    format!("robust.stochastic.{field}"),
+                    format!(
+                        "this spread takes the {what} from {x0} {unit} down to {low} {unit}: a perturbed car would have a negative or zero {what}; narrow the spread (a relative one, e.g. {{relative_normal: {{sd: 0.08}}}}, scales with the value)"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Checks the section; errors name the field.
     pub fn validate(&self, sweep_masses: &[f64]) -> Result<(), (String, String)> {
         self.stochastic.validate().map_err(|e| {
