@@ -933,3 +933,38 @@ fn warnings_are_stored_and_printed_next_to_their_tables() {
         stderr(&o)
     );
 }
+
+/// The total work is counted before anything runs: `plan` prints it, a
+/// study past `limits:` is refused naming its total, and raising the limit
+/// in the file accepts the same study.
+#[test]
+fn total_work_has_a_limit_the_file_can_raise() {
+    let dir = tempfile::tempdir().unwrap();
+    let big = repo().join("tests/mistakes/half_car_search_of_a_billion.yaml");
+    let text = std::fs::read_to_string(&big).unwrap();
+    let o = run_in(dir.path(), &["plan", big.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("evaluates 1.000e10 designs"),
+        "{}",
+        stderr(&o)
+    );
+    let raised = dir.path().join("raised.yaml");
+    std::fs::write(&raised, format!("{text}limits: {{evaluations: 2.0e10}}\n")).unwrap();
+    let o = run_in(dir.path(), &["plan", raised.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        out.contains("work: 20.0 h simulated, 1.000e10 objective evaluations"),
+        "{out}"
+    );
+    let quick = repo().join("experiments/quick.yaml");
+    let o = run_in(dir.path(), &["plan", quick.to_str().unwrap()]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    // quick: 2 seeds × 60 s × (passive + switched) = 240 s; the GA
+    // 24 × (12 + 1) = 312 and the grid 25² = 625 evaluations.
+    assert!(
+        out.contains("work: 0.1 h simulated, 9.370e2 objective evaluations"),
+        "{out}"
+    );
+}

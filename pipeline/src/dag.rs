@@ -73,6 +73,57 @@ pub trait Stage {
             format!("{}/{variant}.{side}", Self::NAME)
         }
     }
+    /// The work one node of these parameters asks for, known before it
+    /// runs ([`Work`]); nothing by default (a summary, a report).
+    fn work(_params: &Self::Params) -> Work {
+        Work::default()
+    }
+}
+
+/// What a node (or an experiment) asks a machine to do, counted before
+/// anything runs so that a study far beyond what was meant is refused at
+/// load (`crate::experiment::LimitsSpec`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Work {
+    /// Time-domain seconds simulated, summed over the runs \[s\] (a run of
+    /// the half or full car counts once: its corners step together).
+    pub simulated_s: f64,
+    /// Evaluations of a design's objectives (frequency domain): GA
+    /// individuals times generations, grid points, robust samples.
+    pub evaluations: f64,
+}
+
+impl std::ops::Add for Work {
+    type Output = Work;
+    fn add(self, o: Work) -> Work {
+        Work {
+            simulated_s: self.simulated_s + o.simulated_s,
+            evaluations: self.evaluations + o.evaluations,
+        }
+    }
+}
+
+impl Work {
+    /// `s` simulated seconds.
+    pub fn simulated(s: f64) -> Work {
+        Work {
+            simulated_s: s,
+            evaluations: 0.0,
+        }
+    }
+    /// `n` objective evaluations.
+    pub fn evaluations(n: f64) -> Work {
+        Work {
+            simulated_s: 0.0,
+            evaluations: n,
+        }
+    }
+}
+
+fn work_erased<S: Stage>(params: &Value) -> Work {
+    serde_json::from_value::<S::Params>(params.clone())
+        .map(|p| S::work(&p))
+        .unwrap_or_default()
 }
 
 /// A stage as the dispatch table holds it (type-erased [`Stage`]).
@@ -100,6 +151,8 @@ pub struct StageEntry {
     pub stable_name: fn(&str) -> String,
     /// [`Stage::side_name`].
     pub side_name: fn(&str, &str) -> String,
+    /// [`Stage::work`].
+    pub work: fn(&Value) -> Work,
 }
 
 impl PartialEq for StageEntry {
@@ -134,6 +187,7 @@ pub const fn entry<S: Stage>() -> StageEntry {
         run: run_erased::<S>,
         stable_name: S::stable_name,
         side_name: S::side_name,
+        work: work_erased::<S>,
     }
 }
 
@@ -187,6 +241,13 @@ pub struct View {
 }
 
 impl Dag {
+    /// The work every node asks for ([`Stage::work`]), summed.
+    pub fn work(&self) -> Work {
+        self.nodes
+            .iter()
+            .map(|n| (n.stage.work)(&n.params))
+            .fold(Work::default(), |a, b| a + b)
+    }
     /// Index of the node with this label.
     pub fn by_label(&self, label: &str) -> Option<usize> {
         self.nodes.iter().position(|n| n.label == label)

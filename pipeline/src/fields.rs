@@ -400,6 +400,21 @@ pub const FIELDS: &[Field] = &[
         "keep only these stages' nodes, what they read and their presentation (empty: every stage)",
     ),
     f(
+        "limits",
+        "section",
+        "the most work the experiment may ask for, counted before anything runs (raise it for a larger study)",
+    ),
+    f(
+        "limits.simulated_s",
+        "s",
+        "time-domain seconds simulated, summed over every run",
+    ),
+    f(
+        "limits.evaluations",
+        "count",
+        "objective evaluations: GA individuals × generations, grid points, robust samples",
+    ),
+    f(
         "acknowledge",
         "list",
         "plausibility warnings the file expects: `--strict` accepts them and the reports print them with the reason (empty: none)",

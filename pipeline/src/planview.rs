@@ -22,11 +22,19 @@ pub fn summary(name: &str, dag: &Dag, status: &[Status]) -> Vec<String> {
         .iter()
         .filter(|s| matches!(s, Status::Stale(_)))
         .count();
-    let mut out = vec![format!(
-        "experiment {name}: {} nodes, {} cached, {stale} to run",
-        dag.nodes.len(),
-        dag.nodes.len() - stale
-    )];
+    let w = dag.work();
+    let mut out = vec![
+        format!(
+            "experiment {name}: {} nodes, {} cached, {stale} to run",
+            dag.nodes.len(),
+            dag.nodes.len() - stale
+        ),
+        format!(
+            "  work: {:.1} h simulated, {:.3e} objective evaluations (limits: `limits:`)",
+            w.simulated_s / 3600.0,
+            w.evaluations
+        ),
+    ];
     // Stages in DAG order, with counts and reasons.
     let mut order: Vec<&str> = vec![];
     let mut rows: BTreeMap<&str, (usize, usize, BTreeMap<String, usize>)> = BTreeMap::new();

@@ -1,5 +1,5 @@
 # kind: error
-# expect: NaN is not a finite number: a swept value must be finite
+# expect: NaN is not a finite number: give a number, or null where the field may be absent
 name: m
 sweep:
   fields:

@@ -68,7 +68,13 @@ impl ExperimentError {
     pub fn at(path: &Path, text: &str, field: String, message: String) -> Self {
         Self {
             file: path.to_path_buf(),
-            location: crate::yamlpath::Index::new(text).locate(&field),
+            // A field the file leaves at its default, in a section it does
+            // not write either, is added at the top level: line 1.
+            location: Some(
+                crate::yamlpath::Index::new(text)
+                    .locate(&field)
+                    .unwrap_or((1, 1)),
+            ),
             field: Some(field),
             message,
         }
@@ -127,6 +133,10 @@ pub struct Experiment {
     /// What to write besides the Parquet tables.
     #[serde(default)]
     pub outputs: OutputSpec,
+    /// The most work the experiment may ask for (raise it for a study
+    /// meant to be larger).
+    #[serde(default)]
+    pub limits: LimitsSpec,
     /// Values to expand as a cartesian product.
     #[serde(default)]
     pub sweep: SweepSpec,
@@ -687,6 +697,31 @@ impl Default for OutputSpec {
     }
 }
 
+/// The most work one experiment may ask for, counted from its DAG before
+/// anything runs ([`crate::dag::Work`]): a study past either is refused at
+/// load, naming the total and the field that raises it. The defaults are
+/// far above every shipped experiment (the largest, `road_estimation`,
+/// simulates 167 h; `range_study` evaluates 4.5e5 designs) and above a
+/// 50,000-run study of 200 s courses (2,800 h).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LimitsSpec {
+    /// Time-domain seconds simulated, summed over every run \[s\].
+    pub simulated_s: f64,
+    /// Objective evaluations (GA individuals × generations, grid points,
+    /// robust samples).
+    pub evaluations: f64,
+}
+
+impl Default for LimitsSpec {
+    fn default() -> Self {
+        Self {
+            simulated_s: 3.6e7,
+            evaluations: 1.0e8,
+        }
+    }
+}
+
 /// Seeds as a list or as a range.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
@@ -804,6 +839,21 @@ impl Experiment {
 
     /// Parses and validates experiment text; `path` names it in errors.
     pub fn parse(text: &str, path: &Path) -> Result<Experiment, ExperimentError> {
+        // No field takes NaN or an infinity (none means null); refused
+        // where it is written, before serde turns one into a number that
+        // would pass a range check (NaN compares false) or a JSON null.
+        if let Ok(doc) = serde_yaml_ng::from_str::<serde_yaml_ng::Value>(text)
+            && let Some((field, x)) = non_finite_at(&doc, String::new())
+        {
+            return Err(ExperimentError::at(
+                path,
+                text,
+                field,
+                format!(
+                    "{x} is not a finite number: give a number, or null where the field may be absent"
+                ),
+            ));
+        }
         let mut exp: Experiment = serde_yaml_ng::from_str(text).map_err(|e| {
             let location = e.location().map(|l| (l.line(), l.column()));
             ExperimentError {
@@ -1488,6 +1538,35 @@ impl Experiment {
             mutation_prob: None,
             seed: g.seed,
         }
+    }
+}
+
+/// The path and value of the first NaN or infinity in `v` (document order).
+fn non_finite_at(v: &serde_yaml_ng::Value, path: String) -> Option<(String, f64)> {
+    use serde_yaml_ng::Value as Y;
+    match v {
+        Y::Number(n) => n.as_f64().filter(|x| !x.is_finite()).map(|x| (path, x)),
+        Y::Sequence(items) => items
+            .iter()
+            .enumerate()
+            .find_map(|(i, x)| non_finite_at(x, format!("{path}[{i}]"))),
+        Y::Mapping(m) => m.iter().find_map(|(k, x)| {
+            let key = match k {
+                Y::String(s) => s.clone(),
+                other => serde_yaml_ng::to_string(other)
+                    .unwrap_or_default()
+                    .trim()
+                    .to_string(),
+            };
+            let p = if path.is_empty() {
+                key
+            } else {
+                format!("{path}.{key}")
+            };
+            non_finite_at(x, p)
+        }),
+        Y::Tagged(t) => non_finite_at(&t.value, path),
+        _ => None,
     }
 }
 

@@ -467,7 +467,7 @@ mod tests {
             ),
             (
                 "  fields:\n    design_space.cs_ns_per_m: [[1500, .inf]]\n",
-                "sweep.fields.design_space.cs_ns_per_m[0]",
+                "sweep.fields.design_space.cs_ns_per_m[0][1]",
                 "inf is not a finite number",
             ),
             (

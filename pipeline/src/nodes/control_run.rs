@@ -257,6 +257,10 @@ impl Stage for ControlRun {
         Ok(())
     }
 
+    /// One run over the course.
+    fn work(p: &Params) -> crate::dag::Work {
+        crate::dag::Work::simulated(p.segments.iter().map(|s| s.duration_s).sum())
+    }
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
         let v = p.vehicle.vehicle()?;
         let (prof, spans) = super::events::course_profile(inputs.one("road")?, &p.segments)?;

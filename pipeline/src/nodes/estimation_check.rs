@@ -128,6 +128,12 @@ impl Stage for EstimationCheck {
         Ok(())
     }
 
+    /// Four designs per mass, speed and seed, each `duration_s` long.
+    fn work(p: &Params) -> crate::dag::Work {
+        crate::dag::Work::simulated(
+            4.0 * (p.masses.len() * p.speeds_kmh.len()) as f64 * p.seeds as f64 * p.duration_s,
+        )
+    }
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
         let designs = designs_from(inputs.one("selection")?)?;
         let band = Band::new(p.band_hz[0], p.band_hz[1])?;

@@ -469,6 +469,10 @@ impl Stage for EstimationRun {
         Ok(())
     }
 
+    /// One run over the course.
+    fn work(p: &Params) -> crate::dag::Work {
+        crate::dag::Work::simulated(p.segments.iter().map(|s| s.duration_s).sum())
+    }
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
         let (h, prof, _) = simulate(&p, inputs)?;
         let parts = evaluation::parts(&prof);

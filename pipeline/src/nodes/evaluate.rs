@@ -181,6 +181,10 @@ impl Stage for Evaluate {
         Ok(())
     }
 
+    /// The passive and the switched car over the course.
+    fn work(p: &Params) -> crate::dag::Work {
+        crate::dag::Work::simulated(2.0 * p.segments.iter().map(|s| s.duration_s).sum::<f64>())
+    }
     fn run(p: Params, inputs: &Inputs, progress: Progress) -> Result<Output, NodeError> {
         let (prof, run) = simulate(&p, inputs, progress)?;
         let parts = evaluation::parts(&prof);

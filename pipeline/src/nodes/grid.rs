@@ -61,6 +61,10 @@ impl Stage for Grid {
         Ok(())
     }
 
+    /// `n²` designs.
+    fn work(p: &Params) -> crate::dag::Work {
+        crate::dag::Work::evaluations((p.n as f64).powi(2))
+    }
     fn run(p: Params, _inputs: &Inputs, progress: Progress) -> Result<Output, NodeError> {
         let (v, sp, g) = (
             p.vehicle.vehicle()?,

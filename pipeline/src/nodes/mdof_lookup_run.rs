@@ -205,6 +205,10 @@ impl Stage for MdofLookupRun {
         Ok(())
     }
 
+    /// One run of the car over the course.
+    fn work(p: &Params) -> crate::dag::Work {
+        crate::dag::Work::simulated(p.segments.iter().map(|s| s.duration_s).sum())
+    }
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
         let (car, prof, run) = simulate_run(&p, inputs)?;
         let n = run.front_state.len();

@@ -378,6 +378,10 @@ impl Stage for MdofSearch {
         Ok(())
     }
 
+    /// The search's individuals over its generations.
+    fn work(p: &Params) -> crate::dag::Work {
+        crate::dag::Work::evaluations(p.ga.population as f64 * (p.ga.generations as f64 + 1.0))
+    }
     fn run(p: Params, _inputs: &Inputs, progress: Progress) -> Result<Output, NodeError> {
         let problem = p.problem.build()?;
         let (designs, evaluations) = search(&problem, p.method, &p.ga, progress)?;

@@ -168,6 +168,42 @@ pub fn stage(name: &str) -> Option<&'static StageEntry> {
 /// its folder. One `variants` node per single-node compute stage then
 /// stacks that stage's tables with the swept values as columns.
 pub fn build(exp: &Experiment) -> Result<Dag, FieldError> {
+    let dag = build_study(exp)?;
+    within_limits(exp, &dag)?;
+    Ok(dag)
+}
+
+/// The study's total work against `limits:` (refused past either).
+fn within_limits(exp: &Experiment, dag: &Dag) -> Result<(), FieldError> {
+    let w = dag.work();
+    let l = &exp.limits;
+    if w.simulated_s > l.simulated_s {
+        return Err(FieldError::new(
+            "limits.simulated_s",
+            format!(
+                "the experiment simulates {:.3e} s ({:.0} h) over {} nodes, past the limit of {:.3e} s: fewer seeds, courses or laws, or raise limits.simulated_s if a study this large is meant",
+                w.simulated_s,
+                w.simulated_s / 3600.0,
+                dag.nodes.len(),
+                l.simulated_s
+            ),
+        ));
+    }
+    if w.evaluations > l.evaluations {
+        return Err(FieldError::new(
+            "limits.evaluations",
+            format!(
+                "the experiment evaluates {:.3e} designs (GA individuals × generations, grid points, robust samples) over {} nodes, past the limit of {:.3e}: a smaller search, or raise limits.evaluations if a study this large is meant",
+                w.evaluations,
+                dag.nodes.len(),
+                l.evaluations
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn build_study(exp: &Experiment) -> Result<Dag, FieldError> {
     if exp.variants.is_empty() {
         return build_one(exp);
     }

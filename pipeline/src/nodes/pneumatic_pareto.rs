@@ -142,6 +142,10 @@ impl Stage for PneumaticPareto {
         Ok(())
     }
 
+    /// The GA's individuals over its generations.
+    fn work(p: &Params) -> crate::dag::Work {
+        crate::dag::Work::evaluations(p.ga.population as f64 * (p.ga.generations as f64 + 1.0))
+    }
     fn run(p: Params, _inputs: &Inputs, progress: Progress) -> Result<Output, NodeError> {
         let (v, sp, g) = (
             p.vehicle.vehicle()?,

@@ -158,6 +158,10 @@ impl Stage for PneumaticRunStage {
         Ok(())
     }
 
+    /// The linear and the pneumatic car over the course.
+    fn work(p: &Params) -> crate::dag::Work {
+        crate::dag::Work::simulated(2.0 * p.run.segments.iter().map(|s| s.duration_s).sum::<f64>())
+    }
     fn run(p: Params, inputs: &Inputs, progress: Progress) -> Result<Output, NodeError> {
         let e = &p.run;
         let v = e.vehicle.vehicle()?;

@@ -106,6 +106,10 @@ impl Stage for RobustEvaluate {
         Ok(())
     }
 
+    /// Each perturbed car with each of the (at most eight) designs compared.
+    fn work(p: &Params) -> crate::dag::Work {
+        crate::dag::Work::evaluations(8.0 * p.population as f64)
+    }
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
         let v = p.vehicle.vehicle()?;
         let g = p.objectives.grid()?;

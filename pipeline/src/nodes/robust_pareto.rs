@@ -109,6 +109,12 @@ impl Stage for RobustPareto {
         Ok(())
     }
 
+    /// The GA's individuals over its generations, each on every sample.
+    fn work(p: &Params) -> crate::dag::Work {
+        crate::dag::Work::evaluations(
+            p.ga.population as f64 * (p.ga.generations as f64 + 1.0) * p.robust.samples as f64,
+        )
+    }
     fn run(p: Params, inputs: &Inputs, progress: Progress) -> Result<Output, NodeError> {
         let (v, sp, g) = (
             p.vehicle.vehicle()?,
