@@ -140,26 +140,55 @@ fn controller_laws_refuse_bad_parameters() {
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
 
-/// The refusals above take well under a second (a sweep of 10⁸ seeds once
-/// took more than 20 s to plan). Timed, so not in the default suite:
-/// `make check-timing`.
+/// The refusals above, every file of `tests/mistakes/` that is an error,
+/// and an error in the last item of a 50,000-item list each take under a
+/// second, in a process limited to 4 GiB of address space (a sweep of 10⁸
+/// seeds once took more than 20 s to plan; `estimation.seeds: {count:
+/// 1e12}` allocated 8 TB; the `line:column` index was quadratic). Timed,
+/// so not in the default suite: `make check-timing` (run by `.ci/run`).
 #[test]
 #[ignore = "timed; run with `make check-timing`"]
 fn impossible_inputs_are_refused_in_under_a_second() {
     let dir = tempfile::tempdir().unwrap();
-    for text in [
-        "name: x\nsweep:\n  seed: {count: 100000000}\n",
-        "name: x\ncourses:\n  c:\n    - {s0: 1.0e-5, speed_kmh: 50, duration_s: 1.0e9}\nsweep:\n  course: [c]\n",
-        "name: x\ncontroller:\n  window: 100\n  count_rule: 335\n",
-        "name: x\ncontroller:\n  hysteresis: 1.0\n",
-    ] {
-        let p = dir.path().join("x.yaml");
+    let mut files = vec![];
+    for (i, text) in [
+        "name: x\nsweep:\n  seed: {count: 100000000}\n".to_string(),
+        "name: x\ncourses:\n  c:\n    - {s0: 1.0e-5, speed_kmh: 50, duration_s: 1.0e9}\nsweep:\n  course: [c]\n".to_string(),
+        "name: x\ncontroller:\n  window: 100\n  count_rule: 335\n".to_string(),
+        "name: x\ncontroller:\n  hysteresis: 1.0\n".to_string(),
+        format!(
+            "name: x\ncourses:\n  c:\n{}    - {{s0: -1, speed_kmh: 50, duration_s: 1}}\nsweep:\n  course: [c]\n",
+            "    - {s0: 1.0e-5, speed_kmh: 50, duration_s: 1}\n".repeat(50_000)
+        ),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let p = dir.path().join(format!("x{i}.yaml"));
         std::fs::write(&p, text).unwrap();
+        files.push(p);
+    }
+    for f in files_below(&repo().join("tests/mistakes"), "yaml") {
+        if std::fs::read_to_string(&f)
+            .unwrap()
+            .contains("# kind: error")
+        {
+            files.push(f);
+        }
+    }
+    for f in &files {
         let t0 = std::time::Instant::now();
-        let o = run_in(dir.path(), &["plan", "--verbose", p.to_str().unwrap()]);
+        let o = std::process::Command::new("sh")
+            .current_dir(dir.path())
+            .args(["-c", "ulimit -v 4194304 && exec \"$0\" \"$@\""])
+            .arg(env!("CARGO_BIN_EXE_susplab"))
+            .args(["--data", "data", "plan", "--verbose", f.to_str().unwrap()])
+            .output()
+            .unwrap();
         let secs = t0.elapsed().as_secs_f64();
-        assert_eq!(o.status.code(), Some(2));
-        assert!(secs < 1.0, "{secs:.3} s for {text}");
+        assert_eq!(o.status.code(), Some(2), "{}: {}", f.display(), stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+        assert!(secs < 1.0, "{secs:.3} s for {}", f.display());
     }
 }
 

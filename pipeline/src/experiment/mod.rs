@@ -25,6 +25,8 @@ pub mod events;
 pub mod robust;
 pub mod variants;
 pub use controllers::{ControllerEntry, ControllersSpec, LawKind};
+#[cfg(test)]
+mod field_walk;
 pub mod pneumatic;
 pub mod preview;
 pub mod vehicle_model;
@@ -842,7 +844,11 @@ impl Experiment {
         // No field takes NaN or an infinity (none means null); refused
         // where it is written, before serde turns one into a number that
         // would pass a range check (NaN compares false) or a JSON null.
-        if let Ok(doc) = serde_yaml_ng::from_str::<serde_yaml_ng::Value>(text)
+        // (Only a text that can write one is walked: a second parse of a
+        // large file costs as much as the first.)
+        let lower = text.to_ascii_lowercase();
+        if (lower.contains("nan") || lower.contains("inf"))
+            && let Ok(doc) = serde_yaml_ng::from_str::<serde_yaml_ng::Value>(text)
             && let Some((field, x)) = non_finite_at(&doc, String::new())
         {
             return Err(ExperimentError::at(
