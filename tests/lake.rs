@@ -502,6 +502,7 @@ fn gc_deletes_nothing_on_doubt() {
     let other = write_quick_variant(dir.path(), "o.yaml", |t| {
         t.replace("name: quick", "name: other")
             .replace("seed: [0, 1]", "seed: [7]")
+            .replace("rrd_seeds: [0]", "rrd_seeds: [7]")
     });
     let o = run_in(dir.path(), &["-q", "run", other.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -749,6 +749,14 @@ impl Seeds {
         }
     }
 
+    /// Whether `seed` is one of them, without listing them.
+    pub fn contains(&self, seed: u64) -> bool {
+        match self {
+            Seeds::List(v) => v.contains(&seed),
+            Seeds::Range { count, start } => seed >= *start && seed - start < *count,
+        }
+    }
+
     /// The seeds in order.
     pub fn values(&self) -> Vec<u64> {
         match self {
@@ -1266,6 +1274,21 @@ impl Experiment {
             repeated("sweep.seed", seeds, |&x| x)?;
         }
         repeated("outputs.rrd_seeds", &self.outputs.rrd_seeds, |&x| x)?;
+        // A recording seed the sweep never drives records nothing.
+        if let Some(i) = self
+            .outputs
+            .rrd_seeds
+            .iter()
+            .position(|&r| !s.seed.contains(r))
+        {
+            return Err((
+                format!("outputs.rrd_seeds[{i}]"),
+                format!(
+                    "seed {} is not a road seed of sweep.seed, so nothing would be recorded: give seeds the sweep runs (e.g. [0]) or [] for no recording",
+                    self.outputs.rrd_seeds[i]
+                ),
+            ));
+        }
         if s.mass_kg.is_empty() {
             return Err((
                 "sweep.mass_kg".into(),
