@@ -1482,6 +1482,16 @@ impl Experiment {
         Ok(())
     }
 
+    /// The passive quarter car's body (sprung) natural frequency \[Hz\] at
+    /// sprung mass `m` (`None` where the car does not validate).
+    pub fn passive_body_hz(&self, m: f64) -> Option<f64> {
+        use stages::vehicle::{QuarterCar, Suspension, Vehicle};
+        let v = &self.vehicle;
+        let car = Vehicle::new(m, v.unsprung_mass_kg, v.tire_stiffness_n_per_m).ok()?;
+        let s = Suspension::new(v.passive_ks_n_per_m, v.passive_cs_ns_per_m).ok()?;
+        Some(QuarterCar::new(car, s).sprung_natural_frequency_hz())
+    }
+
     /// Every number against its field's physical range
     /// ([`crate::fields::RANGES`]), and the passive car's body mode at
     /// every swept mass against 0.1 .. 50 Hz: a value far outside is a
@@ -1534,22 +1544,16 @@ impl Experiment {
         let mut out = Ok(());
         walk(&json, "", &mut out);
         out?;
-        use stages::vehicle::{QuarterCar, Suspension, Vehicle};
-        let v = &self.vehicle;
         for (i, &m) in self.sweep.mass_kg.iter().enumerate() {
-            if let (Ok(car), Ok(s)) = (
-                Vehicle::new(m, v.unsprung_mass_kg, v.tire_stiffness_n_per_m),
-                Suspension::new(v.passive_ks_n_per_m, v.passive_cs_ns_per_m),
-            ) {
-                let f = QuarterCar::new(car, s).sprung_natural_frequency_hz();
-                if !(0.1..=50.0).contains(&f) {
-                    return Err((
-                        format!("sweep.mass_kg[{i}]"),
-                        format!(
-                            "the passive car's body mode at {m} kg is {f:.3} Hz, outside 0.1 .. 50 Hz (road vehicles: 0.7 .. 2.5 Hz): check the units of the mass and of vehicle.passive_ks_n_per_m"
-                        ),
-                    ));
-                }
+            if let Some(f) = self.passive_body_hz(m)
+                && !(0.1..=50.0).contains(&f)
+            {
+                return Err((
+                    format!("sweep.mass_kg[{i}]"),
+                    format!(
+                        "the passive car's body mode at {m} kg is {f:.3} Hz, outside 0.1 .. 50 Hz (road vehicles: 0.7 .. 2.5 Hz): check the units of the mass and of vehicle.passive_ks_n_per_m"
+                    ),
+                ));
             }
         }
         Ok(())

@@ -181,7 +181,6 @@ impl Experiment {
     }
 
     fn raw_warnings(&self, uses: &Uses) -> Vec<Warning> {
-        use stages::vehicle::{QuarterCar, Suspension, Vehicle};
         let mut w = vec![];
         let mut warn = |field: String, message: String, scope: &[Scope]| {
             w.push(Warning {
@@ -194,20 +193,16 @@ impl Experiment {
         let all = [Scope::All];
         let v = &self.vehicle;
         for (i, &m) in self.sweep.mass_kg.iter().enumerate() {
-            if let (Ok(car), Ok(s)) = (
-                Vehicle::new(m, v.unsprung_mass_kg, v.tire_stiffness_n_per_m),
-                Suspension::new(v.passive_ks_n_per_m, v.passive_cs_ns_per_m),
-            ) {
-                let f = QuarterCar::new(car, s).sprung_natural_frequency_hz();
-                if !(0.7..=2.5).contains(&f) {
-                    warn(
-                        format!("sweep.mass_kg[{i}]"),
-                        format!(
-                            "the passive car's body frequency at {m} kg is {f:.2} Hz, outside the 0.7–2.5 Hz of road vehicles"
-                        ),
-                        &all,
-                    );
-                }
+            if let Some(f) = self.passive_body_hz(m)
+                && !(0.7..=2.5).contains(&f)
+            {
+                warn(
+                    format!("sweep.mass_kg[{i}]"),
+                    format!(
+                        "the passive car's body frequency at {m} kg is {f:.2} Hz, outside the 0.7–2.5 Hz of road vehicles"
+                    ),
+                    &all,
+                );
             }
             if !(50.0..=20_000.0).contains(&m) {
                 warn(
