@@ -313,8 +313,14 @@ fn load_checked(
             open.len()
         )));
     }
+    // An acknowledged warning is expected: said as a note.
     for l in &lines {
-        eprintln!("warning: {l}");
+        let kind = if l.ends_with(')') && l.contains(" (acknowledged: ") {
+            "note"
+        } else {
+            "warning"
+        };
+        eprintln!("{kind}: {l}");
     }
     Ok((exp, dag, lines))
 }

@@ -35,6 +35,8 @@ enum Frame {
 struct Builder {
     stack: Vec<Frame>,
     at: HashMap<String, (usize, usize)>,
+    /// Record only this path and its ancestors (`None`: every path).
+    only: Option<String>,
 }
 
 fn join(parent: &str, key: &str) -> String {
@@ -46,6 +48,22 @@ fn join(parent: &str, key: &str) -> String {
 }
 
 impl Builder {
+    /// Whether the position of `p` is kept.
+    fn wanted(&self, p: &str) -> bool {
+        match &self.only {
+            None => true,
+            Some(t) => {
+                t.starts_with(p) && matches!(t.as_bytes().get(p.len()), None | Some(b'.' | b'['))
+            }
+        }
+    }
+
+    fn record(&mut self, p: &str, pos: (usize, usize)) {
+        if self.wanted(p) && !self.at.contains_key(p) {
+            self.at.insert(p.to_string(), pos);
+        }
+    }
+
     /// The path of the node starting now, and records its position if it
     /// is a sequence item; for a mapping key, records the key and returns
     /// `None` (keys are not nodes of their own here).
@@ -57,31 +75,35 @@ impl Builder {
     /// seen (one lookup per mapping: linear in the document's length).
     fn node_path(&mut self, scalar: Option<&str>, mark: Marker) -> Option<String> {
         let pos = (mark.line(), mark.col() + 1);
-        match self.stack.last_mut() {
-            None => Some(String::new()),
+        // (the path, and for a key: its mapping's path if it is the first)
+        let (p, first_of) = match self.stack.last_mut() {
+            None => return Some(String::new()),
             Some(Frame::Seq { path, next }) => {
                 let p = format!("{path}[{next}]");
                 *next += 1;
-                self.at.entry(p.clone()).or_insert(pos);
-                Some(p)
+                self.record(&p, pos);
+                return Some(p);
             }
             Some(Frame::Map { path, key, first }) => match key.take() {
-                Some(k) => Some(join(path, &k)),
+                Some(k) => return Some(join(path, &k)),
                 None => {
                     // This scalar is a key.
                     let k = scalar.unwrap_or("").to_string();
-                    self.at.entry(join(path, &k)).or_insert(pos);
-                    if std::mem::take(first)
-                        && path.ends_with(']')
-                        && let Some(item) = self.at.get_mut(path.as_str())
-                    {
-                        *item = (*item).min(pos);
-                    }
+                    let p = join(path, &k);
+                    let first_of =
+                        (std::mem::take(first) && path.ends_with(']')).then(|| path.clone());
                     *key = Some(k);
-                    None
+                    (p, first_of)
                 }
             },
+        };
+        self.record(&p, pos);
+        if let Some(item) = first_of
+            && let Some(at) = self.at.get_mut(item.as_str())
+        {
+            *at = (*at).min(pos);
         }
+        None
     }
 }
 
@@ -118,7 +140,20 @@ impl Index {
     /// Indexes `text`; a document that does not parse gives an empty index
     /// (its error is reported by the deserialiser, with a position).
     pub fn new(text: &str) -> Self {
-        let mut b = Builder::default();
+        Self::build(text, None)
+    }
+
+    /// Indexes only `path` and its ancestors: what [`Index::locate`] of
+    /// `path` needs, without a map entry per node of a large document.
+    pub fn for_path(text: &str, path: &str) -> Self {
+        Self::build(text, Some(path.to_string()))
+    }
+
+    fn build(text: &str, only: Option<String>) -> Self {
+        let mut b = Builder {
+            only,
+            ..Builder::default()
+        };
         let mut parser = Parser::new_from_str(text);
         let _ = parser.load(&mut b, false);
         Self { at: b.at }
@@ -188,6 +223,25 @@ mod tests {
                 ix.locate(&format!("courses.c[{}].s0", 2 * i + 1)),
                 Some((5 + 3 * i, 7))
             );
+        }
+    }
+
+    /// The index of one path locates it, and every ancestor, as the whole
+    /// index does.
+    #[test]
+    fn one_path_is_located_as_by_the_whole_index() {
+        let all = Index::new(DOC);
+        for p in [
+            "name",
+            "thresholds.speed_kmh",
+            "sweep.mass_kg[1]",
+            "courses.c1[0].speed_kmh",
+            "courses.c1[1]",
+            "courses.c1[1].speed_kmh",
+            "thresholds.placement",
+            "controller.window",
+        ] {
+            assert_eq!(Index::for_path(DOC, p).locate(p), all.locate(p), "{p}");
         }
     }
 

@@ -73,7 +73,7 @@ impl ExperimentError {
             // A field the file leaves at its default, in a section it does
             // not write either, is added at the top level: line 1.
             location: Some(
-                crate::yamlpath::Index::new(text)
+                crate::yamlpath::Index::for_path(text, &field)
                     .locate(&field)
                     .unwrap_or((1, 1)),
             ),
