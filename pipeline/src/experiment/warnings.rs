@@ -312,7 +312,7 @@ impl Experiment {
             warn(
                 "sweep.seed".into(),
                 format!(
-                    "{} road seed(s): a Monte Carlo interval from fewer than 3 seeds says little (this is a smoke test)",
+                    "{} road seed(s): a Monte Carlo interval from fewer than 3 seeds says little (tables show means without intervals)",
                     self.sweep.seed.count()
                 ),
                 &[Scope::Runs],

@@ -147,9 +147,6 @@ pub fn notes(inputs: &Inputs, scopes: &[Scope]) -> Result<String, NodeError> {
     {
         s.push_str(&note(w));
     }
-    if !s.is_empty() {
-        s.push('\n');
-    }
     Ok(s)
 }
 
@@ -175,20 +172,18 @@ pub fn header(inputs: &Inputs) -> Result<String, NodeError> {
     for w in &everywhere {
         s.push_str(&note(w));
     }
-    if !everywhere.is_empty() {
-        s.push('\n');
-    }
     Ok(s)
 }
 
-/// One warning as a Markdown block quote.
+/// One warning as a Markdown block quote of its own (a blank line after
+/// it, so that two do not merge into one paragraph).
 pub fn note(w: &Warning) -> String {
     match &w.acknowledged {
         Some(why) => format!(
-            "> *Warning, acknowledged:* `{}`: {}. *Why it is intended:* {why}\n",
+            "> *Warning, acknowledged:* `{}`: {}. *Why it is intended:* {why}\n\n",
             w.field, w.message
         ),
-        None => format!("> *Warning:* `{}`: {}.\n", w.field, w.message),
+        None => format!("> *Warning:* `{}`: {}.\n\n", w.field, w.message),
     }
 }
 
