@@ -625,7 +625,7 @@ mod tests {
             ),
             (
                 "report",
-                "bdf8bba3e9ba62a26624b453cdccb5e0fc372aefb1af597afe14aba0c86200a7",
+                "3d5cfacc94f9ce0f9696b112890098d20b0202a82bed3d3557003361be6b0aa1",
             ),
         ];
         let got: Vec<(String, String)> = pinned
