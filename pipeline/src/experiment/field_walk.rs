@@ -32,7 +32,7 @@ const FILES: [&str; 8] = [
 ];
 
 /// Lists whose entries must be distinct (generalised paths).
-const SETS: [&str; 7] = [
+const SETS: [&str; 15] = [
     "sweep.mass_kg",
     "sweep.course",
     "sweep.seed",
@@ -40,6 +40,14 @@ const SETS: [&str; 7] = [
     "controllers.mass_kg",
     "controllers.laws",
     "vehicle_model.search.methods",
+    "vehicle_model.search.seeds",
+    "vehicle_model.lookup.modes",
+    "vehicle_model.lookup.record_seeds",
+    "estimation.speeds_kmh",
+    "estimation.loops",
+    "estimation.sensors",
+    "estimation.estimators",
+    "acknowledge",
 ];
 
 #[derive(Clone, Copy, Debug)]

@@ -1274,6 +1274,17 @@ impl Experiment {
             repeated("sweep.seed", seeds, |&x| x)?;
         }
         repeated("outputs.rrd_seeds", &self.outputs.rrd_seeds, |&x| x)?;
+        repeated("acknowledge", &self.acknowledge, |a| a.field.clone())?;
+        if let Some(i) = self
+            .acknowledge
+            .iter()
+            .position(|a| a.field.trim().is_empty() || a.reason.trim().is_empty())
+        {
+            return Err((
+                format!("acknowledge[{i}]"),
+                "an acknowledgement names the warned field and says why the warning is intended: give both `field` and `reason`".into(),
+            ));
+        }
         // A recording seed the sweep never drives records nothing.
         if let Some(i) = self
             .outputs
