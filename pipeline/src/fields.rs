@@ -1190,6 +1190,18 @@ pub const RANGES: &[Range] = &[
         1.0e8,
         "a pressure in Pa (a value in bar or kPa?)",
     ),
+    r(
+        "limits.simulated_s",
+        1.0,
+        1.0e12,
+        "a limit in simulated seconds",
+    ),
+    r(
+        "limits.evaluations",
+        1.0,
+        1.0e15,
+        "a limit in objective evaluations",
+    ),
 ];
 
 /// The physical range of the field at the generalised `path` (a list's
