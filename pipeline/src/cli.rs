@@ -292,10 +292,10 @@ fn load_checked(
             };
             let at = ExperimentError::at(&file, &text, w.field.clone(), message);
             match &w.acknowledged {
-                Some(why) => lines.push(format!("{at} (acknowledged: {why})")),
+                Some(why) => lines.push(("note", format!("{at} (acknowledged: {why})"))),
                 None => {
                     open.push(at.to_string());
-                    lines.push(at.to_string());
+                    lines.push(("warning", at.to_string()));
                 }
             }
         }
@@ -304,7 +304,7 @@ fn load_checked(
     for (field, message) in exp.stale_acknowledgements(&fields) {
         let at = ExperimentError::at(&file, &text, field, message).to_string();
         open.push(at.clone());
-        lines.push(at);
+        lines.push(("warning", at));
     }
     if strict && !open.is_empty() {
         return Err(Failure::input(format!(
@@ -314,15 +314,10 @@ fn load_checked(
         )));
     }
     // An acknowledged warning is expected: said as a note.
-    for l in &lines {
-        let kind = if l.ends_with(')') && l.contains(" (acknowledged: ") {
-            "note"
-        } else {
-            "warning"
-        };
+    for (kind, l) in &lines {
         eprintln!("{kind}: {l}");
     }
-    Ok((exp, dag, lines))
+    Ok((exp, dag, lines.into_iter().map(|(_, l)| l).collect()))
 }
 
 fn load_text(path: &Option<PathBuf>) -> Result<(Experiment, Dag, String, PathBuf), Failure> {

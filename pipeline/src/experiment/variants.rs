@@ -179,18 +179,6 @@ fn refused(path: &str) -> Option<&'static str> {
     }
 }
 
-/// The first number in `y` (nested lists and maps included) that is NaN or
-/// infinite.
-fn non_finite(y: &Yaml) -> Option<f64> {
-    match y {
-        Yaml::Number(n) => n.as_f64().filter(|x| !x.is_finite()),
-        Yaml::Sequence(v) => v.iter().find_map(non_finite),
-        Yaml::Mapping(m) => m.values().find_map(non_finite),
-        Yaml::Tagged(t) => non_finite(&t.value),
-        _ => None,
-    }
-}
-
 /// The combinations of `fields` in `mode` (module doc), as indices into
 /// each field's list.
 fn combinations(lens: &[usize], mode: SweepMode) -> Result<Vec<Vec<usize>>, (usize, String)> {
@@ -283,25 +271,6 @@ pub fn expand(exp: &Experiment, text: &str, path: &Path) -> Result<Vec<Variant>,
             format!("cannot re-read the file: {e}"),
         )
     })?;
-    // A swept value is carried as JSON, which has no NaN or infinity: a
-    // `.nan` would become `null` ("none" for an optional field). Refused
-    // here, from the YAML as written.
-    let written = doc.get("sweep").and_then(|s| s.get("fields"));
-    for (f, vals) in &fields {
-        let Some(Yaml::Sequence(list)) = written.and_then(|w| w.get(f.as_str())) else {
-            continue;
-        };
-        for (j, y) in list.iter().enumerate().take(vals.len()) {
-            if let Some(x) = non_finite(y) {
-                return Err(err(
-                    format!("sweep.fields.{f}[{j}]"),
-                    format!(
-                        "{x} is not a finite number: a swept value must be finite (a NaN would reach the run as null, i.e. none); give a number, or null for none"
-                    ),
-                ));
-            }
-        }
-    }
     let mut out: Vec<Variant> = vec![];
     for (n, combo) in combos.iter().enumerate() {
         let mut d = doc.clone();
