@@ -36,10 +36,11 @@
 
 use crate::error::ModelError;
 use crate::hardware::{Hardware, SensorSuite};
-use crate::laws::{AnyLaw, Law, LawVisitor};
+use crate::laws::{AnyLaw, Law, LawVisitor, Passive};
 use crate::plant::{Command, QuarterCarPlant, QuarterPlant, QuarterSignals};
 use crate::road::Profile;
-use crate::vehicle::Vehicle;
+use crate::sim::History;
+use crate::vehicle::{Suspension, Vehicle};
 
 /// What the loop reports at sample `n`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,7 +96,9 @@ impl Actuator {
         let (design, target, exact) = match cmd {
             Command::Design(i) => (i, cs(i), true),
             Command::Damping { design, c } => (design, c, false),
-            Command::Force { .. } => return (cmd, cmd),
+            // A spring command never meets a lagging damper: the loop
+            // refuses the pair before the first step.
+            Command::Force { .. } | Command::Spring { .. } => return (cmd, cmd),
         };
         let gap = self.c - target;
         if exact && gap.abs() <= SNAP {
@@ -116,7 +119,7 @@ impl Actuator {
 #[inline(always)]
 pub(crate) fn held_coefficient(cs: impl Fn(usize) -> f64, u: &Command) -> f64 {
     match *u {
-        Command::Design(i) => cs(i),
+        Command::Design(i) | Command::Spring { design: i, .. } => cs(i),
         Command::Damping { c, .. } => c,
         Command::Force { .. } => f64::NAN,
     }
@@ -124,6 +127,128 @@ pub(crate) fn held_coefficient(cs: impl Fn(usize) -> f64, u: &Command) -> f64 {
 
 fn coefficient<P: QuarterPlant>(plant: &P, u: &Command) -> f64 {
     held_coefficient(|i| plant.design(i).cs(), u)
+}
+
+/// One run of [`run`] in progress: the plant and the law, the hardware in
+/// between, the state and the commands. [`run`]'s loop body, factored so
+/// that [`run_pair`] can advance two runs per sample with exactly the
+/// operations of two separate runs.
+struct Stepper<'a, P: QuarterPlant, L: Law + ?Sized> {
+    plant: &'a mut P,
+    law: &'a mut L,
+    sensors: SensorSuite,
+    ideal_sensors: bool,
+    actuator: Actuator,
+    x: P::State,
+    every: usize,
+    cmd: Command,
+    in_force: Command,
+    tick: usize,
+    countdown: usize,
+}
+
+impl<'a, P: QuarterPlant, L: Law + ?Sized> Stepper<'a, P, L> {
+    /// Checks the run and starts it in the stationary response to the
+    /// profile's first segment under the law's initial command.
+    fn start(
+        plant: &'a mut P,
+        profile: &Profile,
+        law: &'a mut L,
+        hardware: &Hardware,
+    ) -> Result<Self, ModelError> {
+        let dt = profile.dt;
+        if plant.dt() != dt {
+            return Err(ModelError {
+                quantity: "time step of the profile",
+                symbol: "dt",
+                value: dt,
+                unit: "s",
+                allowed: format!("the plant's step {} s", plant.dt()),
+            });
+        }
+        if law.commands_spring() && !plant.holds_any_stiffness() {
+            return Err(ModelError {
+                quantity: "stiffness lag of the law",
+                symbol: "stiffness_lag_s",
+                value: 1.0,
+                unit: "",
+                allowed: "none on this plant: it holds its designs' stiffnesses only".into(),
+            });
+        }
+        if law.commands_spring() && !hardware.damper.is_ideal() {
+            return Err(ModelError {
+                quantity: "stiffness lag of the law",
+                symbol: "stiffness_lag_s",
+                value: 1.0,
+                unit: "",
+                allowed: "none with a lagging damper (the two lags are not modelled together)"
+                    .into(),
+            });
+        }
+        let every = hardware.decimation(dt)?;
+        let period = every as f64 * dt;
+        let sensors = SensorSuite::new(hardware.sensors, period, plant.sprung_mass())?;
+        let ideal_sensors = hardware.sensors.is_ideal();
+        let first = law.start(period)?;
+        if first.design() >= plant.designs() {
+            return Err(ModelError {
+                quantity: "design index of the law's initial command",
+                symbol: "design",
+                value: first.design() as f64,
+                unit: "",
+                allowed: format!("below the plant's {} designs", plant.designs()),
+            });
+        }
+        let actuator = Actuator::new(hardware, dt, coefficient(plant, &first));
+        let x = plant.stationary_state(profile, &first);
+        Ok(Self {
+            plant,
+            law,
+            sensors,
+            ideal_sensors,
+            actuator,
+            x,
+            every,
+            cmd: first,
+            in_force: first,
+            tick: 0,
+            countdown: 0,
+        })
+    }
+
+    /// Sample `n` (road `r`): the signals there, the law's command at a
+    /// control sample, the damper, then the step to `n + 1`; returns what
+    /// the sample observed (module doc).
+    #[inline(always)]
+    fn advance(&mut self, r: &[f64], n: usize) -> Result<Sample, ModelError> {
+        let plant = &mut *self.plant;
+        let signals = plant.signals(&self.x, r[n], &self.in_force);
+        plant.admits(&signals)?;
+        if self.countdown == 0 {
+            // Two calls rather than one on a merged value: the ideal
+            // readings can then stay in registers when the law is inlined
+            // (a reading assembled in memory from two paths costs a
+            // store-forwarding stall on the loop's critical path).
+            self.cmd = if self.ideal_sensors {
+                self.law.command(self.tick, &self.sensors.ideal(&signals))
+            } else {
+                self.law.command(self.tick, &self.sensors.read(&signals))
+            };
+            self.tick += 1;
+            self.countdown = self.every;
+        }
+        self.countdown -= 1;
+        let (applied, end) = self.actuator.apply(|i| plant.design(i).cs(), self.cmd);
+        let sample = Sample {
+            signals,
+            applied,
+            damping: coefficient(plant, &applied),
+            ks: plant.stiffness(&applied),
+        };
+        plant.step(&mut self.x, r[n], r[n + 1], &applied);
+        self.in_force = end;
+        Ok(sample)
+    }
 }
 
 /// Runs `law` on `plant` over `profile` through `hardware`; `sink(n,
@@ -141,67 +266,52 @@ where
     P: QuarterPlant,
     L: Law + ?Sized,
 {
-    let dt = profile.dt;
-    if plant.dt() != dt {
-        return Err(ModelError {
-            quantity: "time step of the profile",
-            symbol: "dt",
-            value: dt,
-            unit: "s",
-            allowed: format!("the plant's step {} s", plant.dt()),
-        });
-    }
-    let every = hardware.decimation(dt)?;
-    let period = every as f64 * dt;
-    let mut sensors = SensorSuite::new(hardware.sensors, period, plant.sprung_mass())?;
-    let ideal_sensors = hardware.sensors.is_ideal();
-    let first = law.start(period)?;
-    if first.design() >= plant.designs() {
-        return Err(ModelError {
-            quantity: "design index of the law's initial command",
-            symbol: "design",
-            value: first.design() as f64,
-            unit: "",
-            allowed: format!("below the plant's {} designs", plant.designs()),
-        });
-    }
-    let mut actuator = Actuator::new(hardware, dt, coefficient(plant, &first));
-    let mut x = plant.stationary_state(profile, &first);
+    let mut run = Stepper::start(plant, profile, law, hardware)?;
     let r = &profile.elevation;
-    let mut cmd = first;
-    let mut in_force = first;
-    let mut tick = 0usize;
-    let mut countdown = 0usize;
     for n in 0..profile.steps() {
-        let signals = plant.signals(&x, r[n], &in_force);
-        plant.admits(&signals)?;
-        if countdown == 0 {
-            // Two calls rather than one on a merged value: the ideal
-            // readings can then stay in registers when the law is inlined
-            // (a reading assembled in memory from two paths costs a
-            // store-forwarding stall on the loop's critical path).
-            cmd = if ideal_sensors {
-                law.command(tick, &sensors.ideal(&signals))
-            } else {
-                law.command(tick, &sensors.read(&signals))
-            };
-            tick += 1;
-            countdown = every;
+        let sample = run.advance(r, n)?;
+        sink(n, &sample);
+    }
+    Ok(())
+}
+
+/// [`run`] for two laws on two plants over one profile, both advanced one
+/// sample at a time in the same loop (the lock-step pair): each run
+/// performs exactly the operations of its own [`run`] call, so each sink
+/// sees what a separate run would give, bit for bit (tested); what changes
+/// is only that the two runs' serial dependency chains (the state update,
+/// some 25 cycles of latency a step) overlap in the processor. The thesis
+/// runs its passive and its switched car this way. `observe` gets the
+/// simulated time \[s\] once per simulated second.
+#[allow(clippy::too_many_arguments)]
+pub fn run_pair<PA, LA, PB, LB>(
+    profile: &Profile,
+    hardware: &Hardware,
+    (plant_a, law_a): (&mut PA, &mut LA),
+    (plant_b, law_b): (&mut PB, &mut LB),
+    mut sink_a: impl FnMut(usize, &Sample),
+    mut sink_b: impl FnMut(usize, &Sample),
+    observe: &mut dyn FnMut(f64),
+) -> Result<(), ModelError>
+where
+    PA: QuarterPlant,
+    LA: Law + ?Sized,
+    PB: QuarterPlant,
+    LB: Law + ?Sized,
+{
+    let dt = profile.dt;
+    let every = ((1.0 / dt).round() as usize).max(1);
+    let mut a = Stepper::start(plant_a, profile, law_a, hardware)?;
+    let mut b = Stepper::start(plant_b, profile, law_b, hardware)?;
+    let r = &profile.elevation;
+    for n in 0..profile.steps() {
+        if n % every == 0 {
+            observe(n as f64 * dt);
         }
-        countdown -= 1;
-        let (applied, end) = actuator.apply(|i| plant.design(i).cs(), cmd);
-        let ks = plant.design(applied.design()).ks();
-        sink(
-            n,
-            &Sample {
-                signals,
-                applied,
-                damping: coefficient(plant, &applied),
-                ks,
-            },
-        );
-        plant.step(&mut x, r[n], r[n + 1], &applied);
-        in_force = end;
+        let sa = a.advance(r, n)?;
+        let sb = b.advance(r, n)?;
+        sink_a(n, &sa);
+        sink_b(n, &sb);
     }
     Ok(())
 }
@@ -340,6 +450,23 @@ pub fn simulate_any_history(
 ) -> Result<LawHistory, ModelError> {
     let mut plant = QuarterCarPlant::new(*vehicle, &law.designs(), profile.dt)?;
     plant_any_history(&mut plant, profile, law, hardware)
+}
+
+/// The passive linear car `design` on `vehicle` over `profile` ([`run`]
+/// with [`crate::laws::Passive`], ideal hardware), recorded as the thesis
+/// simulator's [`History`] (setting id 0).
+pub fn passive_history(
+    vehicle: &Vehicle,
+    profile: &Profile,
+    design: Suspension,
+) -> Result<History, ModelError> {
+    let mut law = Passive::new(design);
+    let mut plant = QuarterCarPlant::new(*vehicle, &law.designs(), profile.dt)?;
+    let mut h = History::with_capacity(profile.dt, profile.steps());
+    run(&mut plant, profile, &mut law, &Hardware::IDEAL, |_, s| {
+        h.push(&s.signals.outputs, 0, s.ks)
+    })?;
+    Ok(h)
 }
 
 #[cfg(test)]

@@ -320,6 +320,11 @@ impl StiffnessLag {
         self.ks_now
     }
 
+    /// Whether the stiffness lags (a time constant was given).
+    pub fn lags(&self) -> bool {
+        self.alpha.is_some()
+    }
+
     /// The setting in force: the lagged stiffness with `target`'s damping
     /// (the damper switches at once).
     pub fn setting(&self, target: Suspension) -> Suspension {

@@ -22,11 +22,15 @@
 //!   samples.
 //! * **Run lengths**: the state sequence as `(start, end, state)` runs.
 
-use crate::controller::{LookupSettings, LookupTable, Switched, Thresholds};
+use crate::closed_loop::run_pair;
+use crate::controller::{LookupSettings, LookupTable, Thresholds};
 use crate::error::ModelError;
+use crate::hardware::Hardware;
 use crate::iso2631::WkFilter;
+use crate::laws::{Law, LookupTableLaw, Passive};
+use crate::plant::QuarterCarPlant;
 use crate::road::{Profile, RoadClass};
-use crate::sim::{self, History, Passive};
+use crate::sim::History;
 use crate::vehicle::{Suspension, Vehicle};
 
 /// Metrics reported per part and suspension, in this order, with units.
@@ -72,7 +76,7 @@ pub fn parts(profile: &Profile) -> Vec<Part> {
 ///
 /// The five sums of squares of a part are accumulated in one pass, five
 /// independent chains side by side; each chain adds the same terms in the
-/// same order as [`sim::rms`] on its slice, so the result is bit-identical
+/// same order as [`crate::sim::rms`] on its slice, so the result is bit-identical
 /// to five separate calls (tested) at a fifth of their latency.
 pub fn part_metrics(h: &History, parts: &[Part]) -> Vec<[f64; 5]> {
     let wk = WkFilter::apply(h.dt, &h.sprung_accel);
@@ -180,11 +184,16 @@ pub struct SemiActive {
 }
 
 impl SemiActive {
+    /// The controller as a law on the linear car, with its stiffness lag.
+    pub fn law(&self) -> Result<LookupTableLaw, ModelError> {
+        let lut = LookupTable::new(self.lookup, self.thresholds)?;
+        Ok(LookupTableLaw::new(lut, self.designs).with_stiffness_lag(self.stiffness_lag_s))
+    }
+
     /// Checks every setting the simulation will check, so a bad value is
     /// refused before any simulation runs (`dt` the simulation step \[s\]).
     pub fn validate(&self, dt: f64) -> Result<(), ModelError> {
-        let lut = LookupTable::new(self.lookup, self.thresholds)?;
-        Switched::new(lut, self.designs, dt, self.stiffness_lag_s)?;
+        self.law()?.start(dt)?;
         Ok(())
     }
 }
@@ -200,9 +209,12 @@ pub struct PairRun {
     pub switches: usize,
 }
 
-/// Simulates the passive design and the semi-active car over `profile`.
-/// `progress(t)` receives the simulated time \[s\] of each run, the passive
-/// run first (as a fraction of the total in [0, 1]).
+/// Simulates the passive design and the semi-active car over `profile`,
+/// on the linear car with ideal hardware, the law at every step (the
+/// thesis' simulator). The histories' setting id is 0 for the passive car
+/// and the controller state (design index + 1) for the semi-active one.
+/// `progress(t)` receives the simulated time as a fraction of the course
+/// in [0, 1].
 pub fn simulate_pair(
     vehicle: &Vehicle,
     passive: Suspension,
@@ -212,26 +224,34 @@ pub fn simulate_pair(
 ) -> Result<PairRun, ModelError> {
     let dt = profile.dt;
     let total = profile.steps() as f64 * dt;
-    let lut = LookupTable::new(semi.lookup, semi.thresholds)?;
-    let mut pol = Switched::new(lut, semi.designs, dt, semi.stiffness_lag_s)?;
+    let mut passive_law = Passive::new(passive);
+    let mut semi_law = semi.law()?;
+    let mut passive_plant = QuarterCarPlant::new(*vehicle, &passive_law.designs(), dt)?;
+    let mut semi_plant = QuarterCarPlant::new(*vehicle, &semi_law.designs(), dt)?;
+    let n = profile.steps();
+    let (mut hp, mut hs) = (History::with_capacity(dt, n), History::with_capacity(dt, n));
     // Both cars in one loop (bit-identical to two runs; faster).
-    let [hp, hs] = sim::simulate_histories_lockstep(
-        vehicle,
+    run_pair(
         profile,
-        &mut Passive(passive),
-        &mut pol,
+        &Hardware::IDEAL,
+        (&mut passive_plant, &mut passive_law),
+        (&mut semi_plant, &mut semi_law),
+        |_, s| hp.push(&s.signals.outputs, 0, s.ks),
+        |_, s| hs.push(&s.signals.outputs, s.applied.design() as u8 + 1, s.ks),
         &mut |t| progress(t / total, "passive and semi-active"),
     )?;
     Ok(PairRun {
         passive: hp,
         semi_active: hs,
-        switches: pol.controller.switches(),
+        switches: semi_law.controller.switches(),
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::closed_loop::passive_history;
+    use crate::sim;
 
     #[test]
     fn class_states_follow_the_iso_classes() {
@@ -297,12 +317,7 @@ mod tests {
         };
         let p = synthesize(&course, 1e-3, Band::THESIS, 4).unwrap();
         let v = Vehicle::new(504.5, 45.45, 170e3).unwrap();
-        let h = sim::simulate_history(
-            &v,
-            &p,
-            &mut Passive(Suspension::new(26400.0, 3000.0).unwrap()),
-        )
-        .unwrap();
+        let h = passive_history(&v, &p, Suspension::new(26400.0, 3000.0).unwrap()).unwrap();
         let ps = parts(&p);
         let m = part_metrics(&h, &ps);
         // Bit-identical to one `sim::rms` per slice.
@@ -325,6 +340,62 @@ mod tests {
         for j in 0..5 {
             let ms = (m[0][j].powi(2) * 3000.0 + m[1][j].powi(2) * 2000.0) / 5000.0;
             assert!((ms.sqrt() / m[2][j] - 1.0).abs() < 1e-12, "metric {j}");
+        }
+    }
+    /// The thesis' pair on the one loop (`run_pair`, the lookup-table law
+    /// with and without its stiffness lag) against the thesis simulator's
+    /// own lock-step pair, bit for bit, while that loop exists.
+    #[test]
+    fn pair_on_the_loop_is_the_thesis_simulator() {
+        use crate::controller::Switched;
+        use crate::laws::testkit::{switching_designs, switching_thresholds};
+        use crate::road::{Band, Course, Segment, synthesize};
+        let course = Course {
+            segments: vec![
+                Segment::new(4e-6, 100.0, 30.0).unwrap(),
+                Segment::new(256e-6, 100.0, 30.0).unwrap(),
+                Segment::new(64e-6, 60.0, 30.0).unwrap(),
+            ],
+        };
+        let p = synthesize(&course, 1e-3, Band::THESIS, 3).unwrap();
+        let v = Vehicle::new(454.5, 45.45, 170e3).unwrap();
+        let passive = Suspension::new(26400.0, 3000.0).unwrap();
+        for lag in [None, Some(0.5)] {
+            let semi = SemiActive {
+                lookup: LookupSettings::default(),
+                thresholds: switching_thresholds(),
+                designs: switching_designs(),
+                stiffness_lag_s: lag,
+            };
+            let new = simulate_pair(&v, passive, &semi, &p, &mut |_, _| {}).unwrap();
+            let lut = LookupTable::new(semi.lookup, semi.thresholds).unwrap();
+            let mut pol = Switched::new(lut, semi.designs, p.dt, lag).unwrap();
+            let [a, b] = sim::simulate_histories_lockstep(
+                &v,
+                &p,
+                &mut sim::Passive(passive),
+                &mut pol,
+                &mut |_| {},
+            )
+            .unwrap();
+            let bits = |x: &[f64]| x.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+            for (x, y) in [(&new.passive, &a), (&new.semi_active, &b)] {
+                assert_eq!(x.state, y.state);
+                assert_eq!(bits(&x.ks), bits(&y.ks));
+                assert_eq!(bits(&x.sprung_accel), bits(&y.sprung_accel));
+                assert_eq!(bits(&x.unsprung_accel), bits(&y.unsprung_accel));
+                assert_eq!(
+                    bits(&x.suspension_deflection),
+                    bits(&y.suspension_deflection)
+                );
+                assert_eq!(bits(&x.tire_deflection), bits(&y.tire_deflection));
+            }
+            assert_eq!(new.switches, pol.controller.switches());
+            assert!(new.switches > 2, "{}", new.switches);
+            if lag.is_some() {
+                let ends: Vec<f64> = semi.designs.iter().map(|d| d.ks()).collect();
+                assert!(new.semi_active.ks.iter().any(|k| !ends.contains(k)));
+            }
         }
     }
 }

@@ -27,7 +27,12 @@
 //! `(ks_i, cs_i)` by index ([`Command::Design`]: the lookup table, on-off
 //! laws), or sets a damper coefficient or force on top of a design's spring
 //! ([`Command::Damping`], [`Command::Force`]: fast laws). Both run on the
-//! same loop.
+//! same loop. A law whose stiffness moves between its designs' (the
+//! thesis' switched car under a first-order stiffness lag) commands
+//! [`Command::Spring`]: a design's damping with a stiffness of its own,
+//! which a plant that holds any stiffness ([`QuarterPlant::holds_any_stiffness`])
+//! discretises exactly on first use; the loop refuses such a law on any
+//! other plant.
 //!
 //! **The linear quarter car** (state `x = [xs, vs, xus, vus]`, see
 //! [`crate::sim`] for `A`, `B`). Every design of its table is discretised
@@ -136,6 +141,17 @@ pub enum Command {
         /// Force in parallel with the design's damper \[N\].
         force: f64,
     },
+    /// The damping of design `design` with stiffness `ks` \[N/m\] (a
+    /// spring on its way between two designs' stiffnesses), exactly
+    /// discretised as a design of its own. Only plants that
+    /// [`QuarterPlant::holds_any_stiffness`] accept it; laws that command
+    /// it say so ([`crate::laws::Law::commands_spring`]).
+    Spring {
+        /// Index of the design whose damping is used.
+        design: usize,
+        /// Stiffness in force \[N/m\].
+        ks: f64,
+    },
 }
 
 impl Command {
@@ -144,7 +160,9 @@ impl Command {
     pub fn design(&self) -> usize {
         match *self {
             Command::Design(i) => i,
-            Command::Damping { design, .. } | Command::Force { design, .. } => design,
+            Command::Damping { design, .. }
+            | Command::Force { design, .. }
+            | Command::Spring { design, .. } => design,
         }
     }
 }
@@ -198,6 +216,21 @@ pub trait QuarterPlant: Plant<Road = f64, Command = Command, Signals = QuarterSi
         let _ = signals;
         Ok(())
     }
+    /// Whether the plant accepts [`Command::Spring`], a stiffness between
+    /// its designs' (the linear car does; a plant that does not gets no
+    /// such command: the loop refuses the law first).
+    fn holds_any_stiffness(&self) -> bool {
+        false
+    }
+    /// The stiffness a command holds \[N/m\]: its design's, or a
+    /// [`Command::Spring`]'s own.
+    #[inline(always)]
+    fn stiffness(&self, u: &Command) -> f64 {
+        match *u {
+            Command::Spring { ks, .. } => ks,
+            _ => self.design(u.design()).ks(),
+        }
+    }
 }
 
 /// One design of [`QuarterCarPlant`]: its exact discretisation and the
@@ -223,6 +256,22 @@ pub struct QuarterCarPlant {
     /// `(h/2)·kt/mus` of the midpoint prediction.
     half_kt_mus: f64,
     designs: Vec<DesignModel>,
+    /// The exact discretisations of [`Command::Spring`]'s met so far, each
+    /// `(design, ks)` once, in the order met.
+    springs: Vec<SpringModel>,
+    /// The index in `springs` of the last one stepped (a lagging spring
+    /// holds each value for a controller tick: the search runs only when
+    /// it moves).
+    last_spring: usize,
+}
+
+/// One [`Command::Spring`] of [`QuarterCarPlant`]: design `design`'s
+/// damping with stiffness `ks` and its exact discretisation.
+#[derive(Debug, Clone, Copy)]
+struct SpringModel {
+    design: usize,
+    ks: f64,
+    exact: Discrete,
 }
 
 /// The force-input column `Γ_F = ∫_0^h exp(A s) ds · b_F` of `car` at step
@@ -288,7 +337,34 @@ impl QuarterCarPlant {
             half_m,
             half_kt_mus: 0.5 * dt * vehicle.kt() / vehicle.mus(),
             designs,
+            springs: Vec::new(),
+            last_spring: 0,
         })
+    }
+
+    /// The exact discretisation of design `design`'s damping with
+    /// stiffness `ks`, made on first use (the 6×6 exponential of
+    /// [`Discrete::new`], as for a design): the thesis simulator's cache of
+    /// settings, keyed by the pair.
+    #[inline]
+    fn spring(&mut self, design: usize, ks: f64) -> &Discrete {
+        let hit = |m: &SpringModel| m.design == design && m.ks.to_bits() == ks.to_bits();
+        if !self.springs.get(self.last_spring).is_some_and(hit) {
+            self.last_spring = match self.springs.iter().position(hit) {
+                Some(i) => i,
+                None => {
+                    let cs = self.designs[design].cs;
+                    let s = Suspension::new(ks, cs).unwrap_or(self.designs[design].suspension);
+                    self.springs.push(SpringModel {
+                        design,
+                        ks,
+                        exact: Discrete::new(&QuarterCar::new(self.vehicle, s), self.dt),
+                    });
+                    self.springs.len() - 1
+                }
+            };
+        }
+        &self.springs[self.last_spring].exact
     }
 
     /// The vehicle (masses and tire).
@@ -323,6 +399,7 @@ impl Plant for QuarterCarPlant {
                 let d = &self.designs[design];
                 (d.ks, d.cs * (x[1] - x[3]) + force)
             }
+            Command::Spring { design, ks } => (ks, self.designs[design].cs * (x[1] - x[3])),
         };
         // cs·(vus - vs) = -(cs·(vs - vus)) exactly, so this is the thesis
         // simulator's `ks (xus - xs) + cs (vus - vs)` to the bit.
@@ -366,6 +443,10 @@ impl Plant for QuarterCarPlant {
                 return;
             }
             Command::Force { force, .. } => force,
+            Command::Spring { design, ks } => {
+                self.spring(design, ks).step(x, r0, r1);
+                return;
+            }
         };
         let d = &self.designs[u.design()];
         d.exact.step(x, r0, r1);
@@ -384,6 +465,10 @@ impl QuarterPlant for QuarterCarPlant {
         self.vehicle.ms()
     }
 
+    fn holds_any_stiffness(&self) -> bool {
+        true
+    }
+
     #[inline(always)]
     fn design(&self, i: usize) -> Suspension {
         self.designs[i].suspension
@@ -398,6 +483,7 @@ impl QuarterPlant for QuarterCarPlant {
             Command::Damping { c, .. } if c.is_finite() && c >= 0.0 => {
                 Suspension::new(d.ks(), c).unwrap_or(d)
             }
+            Command::Spring { ks, .. } => Suspension::new(ks, d.cs()).unwrap_or(d),
             _ => d,
         };
         stationary_state(&QuarterCar::new(self.vehicle, s), profile).unwrap_or([0.0; 4])

@@ -261,9 +261,23 @@ impl<'p, P: Policy + ?Sized> Run<'p, P> {
 }
 
 impl History {
-    /// Appends one sample.
+    /// An empty history of step `dt` \[s\] with room for `n` samples.
+    pub fn with_capacity(dt: f64, n: usize) -> Self {
+        Self {
+            dt,
+            sprung_accel: Vec::with_capacity(n),
+            unsprung_accel: Vec::with_capacity(n),
+            suspension_deflection: Vec::with_capacity(n),
+            tire_deflection: Vec::with_capacity(n),
+            state: Vec::with_capacity(n),
+            ks: Vec::with_capacity(n),
+        }
+    }
+
+    /// Appends one sample: its outputs, the setting's id and its
+    /// stiffness \[N/m\].
     #[inline(always)]
-    fn push(&mut self, out: &Outputs, id: u8, ks: f64) {
+    pub fn push(&mut self, out: &Outputs, id: u8, ks: f64) {
         self.sprung_accel.push(out.sprung_accel);
         self.unsprung_accel.push(out.unsprung_accel);
         self.suspension_deflection.push(out.suspension_deflection);

@@ -31,13 +31,12 @@ use crate::table::Table;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use stages::estimators::Conditions;
-use stages::estimators::policy::{EstimatorPolicy, SpeedSchedule};
+use stages::estimators::policy::{SpeedSchedule, Watch, open_loop_history};
 use stages::estimators::rms_corrected::{
     RmsCorrected, RmsCorrectedSettings, statistical_bandwidth,
 };
 use stages::road::{Band, Course, Segment, synthesize};
 use stages::sensors::SensorSpec;
-use stages::sim::simulate_history;
 
 /// The stage.
 pub struct EstimationCheck;
@@ -159,18 +158,17 @@ impl Stage for EstimationCheck {
             };
             let prof = synthesize(&course, p.dt_s, band, seed)?;
             let est = RmsCorrected::new(settings)?;
-            let mut pol = EstimatorPolicy::open_loop(
+            let mut watch = Watch::new(
                 est,
                 SensorSpec::default(),
                 seed,
                 car,
-                designs[d],
                 SpeedSchedule::constant(v / 3.6)?,
                 p.dt_s,
             )?
             .recording();
-            simulate_history(&car, &prof, &mut pol)?;
-            Ok(pol
+            open_loop_history(&car, &prof, designs[d], &mut watch)?;
+            Ok(watch
                 .estimates()
                 .iter()
                 .filter(|e| e.decided)

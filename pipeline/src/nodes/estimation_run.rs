@@ -40,7 +40,9 @@ use crate::table::Table;
 use serde::{Deserialize, Serialize};
 use stages::controller::LookupSettings;
 use stages::estimators::filtered::{FilterSettings, Filtered};
-use stages::estimators::policy::{EstimatorPolicy, SpeedSchedule};
+use stages::estimators::policy::{
+    EstimatorLaw, SpeedSchedule, Watch, closed_loop_history, open_loop_history,
+};
 use stages::estimators::psd_fit::{PsdFit, PsdFitSettings};
 use stages::estimators::rms_corrected::{
     RmsCorrected, RmsCorrectedSettings, unsprung_variance_per_s0,
@@ -50,7 +52,7 @@ use stages::estimators::{Conditions, RoadEstimator};
 use stages::evaluation::{self, METRICS};
 use stages::road::{Band, RoadClass};
 use stages::sensors::SensorSpec;
-use stages::sim::{History, simulate_history};
+use stages::sim::History;
 use stages::vehicle::{Suspension, Vehicle};
 
 /// The stage.
@@ -408,17 +410,16 @@ pub fn simulate(
         sensor.noise_variance(),
         band,
     )?;
+    let mut watch = Watch::new(est, sensor, p.seed, v, speeds, prof.dt)?;
     let h = match p.open_state {
         None => {
-            let mut pol =
-                EstimatorPolicy::closed_loop(est, sensor, p.seed, v, designs, speeds, prof.dt)?
-                    .with_stiffness_lag(p.stiffness_lag_s)?;
-            simulate_history(&v, &prof, &mut pol)?
+            let mut law = EstimatorLaw::new(watch, designs, prof.dt)?
+                .with_stiffness_lag(p.stiffness_lag_s)?;
+            closed_loop_history(&v, &prof, &mut law)?
         }
         Some(state) => {
             let d = designs[state.clamp(1, 4) - 1];
-            let mut pol = EstimatorPolicy::open_loop(est, sensor, p.seed, v, d, speeds, prof.dt)?;
-            simulate_history(&v, &prof, &mut pol)?
+            open_loop_history(&v, &prof, d, &mut watch)?
         }
     };
     Ok((h, prof, sensor))

@@ -158,14 +158,18 @@ impl RoadEstimator for CountRule {
 
 #[cfg(test)]
 mod tests {
-    use super::super::policy::{EstimatorPolicy, SpeedSchedule};
+    use super::super::policy::{EstimatorLaw, SpeedSchedule, Watch, closed_loop_history};
     use super::super::table_rule::TableRule;
     use super::super::testkit::{self, designs, vehicle};
     use super::*;
+    use crate::closed_loop::run;
     use crate::controller::Switched;
+    use crate::hardware::Hardware;
+    use crate::laws::{Law, LookupTableLaw};
+    use crate::plant::QuarterCarPlant;
     use crate::road::{Band, Course, Segment, synthesize};
     use crate::sensors::SensorSpec;
-    use crate::sim::{Outputs, simulate_history};
+    use crate::sim::{History, Outputs, simulate_history};
     use crate::thresholds::{Placement, derive};
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
@@ -269,8 +273,8 @@ mod tests {
         }
     }
 
-    /// Closed loop through the simulator: `EstimatorPolicy(TableRule)` with
-    /// an ideal sensor against `Switched(LookupTable)` on a course that
+    /// Closed loop through the simulator: `EstimatorLaw(TableRule)` with
+    /// an ideal sensor against the lookup-table law on a course that
     /// visits A, D, C and B at two speeds, without and with hysteresis and
     /// with a 2 s stiffness lag: identical state histories and bit-identical
     /// stiffnesses and accelerations at every one of 160,000 steps.
@@ -293,23 +297,35 @@ mod tests {
                 ..Default::default()
             };
             let lut = LookupTable::new(s, t).unwrap();
+            let mut law = LookupTableLaw::new(lut.clone(), designs()).with_stiffness_lag(lag);
+            let mut plant = QuarterCarPlant::new(v, &law.designs(), p.dt).unwrap();
+            let mut reference = History::with_capacity(p.dt, p.steps());
+            run(&mut plant, &p, &mut law, &Hardware::IDEAL, |_, s| {
+                reference.push(&s.signals.outputs, s.applied.design() as u8 + 1, s.ks)
+            })
+            .unwrap();
+            // The thesis simulator's own loop, while it exists.
             let mut sw = Switched::new(lut, designs(), 1e-3, lag).unwrap();
-            let reference = simulate_history(&v, &p, &mut sw).unwrap();
+            let old = simulate_history(&v, &p, &mut sw).unwrap();
+            let bits = |x: &[f64]| x.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+            assert_eq!(old.state, reference.state);
+            assert_eq!(bits(&old.ks), bits(&reference.ks));
+            assert_eq!(bits(&old.sprung_accel), bits(&reference.sprung_accel));
+            assert_eq!(bits(&old.unsprung_accel), bits(&reference.unsprung_accel));
+            assert_eq!(
+                bits(&old.suspension_deflection),
+                bits(&reference.suspension_deflection)
+            );
+            assert_eq!(bits(&old.tire_deflection), bits(&reference.tire_deflection));
+            assert_eq!(sw.controller.switches(), law.controller.switches());
             let est = TableRule::new(s, t).unwrap();
             let speeds = SpeedSchedule::from_course(&course, &p).unwrap();
-            let mut pol = EstimatorPolicy::closed_loop(
-                est,
-                SensorSpec::default(),
-                7,
-                v,
-                designs(),
-                speeds,
-                1e-3,
-            )
-            .unwrap()
-            .with_stiffness_lag(lag)
-            .unwrap();
-            let h2 = simulate_history(&v, &p, &mut pol).unwrap();
+            let watch = Watch::new(est, SensorSpec::default(), 7, v, speeds, 1e-3).unwrap();
+            let mut pol = EstimatorLaw::new(watch, designs(), 1e-3)
+                .unwrap()
+                .with_stiffness_lag(lag)
+                .unwrap();
+            let h2 = closed_loop_history(&v, &p, &mut pol).unwrap();
             assert_eq!(reference.state, h2.state);
             assert!(
                 reference
@@ -332,7 +348,10 @@ mod tests {
             );
             let visited: std::collections::BTreeSet<u8> = h2.state.iter().copied().collect();
             assert!(visited.len() >= 3, "states visited {visited:?}");
-            assert_eq!(sw.controller.switches(), pol.estimator().switches());
+            assert_eq!(
+                law.controller.switches(),
+                pol.watch().estimator().switches()
+            );
         }
     }
 }

@@ -8,14 +8,22 @@
 //! needed: wheel acceleration `z̈_us` only (no absolute velocity). Source:
 //! the thesis, Appendix C; reading notes §5.
 //!
-//! With the control rate equal to the simulation rate this is
-//! [`crate::controller::Switched`] without stiffness lag, bit for bit
-//! (tested in [`crate::closed_loop`]). The controller is updated at control
-//! samples `k` with `k mod d = 0`, `d = round(T_ctl / T)` (`T_ctl` the
-//! controller's sample period, `T` the control period).
+//! The controller is updated at control samples `k` with `k mod d = 0`,
+//! `d = round(T_ctl / T)` (`T_ctl` the controller's sample period, `T` the
+//! control period).
+//!
+//! **Stiffness lag** (the thesis' switched car, optional,
+//! [`LookupTableLaw::with_stiffness_lag`]): the stiffness in force follows
+//! the state's design through a first-order lag stepped at every
+//! controller update, `k⁺ = k + α (k_s − k)`, `α = 1 − exp(−d T/τ)`
+//! ([`StiffnessLag`], which snaps within 0.5 N/m); the damping switches at
+//! once. While the stiffness is between designs the law commands
+//! [`Command::Spring`] (state `s`'s damping with the lagged stiffness),
+//! which the linear car discretises exactly on first use; at a design's
+//! own stiffness it commands the design.
 
 use super::{Law, Measured};
-use crate::controller::LookupTable;
+use crate::controller::{LookupTable, StiffnessLag};
 use crate::error::ModelError;
 use crate::plant::Command;
 use crate::sim::Outputs;
@@ -28,6 +36,11 @@ pub struct LookupTableLaw {
     pub controller: LookupTable,
     designs: [Suspension; 4],
     decimation: usize,
+    /// The stiffness lag's time constant \[s\], if any.
+    stiffness_lag_s: Option<f64>,
+    /// The lag itself, made at [`Law::start`] (its step needs the control
+    /// period).
+    lag: Option<StiffnessLag>,
 }
 
 impl LookupTableLaw {
@@ -37,6 +50,30 @@ impl LookupTableLaw {
             controller,
             designs,
             decimation: 1,
+            stiffness_lag_s: None,
+            lag: None,
+        }
+    }
+
+    /// With a first-order lag of time constant `tau` \[s\] on the
+    /// stiffness (module doc; `None`: none). The value is checked when the
+    /// run starts.
+    pub fn with_stiffness_lag(mut self, tau: Option<f64>) -> Self {
+        self.stiffness_lag_s = tau;
+        self
+    }
+
+    /// The command of state `s` with the stiffness in force (module doc).
+    #[inline(always)]
+    fn command_of(&self, state: usize) -> Command {
+        match &self.lag {
+            Some(lag) if lag.ks().to_bits() != self.designs[state - 1].ks().to_bits() => {
+                Command::Spring {
+                    design: state - 1,
+                    ks: lag.ks(),
+                }
+            }
+            _ => Command::Design(state - 1),
         }
     }
 }
@@ -63,13 +100,28 @@ impl Law for LookupTableLaw {
     }
     fn start(&mut self, period: f64) -> Result<Command, ModelError> {
         self.decimation = decimation(self.controller.sample_period(), period);
-        Ok(Command::Design(self.controller.state() - 1))
+        let state = self.controller.state();
+        self.lag = match self.stiffness_lag_s {
+            Some(tau) => Some(StiffnessLag::new(
+                self.designs[state - 1].ks(),
+                self.decimation as f64 * period,
+                Some(tau),
+            )?),
+            None => None,
+        };
+        Ok(self.command_of(state))
     }
     #[inline]
     fn command(&mut self, tick: usize, m: &Measured) -> Command {
         if tick.is_multiple_of(self.decimation) {
-            self.controller.update(&as_outputs(m));
+            let state = self.controller.update(&as_outputs(m));
+            if let Some(lag) = &mut self.lag {
+                lag.step(self.designs[state - 1].ks());
+            }
         }
-        Command::Design(self.controller.state() - 1)
+        self.command_of(self.controller.state())
+    }
+    fn commands_spring(&self) -> bool {
+        self.stiffness_lag_s.is_some()
     }
 }

@@ -90,6 +90,13 @@ pub trait Law {
     /// The command for the control period that starts at control sample
     /// `tick` (0, 1, ...), from the readings `m` taken there.
     fn command(&mut self, tick: usize, m: &Measured) -> Command;
+    /// Whether the law commands [`Command::Spring`] (a stiffness between
+    /// its designs'): the loop then refuses a plant that does not
+    /// [`crate::plant::QuarterPlant::holds_any_stiffness`] and a lagging
+    /// damper, before the first step.
+    fn commands_spring(&self) -> bool {
+        false
+    }
 }
 
 /// A computation generic over the law, for [`AnyLaw::visit`]: a closure
@@ -127,6 +134,11 @@ macro_rules! any_law {
             fn command(&mut self, tick: usize, m: &Measured) -> Command {
                 match self {
                     $(AnyLaw::$variant(l) => l.command(tick, m)),*
+                }
+            }
+            fn commands_spring(&self) -> bool {
+                match self {
+                    $(AnyLaw::$variant(l) => l.commands_spring()),*
                 }
             }
         }

@@ -112,6 +112,11 @@ use crate::road::Profile;
 use crate::sim::{Outputs, stationary_state};
 use crate::vehicle::{QuarterCar, Suspension};
 
+/// Why the pneumatic plant never sees [`Command::Spring`]: its stiffness
+/// moves with the chambers' charge (the valves are its lag), and the loop
+/// refuses a law that commands a stiffness of its own on it.
+const NO_SPRING: &str = "a spring command on the pneumatic plant (the loop refuses it)";
+
 /// The state of a [`PneumaticPlant`] (module doc): mechanical state,
 /// charges, valve transition, multistep memory, commanded design and the
 /// spring evaluated there.
@@ -265,6 +270,7 @@ impl Plant for PneumaticPlant {
                     cs * (x[1] - x[3]) + force,
                 )
             }
+            Command::Spring { .. } => unreachable!("{NO_SPRING}"),
         };
         QuarterSignals {
             outputs: Outputs {
@@ -301,6 +307,7 @@ impl Plant for PneumaticPlant {
             Command::Design(_) => DamperInput::Design,
             Command::Damping { c, .. } => DamperInput::Coefficient { c, dc: c - cs },
             Command::Force { force, .. } => DamperInput::Force(force),
+            Command::Spring { .. } => unreachable!("{NO_SPRING}"),
         };
         let m = k.car.substeps();
         let dr = (r1 - r0) / m as f64;

@@ -351,6 +351,7 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
                 any = true;
                 force
             }
+            Command::Spring { .. } => unreachable!("{NO_SPRING}"),
         });
         (f, any)
     }
@@ -425,6 +426,11 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
     }
 }
 
+/// Why a car plant never sees [`Command::Spring`]: its modes are its
+/// designs' combinations, and the corner loop refuses a law that commands
+/// a stiffness between designs before the first step.
+const NO_SPRING: &str = "a spring command on a car plant (the corner loop refuses it)";
+
 impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> Plant
     for CarPlant<M, N, NS, C>
 {
@@ -469,6 +475,7 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> Plan
                     (coeff - m.cs[c]) * (Self::dot(g, &x[N..]) + half * Self::dot(g, &acc))
                 }
                 Command::Force { .. } => extra[c],
+                Command::Spring { .. } => unreachable!("{NO_SPRING}"),
             })
         } else {
             [0.0; C]

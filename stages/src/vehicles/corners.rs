@@ -90,6 +90,12 @@ pub trait CornerLaws<const C: usize> {
     /// a command from one corner to another (nothing by default).
     #[inline(always)]
     fn follow(&mut self, _n: usize, _out: &mut [Command; C]) {}
+    /// Whether a corner's law commands [`Command::Spring`] (a stiffness
+    /// between its designs'), which a car plant does not hold: [`run`]
+    /// refuses such laws before the first step.
+    fn commands_spring(&self) -> bool {
+        false
+    }
 }
 
 /// One quarter-car law per corner, each on its own corner's readings.
@@ -112,6 +118,9 @@ impl<L: Law, const C: usize> CornerLaws<C> for PerCorner<L, C> {
         for ((o, l), mi) in out.iter_mut().zip(self.0.iter_mut()).zip(m) {
             *o = l.command(tick, mi);
         }
+    }
+    fn commands_spring(&self) -> bool {
+        self.0.iter().any(Law::commands_spring)
     }
 }
 
@@ -212,6 +221,9 @@ impl<const C: usize> CornerLaws<C> for ClassifyOnce<C> {
             }
         }
     }
+    fn commands_spring(&self) -> bool {
+        self.leader.commands_spring()
+    }
 }
 
 /// The leader's state at the last sample `j <= n` with `dist[j] <= dist[n]
@@ -258,6 +270,15 @@ where
             value: t.dt,
             unit: "s",
             allowed: format!("the plant's step {dt} s"),
+        });
+    }
+    if laws.commands_spring() {
+        return Err(ModelError {
+            quantity: "stiffness lag of a corner's law",
+            symbol: "stiffness_lag_s",
+            value: 1.0,
+            unit: "",
+            allowed: "none on a car plant: it holds its designs' stiffnesses only".into(),
         });
     }
     let every = hardware.decimation(dt)?;
@@ -372,6 +393,12 @@ impl<const C: usize> CornerLaws<C> for CarLaws<C> {
         match self {
             CarLaws::PerCorner(l) => l.command(tick, m, out),
             CarLaws::Once(l) => l.command(tick, m, out),
+        }
+    }
+    fn commands_spring(&self) -> bool {
+        match self {
+            CarLaws::PerCorner(l) => l.commands_spring(),
+            CarLaws::Once(l) => l.commands_spring(),
         }
     }
     #[inline]

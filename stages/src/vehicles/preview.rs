@@ -378,6 +378,9 @@ impl<const C: usize> CornerLaws<C> for PreviewLaws<C> {
         self.springs.command(tick, m, out);
         self.readings = *m;
     }
+    fn commands_spring(&self) -> bool {
+        self.springs.commands_spring()
+    }
     /// The rear springs a wheelbase later and the rear dampers (module
     /// doc), from the rear readings of this sample.
     fn follow(&mut self, n: usize, out: &mut [Command; C]) {
