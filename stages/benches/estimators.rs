@@ -2,6 +2,7 @@
 //! throughputs so results read as samples (or cars) per second.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use stages::closed_loop::passive_history;
 use stages::controller::{LookupSettings, Thresholds};
 use stages::estimators::psd_fit::{PsdFit, PsdFitSettings};
 use stages::estimators::rms_corrected::{RmsCorrected, RmsCorrectedSettings};
@@ -12,7 +13,6 @@ use stages::objectives::DesignSpace;
 use stages::road::{Band, Course, RoadInput, Segment, synthesize};
 use stages::robust::{Distribution, RobustProblem, RobustSpec, Stochastic, nominal_extremes};
 use stages::sensors::{Sensor, SensorSpec};
-use stages::sim::{Passive, simulate_history};
 use stages::thresholds::{Placement, derive};
 use stages::vehicle::{Suspension, Vehicle};
 use std::hint::black_box;
@@ -34,7 +34,7 @@ fn signal(v: &Vehicle) -> Vec<f64> {
         segments: vec![Segment::new(64e-6, 100.0, 1000.0).unwrap()],
     };
     let p = synthesize(&course, 1e-3, Band::THESIS, 1).unwrap();
-    let h = simulate_history(v, &p, &mut Passive(designs()[2])).unwrap();
+    let h = passive_history(v, &p, designs()[2]).unwrap();
     h.unsprung_accel.iter().step_by(10).copied().collect()
 }
 

@@ -5,14 +5,17 @@
 //! reads a file once); its resampling is part of the composition.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use stages::closed_loop::run;
 use stages::events::measured::{MeasuredLike, measured_like_csv};
 use stages::events::{
     Bump, Chirp, Edge, EventSegment, MeasuredProfile, MeasuredShape, Part, Pothole, Shape, Step,
     Sweep, Track, compose,
 };
+use stages::hardware::Hardware;
 use stages::iso8608::{ISO_BAND, IsoSpectrum, RandomSegment, RoadSpectrum, ThesisSpectrum};
+use stages::laws::Passive;
+use stages::plant::QuarterCarPlant;
 use stages::road::{Band, Course, Profile, Segment, synthesize};
-use stages::sim::{Passive, simulate};
 use stages::vehicle::{Suspension, Vehicle};
 use std::hint::black_box;
 
@@ -99,9 +102,17 @@ fn mixed() -> Vec<Part> {
 fn simulate_passive(p: &Profile) -> f64 {
     let (v, s) = car();
     let mut acc = 0.0;
-    simulate(&v, p, &mut Passive(s), |_, o, _, _| {
-        acc += o.sprung_accel * o.sprung_accel
-    })
+    let mut plant = QuarterCarPlant::new(v, &[s], p.dt).unwrap();
+    run(
+        &mut plant,
+        p,
+        &mut Passive::new(s),
+        &Hardware::IDEAL,
+        |_, x| {
+            let a = x.signals.outputs.sprung_accel;
+            acc += a * a
+        },
+    )
     .unwrap();
     acc
 }

@@ -1,5 +1,6 @@
-//! Control laws on the closed-loop simulator against the passive stepping
-//! kernel (`sim::simulate` with `sim::Passive`): time per simulated step,
+//! Control laws on the closed-loop simulator against the passive car on
+//! the same loop (`passive_kernel`: `closed_loop::run` with `laws::Passive`,
+//! the law inlined): time per simulated step,
 //! ideal sensors and damper, the law at every step, on the reference car
 //! (400 / 50 kg, 20 kN/m, 250 kN/m, 300–3000 N·s/m) over 20 s of a class D
 //! road at 72 km/h, 2 kHz. Group `laws`: each law as an `AnyLaw` run by
@@ -18,7 +19,6 @@ use stages::laws::{
 };
 use stages::plant::QuarterCarPlant;
 use stages::road::{Band, Course, Profile, Segment, synthesize};
-use stages::sim;
 use stages::vehicle::{Suspension, Vehicle};
 use std::hint::black_box;
 
@@ -125,9 +125,17 @@ fn laws(c: &mut Criterion) {
         g.bench_function("passive_kernel", |b| {
             b.iter(|| {
                 let mut acc = 0.0;
-                sim::simulate(&v, &p, &mut sim::Passive(nominal), |_, o, _, _| {
-                    acc += o.sprung_accel * o.sprung_accel
-                })
+                let mut plant = QuarterCarPlant::new(v, &[nominal], p.dt).unwrap();
+                run(
+                    &mut plant,
+                    &p,
+                    &mut Passive::new(nominal),
+                    &Hardware::IDEAL,
+                    |_, x| {
+                        let a = x.signals.outputs.sprung_accel;
+                        acc += a * a
+                    },
+                )
                 .unwrap();
                 black_box(acc)
             })

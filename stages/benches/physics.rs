@@ -2,12 +2,15 @@
 //! synthesis and the GA, with throughputs so results read as rates.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use stages::closed_loop::run;
 use stages::controller::{LookupSettings, Thresholds};
 use stages::evaluation::{SemiActive, part_metrics_pair, parts, simulate_pair};
 use stages::freq::SpectralGrid;
+use stages::hardware::Hardware;
+use stages::laws::Passive;
 use stages::objectives;
+use stages::plant::QuarterCarPlant;
 use stages::road::{Band, Course, RoadInput, Segment, synthesize};
-use stages::sim::{Passive, simulate};
 use stages::vehicle::{QuarterCar, Suspension, Vehicle};
 use std::hint::black_box;
 
@@ -54,12 +57,20 @@ fn time_domain(c: &mut Criterion) {
     let s = car().suspension;
     let mut g = c.benchmark_group("time_domain");
     g.throughput(Throughput::Elements(p.steps() as u64));
+    let mut plant = QuarterCarPlant::new(v, &[s], p.dt).unwrap();
     g.bench_function("course_200s_1khz", |b| {
         b.iter(|| {
             let mut acc = 0.0;
-            simulate(&v, &p, &mut Passive(s), |_, o, _, _| {
-                acc += o.sprung_accel * o.sprung_accel
-            })
+            run(
+                &mut plant,
+                &p,
+                &mut Passive::new(s),
+                &Hardware::IDEAL,
+                |_, x| {
+                    let a = x.signals.outputs.sprung_accel;
+                    acc += a * a
+                },
+            )
             .unwrap();
             black_box(acc)
         })

@@ -472,15 +472,17 @@ pub fn passive_history(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::controller::{LookupSettings, LookupTable, Switched};
+    use crate::controller::{LookupSettings, LookupTable};
+    use crate::freq::SpectralGrid;
     use crate::hardware::Damper;
+    use crate::iso2631::WkFilter;
     use crate::laws::{
         DamperRange, LookupSkyhook, LookupTableLaw, Measured, Passive, SkyhookContinuous,
         SkyhookOnOff,
     };
-    use crate::road::{Band, Course, Segment, synthesize};
-    use crate::sim::{self, rms};
-    use crate::vehicle::Suspension;
+    use crate::road::{Band, Course, RoadInput, Segment, synthesize};
+    use crate::sim::{rms, stationary_state};
+    use crate::vehicle::QuarterCar;
 
     use crate::laws::testkit::{
         switching_designs as designs, switching_thresholds as thresholds, thesis_vehicle,
@@ -514,40 +516,6 @@ mod tests {
 
     fn same_bits(a: &[f64], b: &[f64]) -> bool {
         a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
-    }
-
-    /// The new loop is the old one: the lookup table through
-    /// `LookupTableLaw` against `sim::simulate_history` with `Switched` (no
-    /// stiffness lag) on a 90 s three-class course, and `laws::Passive`
-    /// against `sim::Passive`: every output and the state sequence bit for
-    /// bit.
-    #[test]
-    fn lookup_and_passive_are_bit_identical_to_sim() {
-        let v = thesis_vehicle();
-        let p = switching_profile();
-        let lut = || LookupTable::new(LookupSettings::default(), thresholds()).unwrap();
-        let mut old_pol = Switched::new(lut(), designs(), p.dt, None).unwrap();
-        let old = sim::simulate_history(&v, &p, &mut old_pol).unwrap();
-        let mut law = LookupTableLaw::new(lut(), designs());
-        let new = simulate_law_history(&v, &p, &mut law, &Hardware::IDEAL).unwrap();
-        assert!(old_pol.controller.switches() >= 2, "the course must switch");
-        assert_eq!(law.controller.switches(), old_pol.controller.switches());
-        assert!(same_bits(&old.sprung_accel, &new.sprung_accel));
-        assert!(same_bits(&old.unsprung_accel, &new.unsprung_accel));
-        assert!(same_bits(
-            &old.suspension_deflection,
-            &new.suspension_deflection
-        ));
-        assert!(same_bits(&old.tire_deflection, &new.tire_deflection));
-        assert!(same_bits(&old.ks, &new.ks));
-        let old_states: Vec<u8> = old.state.iter().map(|s| s - 1).collect();
-        assert_eq!(old_states, new.design);
-
-        let s = designs()[2];
-        let old = sim::simulate_history(&v, &p, &mut sim::Passive(s)).unwrap();
-        let new = simulate_law_history(&v, &p, &mut Passive::new(s), &Hardware::IDEAL).unwrap();
-        assert!(same_bits(&old.sprung_accel, &new.sprung_accel));
-        assert!(same_bits(&old.tire_deflection, &new.tire_deflection));
     }
 
     /// `AnyLaw` is only a dispatcher: its run (loop compiled per law), its
@@ -594,7 +562,7 @@ mod tests {
     }
 
     fn passive_rms(v: &Vehicle, p: &Profile, s: Suspension) -> [f64; 4] {
-        let h = sim::simulate_history(v, p, &mut sim::Passive(s)).unwrap();
+        let h = passive_history(v, p, s).unwrap();
         rms_metrics(&[
             &h.sprung_accel,
             &h.suspension_deflection,
@@ -809,5 +777,259 @@ mod tests {
         assert!(h.ks.iter().all(|k| springs.contains(k)));
         assert!(h.damping.iter().all(|c| (300.0..=4500.0).contains(c)));
         assert!(law.controller.switches() >= 1);
+    }
+    /// Switches between its two designs every `.2` control samples.
+    struct Toggle(Suspension, Suspension, usize);
+    impl Law for Toggle {
+        fn designs(&self) -> Vec<Suspension> {
+            vec![self.0, self.1]
+        }
+        fn start(&mut self, _p: f64) -> Result<Command, ModelError> {
+            Ok(Command::Design(0))
+        }
+        fn command(&mut self, n: usize, _m: &Measured) -> Command {
+            Command::Design((n / self.2) % 2)
+        }
+    }
+
+    fn light_car() -> Vehicle {
+        Vehicle::new(454.5, 45.45, 170e3).unwrap()
+    }
+
+    /// Two runs in lock step ([`run_pair`]) give each run's own samples bit
+    /// for bit, and the progress observer sees each simulated second once.
+    #[test]
+    fn lockstep_pair_equals_separate_runs() {
+        let course = Course {
+            segments: vec![
+                Segment::new(64e-6, 100.0, 20.0).unwrap(),
+                Segment::new(256e-6, 60.0, 20.0).unwrap(),
+            ],
+        };
+        let p = synthesize(&course, 1e-3, Band::THESIS, 7).unwrap();
+        let v = light_car();
+        let soft = Suspension::new(15000.0, 1200.0).unwrap();
+        let hard = Suspension::new(40000.0, 3500.0).unwrap();
+        let sep_a =
+            simulate_law_history(&v, &p, &mut Passive::new(soft), &Hardware::IDEAL).unwrap();
+        let sep_b =
+            simulate_law_history(&v, &p, &mut Toggle(soft, hard, 250), &Hardware::IDEAL).unwrap();
+        let (mut a, mut b) = (
+            LawHistory::with_capacity(p.dt, p.steps()),
+            LawHistory::with_capacity(p.dt, p.steps()),
+        );
+        let mut pa = QuarterCarPlant::new(v, &[soft], p.dt).unwrap();
+        let mut pb = QuarterCarPlant::new(v, &[soft, hard], p.dt).unwrap();
+        let mut seen = 0;
+        run_pair(
+            &p,
+            &Hardware::IDEAL,
+            (&mut pa, &mut Passive::new(soft)),
+            (&mut pb, &mut Toggle(soft, hard, 250)),
+            |_, s| a.push(s),
+            |_, s| b.push(s),
+            &mut |_| seen += 1,
+        )
+        .unwrap();
+        assert_eq!(seen, 40);
+        for (x, y) in [(&a, &sep_a), (&b, &sep_b)] {
+            assert!(same_bits(&x.sprung_accel, &y.sprung_accel));
+            assert!(same_bits(&x.unsprung_accel, &y.unsprung_accel));
+            assert!(same_bits(
+                &x.suspension_deflection,
+                &y.suspension_deflection
+            ));
+            assert!(same_bits(&x.tire_deflection, &y.tire_deflection));
+            assert!(same_bits(&x.ks, &y.ks));
+            assert_eq!(x.design, y.design);
+        }
+        assert!(b.design.contains(&1));
+    }
+
+    /// Exactness of the design path, with switching: against classical
+    /// RK4 at a 40× finer step on the same piecewise-linear road (second
+    /// method). Max deviation of the suspension deflection below 1e-6 of
+    /// its RMS over 5 s.
+    #[test]
+    fn exact_stepping_matches_fine_rk4_with_switching() {
+        let v = light_car();
+        let a = Suspension::new(17600.0, 1500.0).unwrap();
+        let b = Suspension::new(35200.0, 4500.0).unwrap();
+        let course = Course {
+            segments: vec![Segment::new(256e-6, 100.0, 5.0).unwrap()],
+        };
+        let p = synthesize(&course, 1e-3, Band::THESIS, 9).unwrap();
+        let h = simulate_law_history(&v, &p, &mut Toggle(a, b, 250), &Hardware::IDEAL).unwrap();
+        let mut x = stationary_state(&QuarterCar::new(v, a), &p).unwrap();
+        let sub = 40;
+        let hstep = p.dt / sub as f64;
+        let deriv = |x: &[f64; 4], r: f64, s: &Suspension| {
+            let f = s.ks() * (x[2] - x[0]) + s.cs() * (x[3] - x[1]);
+            [x[1], f / v.ms(), x[3], (v.kt() * (r - x[2]) - f) / v.mus()]
+        };
+        let mut worst = 0.0f64;
+        for n in 0..p.steps() {
+            worst = worst.max((x[0] - x[2] - h.suspension_deflection[n]).abs());
+            let s = if (n / 250) % 2 == 0 { a } else { b };
+            let (r0, r1) = (p.elevation[n], p.elevation[n + 1]);
+            for k in 0..sub {
+                let r = |t: f64| r0 + (r1 - r0) * t;
+                let t0 = k as f64 / sub as f64;
+                let th = 0.5 / sub as f64;
+                let k1 = deriv(&x, r(t0), &s);
+                let x2: [f64; 4] = std::array::from_fn(|i| x[i] + 0.5 * hstep * k1[i]);
+                let k2 = deriv(&x2, r(t0 + th), &s);
+                let x3: [f64; 4] = std::array::from_fn(|i| x[i] + 0.5 * hstep * k2[i]);
+                let k3 = deriv(&x3, r(t0 + th), &s);
+                let x4: [f64; 4] = std::array::from_fn(|i| x[i] + hstep * k3[i]);
+                let k4 = deriv(&x4, r(t0 + 2.0 * th), &s);
+                for i in 0..4 {
+                    x[i] += hstep / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+                }
+            }
+        }
+        let scale = rms(&h.suspension_deflection);
+        assert!(worst < 1e-6 * scale, "worst {worst:e}, rms {scale:e}");
+    }
+
+    /// A spring command (the lookup table's stiffness lag) is the exact
+    /// discretisation of its own pair: against RK4 at a 40× finer step
+    /// with the stiffness the run recorded at each step, below 1e-6 of the
+    /// deflection's RMS; and some steps run between designs.
+    #[test]
+    fn spring_commands_are_exact() {
+        let v = thesis_vehicle();
+        let p = switching_profile();
+        let lut = LookupTable::new(LookupSettings::default(), thresholds()).unwrap();
+        let mut law = LookupTableLaw::new(lut, designs()).with_stiffness_lag(Some(0.5));
+        let h = simulate_law_history(&v, &p, &mut law, &Hardware::IDEAL).unwrap();
+        let ends: Vec<f64> = designs().iter().map(|d| d.ks()).collect();
+        let between = h.ks.iter().filter(|k| !ends.contains(k)).count();
+        assert!(between > 10, "{between} steps between designs");
+        let first = Suspension::new(h.ks[0], designs()[h.design[0] as usize].cs()).unwrap();
+        let mut x = stationary_state(&QuarterCar::new(v, first), &p).unwrap();
+        let sub = 40;
+        let hstep = p.dt / sub as f64;
+        let deriv = |x: &[f64; 4], r: f64, ks: f64, cs: f64| {
+            let f = ks * (x[2] - x[0]) + cs * (x[3] - x[1]);
+            [x[1], f / v.ms(), x[3], (v.kt() * (r - x[2]) - f) / v.mus()]
+        };
+        let mut worst = 0.0f64;
+        for n in 0..p.steps() {
+            worst = worst.max((x[0] - x[2] - h.suspension_deflection[n]).abs());
+            let (ks, cs) = (h.ks[n], h.damping[n]);
+            let (r0, r1) = (p.elevation[n], p.elevation[n + 1]);
+            for k in 0..sub {
+                let r = |t: f64| r0 + (r1 - r0) * t;
+                let t0 = k as f64 / sub as f64;
+                let th = 0.5 / sub as f64;
+                let k1 = deriv(&x, r(t0), ks, cs);
+                let x2: [f64; 4] = std::array::from_fn(|i| x[i] + 0.5 * hstep * k1[i]);
+                let k2 = deriv(&x2, r(t0 + th), ks, cs);
+                let x3: [f64; 4] = std::array::from_fn(|i| x[i] + 0.5 * hstep * k2[i]);
+                let k3 = deriv(&x3, r(t0 + th), ks, cs);
+                let x4: [f64; 4] = std::array::from_fn(|i| x[i] + hstep * k3[i]);
+                let k4 = deriv(&x4, r(t0 + 2.0 * th), ks, cs);
+                for i in 0..4 {
+                    x[i] += hstep / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+                }
+            }
+        }
+        let scale = rms(&h.suspension_deflection);
+        assert!(worst < 1e-6 * scale, "worst {worst:e}, rms {scale:e}");
+    }
+
+    /// The lookup table's stiffness lag is first order: after a switch,
+    /// each 10 ms controller update moves `ks` by the factor
+    /// `1 - exp(-T/τ)` of the remaining gap (τ = 1 s), and the law is
+    /// refused on a plant that holds only its designs' stiffnesses and with
+    /// a lagging damper.
+    #[test]
+    fn stiffness_lag_is_first_order_and_refused_where_not_modelled() {
+        let v = thesis_vehicle();
+        let p = switching_profile();
+        let lut = || LookupTable::new(LookupSettings::default(), thresholds()).unwrap();
+        let mut law = LookupTableLaw::new(lut(), designs()).with_stiffness_lag(Some(1.0));
+        let h = simulate_law_history(&v, &p, &mut law, &Hardware::IDEAL).unwrap();
+        let alpha = 1.0 - (-0.01f64).exp();
+        let n = h.design.windows(2).position(|w| w[0] != w[1]).unwrap() + 1;
+        let target = designs()[h.design[n] as usize].ks();
+        let k0 = h.ks[n - 1];
+        assert_eq!(
+            h.damping[n],
+            designs()[h.design[n] as usize].cs(),
+            "damping at once"
+        );
+        for i in 0..50 {
+            let want = target - (target - k0) * (1.0 - alpha).powi(i as i32 + 1);
+            let got = &h.ks[n + 10 * i..n + 10 * (i + 1)];
+            // Held between controller updates.
+            assert!(
+                got.iter().all(|&k| (k - want).abs() < 1e-6),
+                "tick {i}: {got:?} vs {want}"
+            );
+        }
+        let lagged = Hardware {
+            damper: Damper::new(0.01).unwrap(),
+            ..Hardware::IDEAL
+        };
+        let mut law = LookupTableLaw::new(lut(), designs()).with_stiffness_lag(Some(1.0));
+        let e = simulate_law_history(&v, &p, &mut law, &lagged).unwrap_err();
+        assert_eq!(e.symbol, "stiffness_lag_s");
+    }
+
+    /// Frequency domain against time domain (issue #2): the passive car on
+    /// a 200 s random road, Monte Carlo over 5 seeds; every RMS metric's
+    /// seed mean within 3 % of the frequency-domain value (they agree to a
+    /// few tenths of a percent: stationary start, first-order hold).
+    /// Weighted acceleration: the time-domain Wk filter against both the
+    /// continuous-Wk and the one-third-octave frequency-domain values.
+    #[test]
+    fn time_domain_matches_frequency_domain() {
+        let v = light_car();
+        let s = Suspension::new(26400.0, 3000.0).unwrap();
+        let car = QuarterCar::new(v, s);
+        let fd = SpectralGrid::new(
+            RoadInput::new(64e-6, 100.0 / 3.6).unwrap(),
+            Band::THESIS,
+            4000,
+        )
+        .evaluate(&car);
+        let course = Course {
+            segments: vec![Segment::new(64e-6, 100.0, 200.0).unwrap()],
+        };
+        let mut sums = [0.0; 5];
+        let seeds = 5;
+        for seed in 0..seeds {
+            let p = synthesize(&course, 1e-3, Band::THESIS, seed).unwrap();
+            let h = passive_history(&v, &p, s).unwrap();
+            let wk = WkFilter::apply(p.dt, &h.sprung_accel);
+            let td = [
+                rms(&h.sprung_accel),
+                rms(&wk[10_000..]),
+                rms(&h.suspension_deflection),
+                rms(&h.tire_deflection),
+                rms(&h.unsprung_accel),
+            ];
+            for i in 0..5 {
+                sums[i] += td[i] / seeds as f64;
+            }
+        }
+        let fdv = [
+            fd.sprung_accel_rms,
+            fd.sprung_accel_wk_rms,
+            fd.suspension_deflection_rms,
+            fd.tire_deflection_rms,
+            fd.unsprung_accel_rms,
+        ];
+        for i in 0..5 {
+            assert!(
+                (sums[i] / fdv[i] - 1.0).abs() < 0.03,
+                "metric {i}: td {} fd {}",
+                sums[i],
+                fdv[i]
+            );
+        }
+        assert!((sums[1] / fd.sprung_accel_weighted_rms - 1.0).abs() < 0.03);
     }
 }

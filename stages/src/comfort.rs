@@ -175,8 +175,9 @@ pub fn wk_weighted_stationary(car: &QuarterCar, profile: &Profile, accel: &[f64]
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::closed_loop::passive_history;
     use crate::road::{Band, Course, Segment, synthesize};
-    use crate::sim::{Passive, rms, simulate_history};
+    use crate::sim::rms;
     use crate::vehicle::{Suspension, Vehicle};
 
     #[test]
@@ -277,7 +278,7 @@ mod tests {
             segments: vec![Segment::new(256e-6, 72.0, 60.0).unwrap()],
         };
         let p = synthesize(&course, 1e-3, Band::THESIS, 6).unwrap();
-        let h = simulate_history(&v, &p, &mut Passive(car.suspension)).unwrap();
+        let h = passive_history(&v, &p, car.suspension).unwrap();
         let a = &h.sprung_accel;
         let n = a.len();
         let mut pre = WkFilter::new(p.dt);

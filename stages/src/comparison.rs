@@ -156,12 +156,12 @@ pub fn law_metrics(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::closed_loop::passive_history;
     use crate::closed_loop::simulate_law_history;
     use crate::evaluation::parts;
     use crate::hardware::Hardware;
     use crate::laws::{DamperRange, Passive, SkyhookOnOff};
     use crate::road::{Band, Course, Segment, synthesize};
-    use crate::sim::{self, simulate_history};
 
     fn setup() -> (Vehicle, Profile) {
         let v = Vehicle::new(400.0, 50.0, 250e3).unwrap();
@@ -186,7 +186,7 @@ mod tests {
         assert_eq!(parts[0].start, 5000);
         assert_eq!(parts.len(), 3);
         let m = law_metrics(&v, d, &prof, &h, &parts, &MetricOptions::default());
-        let reference = simulate_history(&v, &prof, &mut sim::Passive(d)).unwrap();
+        let reference = passive_history(&v, &prof, d).unwrap();
         for (p, row) in parts.iter().zip(&m) {
             let r = p.start..p.end;
             let want = [

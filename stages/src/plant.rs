@@ -494,7 +494,7 @@ impl QuarterPlant for QuarterCarPlant {
 mod tests {
     use super::*;
     use crate::road::{Band, Course, Segment, synthesize};
-    use crate::sim::{Passive, rms, simulate_history};
+    use crate::sim::rms;
 
     fn vehicle() -> Vehicle {
         Vehicle::new(400.0, 50.0, 250e3).unwrap()
@@ -534,33 +534,6 @@ mod tests {
                 g[i],
                 expect[i]
             );
-        }
-    }
-
-    /// The design path is the thesis simulator: every output bit-identical
-    /// to `sim::simulate_history` with `Passive` for the same design.
-    #[test]
-    fn design_path_is_bit_identical_to_sim() {
-        let v = vehicle();
-        let s = Suspension::new(20e3, 1500.0).unwrap();
-        let p = profile(1e-3, 5.0, 2);
-        let old = simulate_history(&v, &p, &mut Passive(s)).unwrap();
-        let mut plant = QuarterCarPlant::new(v, &[s], p.dt).unwrap();
-        let u = Command::Design(0);
-        let mut x = plant.stationary_state(&p, &u);
-        for n in 0..p.steps() {
-            let o = plant.signals(&x, p.elevation[n], &u).outputs;
-            assert_eq!(o.sprung_accel.to_bits(), old.sprung_accel[n].to_bits());
-            assert_eq!(o.unsprung_accel.to_bits(), old.unsprung_accel[n].to_bits());
-            assert_eq!(
-                o.suspension_deflection.to_bits(),
-                old.suspension_deflection[n].to_bits()
-            );
-            assert_eq!(
-                o.tire_deflection.to_bits(),
-                old.tire_deflection[n].to_bits()
-            );
-            plant.step(&mut x, p.elevation[n], p.elevation[n + 1], &u);
         }
     }
 

@@ -2,9 +2,9 @@
 //! open-loop runs on stationary roads.
 
 use super::{Conditions, Estimate, RoadEstimator};
+use crate::closed_loop::passive_history;
 use crate::road::{Band, Course, Segment, synthesize};
 use crate::sensors::{Sensor, SensorSpec};
-use crate::sim::{Passive, simulate_history};
 use crate::vehicle::{Suspension, Vehicle};
 
 /// The thesis' Table 3-6 designs, state order (D, C, B, A).
@@ -37,7 +37,7 @@ pub fn unsprung(at: &Conditions, s0: f64, duration: f64, seed: u64) -> Vec<f64> 
         segments: vec![Segment::new(s0, at.speed * 3.6, duration).unwrap()],
     };
     let p = synthesize(&course, 1e-3, Band::THESIS, seed).unwrap();
-    simulate_history(&at.vehicle, &p, &mut Passive(at.suspension))
+    passive_history(&at.vehicle, &p, at.suspension)
         .unwrap()
         .unsprung_accel
 }

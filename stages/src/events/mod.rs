@@ -352,10 +352,11 @@ pub fn add_events(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::closed_loop::passive_history;
     use crate::freq::frf;
     use crate::iso8608::{ISO_BAND, IsoSpectrum, ThesisSpectrum};
     use crate::road::{Band, Course, Segment, direct_sum};
-    use crate::sim::{History, Passive, simulate_history, stationary_state};
+    use crate::sim::{History, stationary_state};
     use crate::vehicle::{QuarterCar, Suspension, Vehicle};
     use measured::{MeasuredLike, measured_like_csv};
 
@@ -523,7 +524,7 @@ mod tests {
             stationary_state(&QuarterCar::new(v, s), &c.profile),
             Some([0.0; 4])
         );
-        let h = simulate_history(&v, &c.profile, &mut Passive(s)).unwrap();
+        let h = passive_history(&v, &c.profile, s).unwrap();
         let first = c.spans[0].event.unwrap().first;
         assert_eq!(first, 501);
         assert!(h.sprung_accel[..first].iter().all(|a| *a == 0.0));
@@ -545,7 +546,7 @@ mod tests {
         let chirp = Chirp::new(0.01, 0.5, 20.0, 300.0, Sweep::Exponential, 2.0).unwrap();
         let dt = 1e-3;
         let c = compose(&[event(Shape::Chirp(chirp), 50.0, 0.0, 1.0)], dt, 0).unwrap();
-        let h = simulate_history(&v, &c.profile, &mut Passive(s)).unwrap();
+        let h = passive_history(&v, &c.profile, s).unwrap();
         let mut worst = 0.0f64;
         for k in -2..=12 {
             let fc = 10f64.powf(k as f64 / 10.0);
@@ -599,7 +600,7 @@ mod tests {
             0,
         )
         .unwrap();
-        let h = simulate_history(&v, &c.profile, &mut Passive(s)).unwrap();
+        let h = passive_history(&v, &c.profile, s).unwrap();
         let worst = h
             .suspension_deflection
             .iter()
@@ -627,7 +628,7 @@ mod tests {
         let flat = |len: f64| Shape::Flat(Flat::new(len).unwrap());
         let run = |parts: &[Part]| -> History {
             let c = compose(parts, 1e-3, 0).unwrap();
-            simulate_history(&v, &c.profile, &mut Passive(s)).unwrap()
+            passive_history(&v, &c.profile, s).unwrap()
         };
         let both = run(&[e1(Shape::Bump(b1)), e2(Shape::Bump(b2))]);
         let one = run(&[e1(Shape::Bump(b1)), e2(flat(2.0))]);
@@ -704,7 +705,7 @@ mod tests {
         assert!(p.warnings().is_empty());
         let shape = Shape::Measured(MeasuredShape::new(p, Track::Left).unwrap());
         let c = compose(&[event(shape, 50.0, 0.2, 1.0)], 1e-3, 0).unwrap();
-        let h = simulate_history(&v, &c.profile, &mut Passive(s)).unwrap();
+        let h = passive_history(&v, &c.profile, s).unwrap();
         let rms = crate::sim::rms(&h.sprung_accel);
         assert!(rms.is_finite() && rms > 0.05, "{rms}");
     }

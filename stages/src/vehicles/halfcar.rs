@@ -912,9 +912,9 @@ pub fn simulate(car: &HalfCar, front: &Track, rear: &Track) -> Result<HalfCarHis
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::closed_loop::passive_history;
     use crate::freq::{FdMetrics, SpectralGrid};
     use crate::road::Segment;
-    use crate::sim::{Passive, simulate_history};
     use crate::vehicle::{QuarterCar, Vehicle};
     use rustfft::num_complex::Complex64;
 
@@ -1049,7 +1049,7 @@ mod tests {
     }
 
     /// Reduction, time domain: the decoupled half car on the front track and
-    /// its wheelbase-delayed copy against `sim::simulate_history` of the two
+    /// its wheelbase-delayed copy against the quarter-car loop of the two
     /// quarter cars on the same two tracks (same delayed rear samples, same
     /// stationary start): every RMS metric within 1e-9 relative.
     #[test]
@@ -1067,7 +1067,7 @@ mod tests {
         let (qf, qr) = quarter_cars(&car);
         for (qc, track, ax) in [(qf, &front, &m.front), (qr, &rear, &m.rear)] {
             let p = track.to_profile();
-            let qh = simulate_history(&qc.vehicle, &p, &mut Passive(qc.suspension)).unwrap();
+            let qh = passive_history(&qc.vehicle, &p, qc.suspension).unwrap();
             let wk = WkFilter::apply(p.dt, &qh.sprung_accel);
             for (name, x, y) in [
                 ("body accel", ax.body_accel_rms, rms(&qh.sprung_accel)),

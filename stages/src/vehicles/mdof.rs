@@ -439,14 +439,14 @@ mod tests {
     }
 
     /// The fixed-size stepping loop against the general one and against
-    /// `sim::simulate_history` (third method) for the quarter car on a 5 s
+    /// the quarter-car loop (`closed_loop::passive_history`, third method) for the quarter car on a 5 s
     /// road: sprung displacement and acceleration agree within 1e-9 of
     /// their RMS at every sample, and the loop's accelerations equal
     /// `Mdof::accelerations` (1e-12).
     #[test]
     fn fixed_and_general_loops_agree() {
+        use crate::closed_loop::passive_history;
         use crate::road::{Band, Course, Segment, synthesize};
-        use crate::sim::{Passive, simulate_history};
         let m = quarter(504.5, 45.45, 170e3, 26400.0, 3000.0);
         let course = Course {
             segments: vec![Segment::new(256e-6, 100.0, 5.0).unwrap()],
@@ -464,7 +464,7 @@ mod tests {
         run_any(&m, 1e-3, &[&t], |_, x, acc, _| b.push((x[0], acc[0])));
         let v = Vehicle::new(504.5, 45.45, 170e3).unwrap();
         let s = Suspension::new(26400.0, 3000.0).unwrap();
-        let h = simulate_history(&v, &p, &mut Passive(s)).unwrap();
+        let h = passive_history(&v, &p, s).unwrap();
         let acc_rms = crate::sim::rms(&h.sprung_accel);
         let x_rms = (a.iter().map(|v| v.0 * v.0).sum::<f64>() / a.len() as f64).sqrt();
         assert_eq!(a.len(), h.sprung_accel.len());
