@@ -1365,7 +1365,17 @@ impl Experiment {
         let v = &self.vehicle;
         let passive = stages::vehicle::Suspension::new(v.passive_ks_n_per_m, v.passive_cs_ns_per_m)
             .map_err(|e| ("vehicle.passive_ks_n_per_m".to_string(), e.to_string()))?;
-        vm.validate(passive)
+        vm.validate(passive)?;
+        if vm.lookup.is_some() && self.controller.stiffness_lag_s.is_some() {
+            return Err((
+                "vehicle_model.lookup".to_string(),
+                format!(
+                    "the {} runs its lookup table without a stiffness lag (its plant holds the designs' stiffnesses only), while controller.stiffness_lag_s lags the quarter car's: remove controller.stiffness_lag_s, or run the lagged table in an experiment of its own without vehicle_model",
+                    vm.kind.name()
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// Why the thesis' published Tables 4-x do not compare with this
