@@ -15,10 +15,16 @@
 //! A design command on an ideal damper runs the exact discretisation of
 //! that design, so the lookup table and on-off laws are exact; a
 //! coefficient or force runs the force-input path of [`crate::plant`].
-//! With ideal hardware and the law at every step, the [`Passive`] and
-//! [`LookupTableLaw`] laws reproduce [`crate::sim::simulate`] with
-//! [`crate::sim::Passive`] and [`crate::controller::Switched`] (no
-//! stiffness lag) bit for bit (tested below).
+//! With ideal hardware and the law at every step this is the thesis'
+//! simulator: the [`Passive`] and [`LookupTableLaw`] laws (with or without
+//! its stiffness lag, [`Command::Spring`]) give the thesis' tables of
+//! `6494af3` value for value (the golden tests), and the design path is
+//! exact against a fine RK4 (tested below).
+//!
+//! **The lock-step pair** ([`run_pair`]): two runs over one profile, each
+//! advanced one sample at a time in one loop (the thesis' passive and
+//! switched car), bit for bit two separate runs; both share [`run`]'s
+//! sample body (`Stepper::advance`).
 //!
 //! The run starts in the stationary response to the first segment of the
 //! car under the law's initial command ([`QuarterPlant::stationary_state`]).

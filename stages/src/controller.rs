@@ -276,8 +276,9 @@ impl LookupTable {
 /// zero-order-hold step of `τ k̇ = k_target − k`). Within 0.5 N/m of the
 /// target the stiffness snaps to it, so the set of distinct settings (and
 /// the discretisation cache) stays finite. Without a lag the target applies
-/// at once. Shared by [`Switched`] and the road estimators' closed loop
-/// ([`crate::estimators::policy::EstimatorPolicy`]).
+/// at once. Shared by the lookup-table law
+/// ([`crate::laws::LookupTableLaw::with_stiffness_lag`]) and the road
+/// estimators' closed loop ([`crate::estimators::policy::EstimatorLaw`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StiffnessLag {
     alpha: Option<f64>,

@@ -383,9 +383,10 @@ impl Plant for QuarterCarPlant {
         self.dt
     }
 
-    /// The thesis simulator's outputs (for a [`Command::Design`] bit for bit
-    /// the same arithmetic as [`crate::sim::simulate`]) plus the velocities
-    /// and the damper force.
+    /// The thesis simulator's outputs (the formulas of [`crate::sim`]; for a
+    /// [`Command::Design`] or [`Command::Spring`] bit for bit the thesis
+    /// simulator's arithmetic, `ks (xus - xs) + cs (vus - vs)`) plus the
+    /// velocities and the damper force.
     #[inline(always)]
     fn signals(&self, x: &[f64; 4], r: f64, u: &Command) -> QuarterSignals {
         let v = &self.vehicle;

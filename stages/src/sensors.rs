@@ -18,7 +18,7 @@
 //!   integer. **No anti-alias filter is applied**: the synthesized roads are
 //!   band-limited to the objectives' band (at most 30 Hz, [`crate::road`]),
 //!   so at 100 Hz nothing of the road response aliases, and this is how the
-//!   thesis' controller reads the signal ([`crate::controller::Switched`]
+//!   thesis' controller reads the signal ([`crate::laws::LookupTableLaw`]
 //!   samples it the same way). Sensor noise is generated at the output
 //!   rate, i.e. already band-limited to the Nyquist band `[0, f_s/2]`.
 //! - **Noise.** Either an RMS `σ` \[m/s²\] or a one-sided noise density `ρ`

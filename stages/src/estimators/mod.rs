@@ -14,8 +14,9 @@
 //! | [`psd_fit::PsdFit`] | `psd_fit.rs` | Welch periodogram ÷ model FRF, bin by bin, fitted to the ISO 8608 shape | González et al. 2008; Whittle 1953; Welch 1967 |
 //!
 //! [`filtered::Filtered`] adds hysteresis (on `S0`) and a minimum dwell to
-//! any of them; [`policy::EstimatorPolicy`] closes the loop (or keeps it
-//! open) in [`crate::sim::simulate`].
+//! any of them; [`policy::EstimatorLaw`] closes the loop as a law of
+//! [`crate::closed_loop::run`], and [`policy::Watch`] observes an open-loop
+//! run.
 //!
 //! **States** are the controller's: 1 = class D design, 2 = C, 3 = B,
 //! 4 = A ([`crate::controller`]). A roughness estimate maps to a state

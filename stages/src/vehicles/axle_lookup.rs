@@ -28,7 +28,7 @@
 //!
 //! **Classification** ([`Classification`]):
 //!
-//! - `once`: one [`LookupTable`] reads the front wheel's unsprung
+//! - `once`: one [`crate::controller::LookupTable`] reads the front wheel's unsprung
 //!   acceleration with the front thresholds; the front axle takes its state
 //!   at once, the rear axle takes the state the front had when it was where
 //!   the rear is now, a wheelbase back in distance (`s_j <= s_k − L`, `s`
@@ -36,7 +36,7 @@
 //!   state). The rear is thus switched with a preview of `L/v` (0.10 s at
 //!   100 km/h on a 2.8 m wheelbase): it meets the road the classifier
 //!   judged.
-//! - `per_axle`: one [`LookupTable`] per axle, each on its own wheel's
+//! - `per_axle`: one [`crate::controller::LookupTable`] per axle, each on its own wheel's
 //!   unsprung acceleration with its own thresholds.
 //!
 //! **Simulation** ([`simulate`]): the exact first-order-hold
@@ -47,7 +47,7 @@
 //! designs. At each controller sample (every `round(1/(rate·dt))` steps)
 //! the controllers see the unsprung accelerations of that sample, and the
 //! state they return applies from that step on, as
-//! [`crate::controller::Switched`] does for the quarter car.
+//! [`crate::laws::LookupTableLaw`] does for the quarter car.
 //!
 //! **Metrics per part** ([`part_metrics`], [`LOOKUP_METRICS`]): the
 //! ISO 2631-1 `Wk` (seat, vertical) and `We` (pitch) filters run over the
@@ -289,7 +289,7 @@ pub(crate) fn distances(track: &Track, speeds: &[f64]) -> Vec<f64> {
 /// Simulates `car` over the `front` and `rear` tracks (one time grid, the
 /// rear a wheelbase later, segment speeds `speeds` \[m/s\]) under the
 /// lookup table classified as `mode` (module doc), on the corner loop
-/// ([`crate::vehicles::corners::run`] with the half car's [`CarPlant`]). `Passive`
+/// ([`crate::vehicles::corners::run`] with the half car's [`crate::vehicles::car_plant::CarPlant`]). `Passive`
 /// runs the car's own suspensions ([`super::halfcar::simulate`]) and
 /// ignores `lookup`.
 pub fn simulate(

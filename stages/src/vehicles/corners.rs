@@ -28,7 +28,7 @@
 //!   its state at once, corners a wheelbase behind take the state it had
 //!   when it stood where they stand now (distance driven `s_j <= s_n − L`;
 //!   before they reach the start, the initial state). Only a law that
-//!   classifies the road can lead: [`per_corner_laws`] refuses the others.
+//!   classifies the road can lead: [`car_laws`] refuses the others.
 //!
 //! Each corner's law is designed for the corner's quarter car
 //! ([`CornerModel::corner_vehicle`]: its static share of the sprung mass,
