@@ -443,13 +443,11 @@ const KNOWN_CONTROLLER_TRAITS: [&str; 4] = [
 /// thesis simulator's sample
 /// (`sim::advance`, which its single run and the lock-step pair of two cars
 /// on one road share); the pneumatic car's own loop
-/// (which `PneumaticPlant` reproduces bit for bit); the passive multi-DOF
-/// loops (fixed-size and general).
-const KNOWN_LOOPS: [&str; 6] = [
+/// (which `PneumaticPlant` reproduces bit for bit). The passive half and
+/// full car run on the corner loop (`corners::run_passive`).
+const KNOWN_LOOPS: [&str; 4] = [
     "closed_loop::advance",
     "pneumatic/quarter::simulate_pneumatic",
     "sim::advance",
     "vehicles/corners::run",
-    "vehicles/mdof::run_any",
-    "vehicles/mdof::run_fixed",
 ];

@@ -40,6 +40,17 @@
 //! view as a quarter car's [`QuarterSignals`]: body-point and wheel
 //! accelerations and velocities, stroke, tyre deflection, damper and
 //! suspension force; a law written for the quarter car reads it unchanged.
+//!
+//! **The passive car's summation** ([`CarPlant::passive`]). The passive
+//! half and full car (`halfcar::simulate`, `fullcar::simulate`) have run
+//! since the thesis' second wave with another order of the same sums: the
+//! accelerations as `q'' = Σ_j a_j [x; r]_j` over the columns `a_j` of
+//! `[−M⁻¹K, −M⁻¹C, M⁻¹B]`, and each road input added to the step as one
+//! term `Γ1_j r0_j + Γ2_j Δr_j`. Both orders are exact to rounding (the
+//! same linear maps); the passive plant keeps that one, so the passive
+//! cars' tables are value for value those of `6494af3` (the golden
+//! tests), and the design-table plant ([`CarPlant::new`]) keeps its own,
+//! which the switched cars' tables were recorded with.
 
 use super::fullcar::FullCar;
 use super::halfcar::HalfCar;
@@ -176,6 +187,22 @@ struct Mode<const N: usize, const NS: usize, const C: usize> {
     mass: [f64; N],
     ks: [f64; C],
     cs: [f64; C],
+    /// `[−M⁻¹K, −M⁻¹C]` by columns (over `x`) and `M⁻¹B` by columns (over
+    /// `r`): the passive car's summation (module doc).
+    acc_x: [[f64; N]; NS],
+    acc_r: [[f64; N]; C],
+}
+
+/// The order of the plant's sums (module doc): the design table's, or the
+/// passive car's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Summation {
+    /// Accelerations from the generalised forces, inputs added one column
+    /// at a time ([`CarPlant::new`]).
+    Forces,
+    /// Accelerations by the columns of `[−M⁻¹K, −M⁻¹C, M⁻¹B]`, each input
+    /// added as one term ([`CarPlant::passive`]).
+    Columns,
 }
 
 /// The half or full car with a design table per corner, stepped by
@@ -188,6 +215,7 @@ pub struct CarPlant<M, const N: usize, const NS: usize, const C: usize> {
     wheel: [usize; C],
     designs: [Vec<Suspension>; C],
     modes: Vec<OnceCell<Box<Mode<N, NS, C>>>>,
+    summation: Summation,
 }
 
 /// The half car's plant: 4 coordinates, 2 corners.
@@ -239,13 +267,17 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
             wheel,
             designs,
             modes: (0..count).map(|_| OnceCell::new()).collect(),
+            summation: Summation::Forces,
         })
     }
 
-    /// `car` on its own suspensions (one design a corner: the passive car).
+    /// `car` on its own suspensions (one design a corner: the passive car),
+    /// with the passive car's summation (module doc).
     pub fn passive(car: M, dt: f64) -> Result<Self, ModelError> {
         let own = car.own_suspensions().map(|s| vec![s]);
-        Self::new(car, own, dt)
+        let mut plant = Self::new(car, own, dt)?;
+        plant.summation = Summation::Columns;
+        Ok(plant)
     }
 
     /// The car.
@@ -296,6 +328,8 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
             std::array::from_fn(|i| f[i])
         });
         let accel_f = neg.map(|g| std::array::from_fn(|i| g[i] / model.mass()[i]));
+        let cols = super::mdof::acceleration_columns(&model);
+        let acc_col = |j: usize| -> [f64; N] { std::array::from_fn(|i| cols[j][i]) };
         Mode {
             phi: std::array::from_fn(col),
             g1: std::array::from_fn(|j| col(NS + j)),
@@ -308,6 +342,8 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
             mass: std::array::from_fn(|i| model.mass()[i]),
             ks: s.map(|d| d.ks()),
             cs: s.map(|d| d.cs()),
+            acc_x: std::array::from_fn(acc_col),
+            acc_r: std::array::from_fn(|j| acc_col(NS + j)),
         }
     }
 
@@ -365,9 +401,18 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
         r: &[f64; C],
         u: &[Command; C],
     ) -> [f64; N] {
+        let (extra, any) = self.extra(m, x, u);
+        if self.summation == Summation::Columns && !any {
+            let mut a = [0.0; N];
+            for (col, v) in m.acc_x.iter().zip(x).chain(m.acc_r.iter().zip(r)) {
+                for (ai, ci) in a.iter_mut().zip(col) {
+                    *ai += ci * v;
+                }
+            }
+            return a;
+        }
         let f = Self::forces(m, x, r);
         let mut a: [f64; N] = std::array::from_fn(|i| f[i] / m.mass[i]);
-        let (extra, any) = self.extra(m, x, u);
         if any {
             for (e, col) in extra.iter().zip(&m.accel_f) {
                 for (ai, ci) in a.iter_mut().zip(col) {
@@ -489,6 +534,12 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> Plan
         }
         for j in 0..C {
             let dr = r1[j] - r0[j];
+            if self.summation == Summation::Columns {
+                for ((v, c1), c2) in next.iter_mut().zip(&m.g1[j]).zip(&m.g2[j]) {
+                    *v += c1 * r0[j] + c2 * dr;
+                }
+                continue;
+            }
             for (v, ci) in next.iter_mut().zip(&m.g1[j]) {
                 *v += ci * r0[j];
             }
@@ -628,19 +679,28 @@ mod tests {
         out
     }
 
-    /// The passive half and full car on the plant equal the passive
-    /// simulators ([`halfcar::simulate`], [`fullcar::simulate`]: the
-    /// acceleration-column loop of `mdof::run`, another summation) within
-    /// 1e-9 of each signal's RMS, at every sample of a 12 s road: bounce
-    /// and pitch accelerations, every corner's stroke, tyre deflection and
-    /// wheel acceleration (through the corner view).
+    /// The passive half and full car on the design-table plant (one design
+    /// a corner, the forces' summation) equal the passive simulators
+    /// ([`halfcar::simulate`], [`fullcar::simulate`]: the passive plant's
+    /// column summation, module doc) within 1e-9 of each signal's RMS, at
+    /// every sample of a 12 s road: bounce and pitch accelerations, every
+    /// corner's stroke, tyre deflection and wheel acceleration (through the
+    /// corner view). The two orders of one sum, not one code twice: they
+    /// differ in the last bits (asserted).
     #[test]
     fn passive_cars_match_the_passive_simulators() {
         let car = HalfCar::suv();
         let (f, r) = half_tracks(12.0, 1e-3, car.wheelbase(), 3);
         let want = halfcar::simulate(&car, &f, &r).unwrap();
-        let mut plant: HalfCarPlant = CarPlant::passive(car, 1e-3).unwrap();
+        let own = car.own_suspensions().map(|s| vec![s]);
+        let mut plant: HalfCarPlant = CarPlant::new(car, own, 1e-3).unwrap();
         let got = hold(&mut plant, [&f, &r], [Command::Design(0); 2]);
+        assert!(
+            got.iter()
+                .zip(&want.bounce_accel)
+                .any(|(g, w)| g.acc[0] != *w),
+            "two summations, not one"
+        );
         let col = |g: &dyn Fn(&CarSignals<4, 8, 2>) -> f64| got.iter().map(g).collect::<Vec<_>>();
         close(
             &col(&|s| s.acc[0]),
@@ -695,7 +755,8 @@ mod tests {
             },
         )
         .unwrap();
-        let mut plant: FullCarPlant = CarPlant::passive(car, 1e-3).unwrap();
+        let own = car.own_suspensions().map(|s| vec![s]);
+        let mut plant: FullCarPlant = CarPlant::new(car, own, 1e-3).unwrap();
         let got = hold(
             &mut plant,
             [&t[0], &t[1], &t[2], &t[3]],

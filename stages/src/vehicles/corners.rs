@@ -36,13 +36,13 @@
 //! LQR) sees the corner it controls. Noisy sensors draw from one stream per
 //! corner (seed `seed + corner`), so the corners' noises are independent.
 
-use super::car_plant::{CarPlant, CornerModel};
+use super::car_plant::{CarPlant, CarSignals, CornerModel};
 use super::track::Track;
 use crate::closed_loop::{Actuator, held_coefficient};
 use crate::controller::LookupTable;
 use crate::error::ModelError;
 use crate::hardware::{Hardware, Measured, SensorSuite};
-use crate::laws::{AnyLaw, Law, LawSpec, LookupParts, LookupTableLaw};
+use crate::laws::{AnyLaw, Law, LawSpec, LookupParts, LookupTableLaw, Passive};
 use crate::plant::{Command, Plant, QuarterSignals};
 use crate::vehicle::Suspension;
 
@@ -407,6 +407,28 @@ impl<const C: usize> CornerLaws<C> for CarLaws<C> {
             l.follow(n, out)
         }
     }
+}
+
+/// The passive `car` over one track per wheel (all at step `dt` \[s\]):
+/// the corner loop ([`run`]) with each corner's own suspension as a
+/// [`crate::laws::Passive`] law, on ideal hardware, on the passive plant
+/// ([`CarPlant::passive`], the passive car's summation). `sink(n, signals)`
+/// sees every sample.
+pub fn run_passive<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize>(
+    car: M,
+    dt: f64,
+    tracks: [&Track; C],
+    mut sink: impl FnMut(usize, &CarSignals<N, NS, C>),
+) -> Result<(), ModelError> {
+    let mut laws = PerCorner(car.own_suspensions().map(Passive::new));
+    let mut plant = CarPlant::<M, N, NS, C>::passive(car, dt)?;
+    run(
+        &mut plant,
+        tracks,
+        &mut laws,
+        &Hardware::IDEAL,
+        |n, s, _| sink(n, s),
+    )
 }
 
 /// The laws of `spec` on `car`: built for each corner's quarter car

@@ -63,11 +63,13 @@
 //! tyres' compliance is left out, as in that formula). Multiply by
 //! `g · 180/π` for degrees per g.
 
+use super::car_plant::CarSignals;
+use super::corners::run_passive;
 use super::halfcar::{
     Axle, AxleHistory, AxleMetrics, BodyModes, GRAVITY, HalfCar, HalfCarGrid, Wheel, check_tracks,
     check_wheelbase, thesis_passive,
 };
-use super::mdof::{Mdof, run};
+use super::mdof::Mdof;
 use super::spectral::{omega, quadrature};
 use super::track::{Coherence, Track, TrackPair};
 use super::weighting::{WeFilter, vibration_total_value};
@@ -786,7 +788,6 @@ pub fn simulate(
 ) -> Result<FullCarHistory, ModelError> {
     let inputs: [&Track; 4] = [&front.left, &front.right, &rear.left, &rear.right];
     let dt = check_tracks(&inputs)?;
-    let model = car.model();
     let n = front.left.steps();
     let p = car.p;
     let h = 0.5 * p.track;
@@ -802,7 +803,8 @@ pub fn simulate(
         seat_accel: Vec::with_capacity(n),
         wheels: std::array::from_fn(|_| AxleHistory::with_capacity(n)),
     };
-    run(&model, dt, &inputs, |_, x, a, r| {
+    run_passive(*car, dt, inputs, |_, s: &CarSignals<7, 14, 4>| {
+        let (x, a, r) = (&s.x, &s.acc, &s.road);
         out.bounce.push(x[0]);
         out.pitch.push(x[1]);
         out.roll.push(x[2]);
@@ -819,7 +821,7 @@ pub fn simulate(
             w.tire_deflection.push(x[3 + i] - r[i]);
             w.unsprung_accel.push(a[3 + i]);
         }
-    });
+    })?;
     Ok(out)
 }
 

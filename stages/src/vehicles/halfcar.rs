@@ -56,7 +56,9 @@
 //! displacements. RMS values integrate `|H|² G` over the band on the
 //! quarter car's quadrature ([`super::spectral`]).
 
-use super::mdof::{Mdof, run};
+use super::car_plant::CarSignals;
+use super::corners::run_passive;
+use super::mdof::Mdof;
 use super::spectral::{Node, omega, quadrature};
 use super::track::{Track, segment_speeds};
 use super::weighting::{WeFilter, vibration_total_value};
@@ -890,7 +892,6 @@ pub(crate) fn check_tracks(tracks: &[&Track]) -> Result<f64, ModelError> {
 /// exact discretisation from the stationary state (module doc, [`super::mdof`]).
 pub fn simulate(car: &HalfCar, front: &Track, rear: &Track) -> Result<HalfCarHistory, ModelError> {
     let dt = check_tracks(&[front, rear])?;
-    let model = car.model();
     let n = front.steps();
     let (a, b, xs) = (car.a, car.b, car.seat_x);
     let mut h = HalfCarHistory {
@@ -903,9 +904,9 @@ pub fn simulate(car: &HalfCar, front: &Track, rear: &Track) -> Result<HalfCarHis
         front: AxleHistory::with_capacity(n),
         rear: AxleHistory::with_capacity(n),
     };
-    run(&model, dt, &[front, rear], |_, x, acc, r| {
-        h.push(x, acc, r, a, b, xs);
-    });
+    run_passive(*car, dt, [front, rear], |_, s: &CarSignals<4, 8, 2>| {
+        h.push(&s.x, &s.acc, &s.road, a, b, xs);
+    })?;
     Ok(h)
 }
 

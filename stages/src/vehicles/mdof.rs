@@ -36,7 +36,7 @@
 //! `Q_k = (K − ω_k² M + jω_k C)⁻¹ B c_k`, as [`crate::sim::stationary_state`]
 //! does for the quarter car.
 
-use super::track::{Spectrum, Track};
+use super::track::Spectrum;
 use nalgebra::{DMatrix, DVector};
 use rustfft::num_complex::Complex64;
 use std::f64::consts::TAU;
@@ -278,27 +278,9 @@ impl Discrete {
     }
 }
 
-/// Runs the discretised `model` over `inputs` (one track per input, all on
-/// one time grid) from the stationary state. `sink(k, x, a, r)` sees every
-/// sample `k = 0..N-1`: the state `x = [q; q']`, the accelerations `a = q''`
-/// and the inputs `r` at that sample. The half car (4 coordinates, 2 inputs)
-/// and full car (7, 4) run on fixed-size columns the compiler unrolls.
-pub fn run(
-    model: &Mdof,
-    dt: f64,
-    inputs: &[&Track],
-    sink: impl FnMut(usize, &[f64], &[f64], &[f64]),
-) {
-    match model.dofs() {
-        4 => run_fixed::<4, 8>(model, dt, inputs, sink),
-        7 => run_fixed::<7, 14>(model, dt, inputs, sink),
-        2 => run_fixed::<2, 4>(model, dt, inputs, sink),
-        _ => run_any(model, dt, inputs, sink),
-    }
-}
-
-/// `[−M⁻¹K, −M⁻¹C, M⁻¹B]` by columns: `q'' = Σ_j col_j [x; r]_j`.
-fn acceleration_columns(model: &Mdof) -> Vec<Vec<f64>> {
+/// `[−M⁻¹K, −M⁻¹C, M⁻¹B]` by columns: `q'' = Σ_j col_j [x; r]_j` (the
+/// passive car's summation, [`super::car_plant::CarPlant::passive`]).
+pub(crate) fn acceleration_columns(model: &Mdof) -> Vec<Vec<f64>> {
     let (n, m) = (model.dofs(), model.inputs());
     (0..2 * n + m)
         .map(|j| {
@@ -316,90 +298,6 @@ fn acceleration_columns(model: &Mdof) -> Vec<Vec<f64>> {
                 .collect()
         })
         .collect()
-}
-
-fn run_fixed<const N: usize, const NS: usize>(
-    model: &Mdof,
-    dt: f64,
-    inputs: &[&Track],
-    mut sink: impl FnMut(usize, &[f64], &[f64], &[f64]),
-) {
-    debug_assert_eq!(NS, 2 * N);
-    let m = model.inputs();
-    let disc = model.discretise(dt);
-    let step: Vec<[f64; NS]> = disc
-        .cols
-        .chunks_exact(NS)
-        .map(|c| std::array::from_fn(|i| c[i]))
-        .collect();
-    let accel: Vec<[f64; N]> = acceleration_columns(model)
-        .iter()
-        .map(|c| std::array::from_fn(|i| c[i]))
-        .collect();
-    let spectra: Vec<&Spectrum> = inputs.iter().map(|t| &t.initial).collect();
-    let x0 = model.stationary_state(&spectra);
-    let mut x: [f64; NS] = std::array::from_fn(|i| x0[i]);
-    let (mut r0, mut r1) = (vec![0.0; m], vec![0.0; m]);
-    let steps = inputs.iter().map(|t| t.steps()).min().unwrap_or(0);
-    for k in 0..steps {
-        for j in 0..m {
-            r0[j] = inputs[j].elevation[k];
-            r1[j] = inputs[j].elevation[k + 1];
-        }
-        let mut a = [0.0; N];
-        for (c, &v) in accel.iter().zip(x.iter().chain(&r0)) {
-            for i in 0..N {
-                a[i] += c[i] * v;
-            }
-        }
-        sink(k, &x, &a, &r0);
-        let mut nx = [0.0; NS];
-        for (c, &v) in step.iter().zip(x.iter()) {
-            for i in 0..NS {
-                nx[i] += c[i] * v;
-            }
-        }
-        for j in 0..m {
-            let (c1, c2) = (&step[NS + j], &step[NS + m + j]);
-            let dr = r1[j] - r0[j];
-            for i in 0..NS {
-                nx[i] += c1[i] * r0[j] + c2[i] * dr;
-            }
-        }
-        x = nx;
-    }
-}
-
-fn run_any(
-    model: &Mdof,
-    dt: f64,
-    inputs: &[&Track],
-    mut sink: impl FnMut(usize, &[f64], &[f64], &[f64]),
-) {
-    let (n, m) = (model.dofs(), model.inputs());
-    let disc = model.discretise(dt);
-    let accel = acceleration_columns(model);
-    let spectra: Vec<&Spectrum> = inputs.iter().map(|t| &t.initial).collect();
-    let mut x = model.stationary_state(&spectra);
-    let mut next = vec![0.0; 2 * n];
-    let mut acc = vec![0.0; n];
-    let (mut r0, mut r1) = (vec![0.0; m], vec![0.0; m]);
-    let steps = inputs.iter().map(|t| t.steps()).min().unwrap_or(0);
-    for k in 0..steps {
-        for j in 0..m {
-            r0[j] = inputs[j].elevation[k];
-            r1[j] = inputs[j].elevation[k + 1];
-        }
-        acc.iter_mut().for_each(|a| *a = 0.0);
-        for (c, &v) in accel.iter().zip(x.iter().chain(&r0)) {
-            for (a, ci) in acc.iter_mut().zip(c) {
-                *a += ci * v;
-            }
-        }
-        sink(k, &x, &acc, &r0);
-        disc.step(&x, &r0, &r1, &mut next);
-        std::mem::swap(&mut x, &mut next);
-    }
 }
 
 #[cfg(test)]
@@ -435,47 +333,6 @@ mod tests {
             assert!((q[0] - h.xs).norm() < 1e-12 * h.xs.norm());
             assert!((q[1] - h.xus).norm() < 1e-12 * h.xus.norm());
             f *= 1.3;
-        }
-    }
-
-    /// The fixed-size stepping loop against the general one and against
-    /// the quarter-car loop (`closed_loop::passive_history`, third method) for the quarter car on a 5 s
-    /// road: sprung displacement and acceleration agree within 1e-9 of
-    /// their RMS at every sample, and the loop's accelerations equal
-    /// `Mdof::accelerations` (1e-12).
-    #[test]
-    fn fixed_and_general_loops_agree() {
-        use crate::closed_loop::passive_history;
-        use crate::road::{Band, Course, Segment, synthesize};
-        let m = quarter(504.5, 45.45, 170e3, 26400.0, 3000.0);
-        let course = Course {
-            segments: vec![Segment::new(256e-6, 100.0, 5.0).unwrap()],
-        };
-        let p = synthesize(&course, 1e-3, Band::THESIS, 8).unwrap();
-        let t = Track::from_profile(&p);
-        let (mut a, mut b) = (vec![], vec![]);
-        let mut worst_acc = 0.0f64;
-        run(&m, 1e-3, &[&t], |_, x, acc, r| {
-            let mut direct = [0.0; 2];
-            m.accelerations(x, r, &mut direct);
-            worst_acc = worst_acc.max((direct[0] - acc[0]).abs());
-            a.push((x[0], acc[0]));
-        });
-        run_any(&m, 1e-3, &[&t], |_, x, acc, _| b.push((x[0], acc[0])));
-        let v = Vehicle::new(504.5, 45.45, 170e3).unwrap();
-        let s = Suspension::new(26400.0, 3000.0).unwrap();
-        let h = passive_history(&v, &p, s).unwrap();
-        let acc_rms = crate::sim::rms(&h.sprung_accel);
-        let x_rms = (a.iter().map(|v| v.0 * v.0).sum::<f64>() / a.len() as f64).sqrt();
-        assert_eq!(a.len(), h.sprung_accel.len());
-        assert!(worst_acc < 1e-12 * acc_rms);
-        for k in 0..a.len() {
-            assert!((a[k].0 - b[k].0).abs() < 1e-9 * x_rms);
-            assert!((a[k].1 - b[k].1).abs() < 1e-9 * acc_rms);
-            assert!(
-                (a[k].1 - h.sprung_accel[k]).abs() < 1e-9 * acc_rms,
-                "sample {k}"
-            );
         }
     }
 
