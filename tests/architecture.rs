@@ -437,16 +437,16 @@ const KNOWN_CONTROLLER_TRAITS: [&str; 4] = [
     "vehicles/corners::CornerLaws",
 ];
 /// The simulation loops `stages` has today (target: one loop and the
-/// lock-step pair): the quarter car's closed loop (its sample,
-/// `Stepper::advance`, which one run and the lock-step pair `run_pair`
-/// share) and the corner loop of the cars (the two the laws run on); the
+/// lock-step pair): the quarter car's closed loop (its step,
+/// `Stepper::step`, which one run, the observed run and the lock-step pair
+/// `run_pair` share) and the corner loop of the cars (the two the laws run on); the
 /// thesis simulator's sample
 /// (`sim::advance`, which its single run and the lock-step pair of two cars
 /// on one road share); the pneumatic car's own loop
 /// (which `PneumaticPlant` reproduces bit for bit). The passive half and
 /// full car run on the corner loop (`corners::run_passive`).
 const KNOWN_LOOPS: [&str; 4] = [
-    "closed_loop::advance",
+    "closed_loop::step",
     "pneumatic/quarter::simulate_pneumatic",
     "sim::advance",
     "vehicles/corners::run",

@@ -149,6 +149,9 @@ struct Stepper<'a, P: QuarterPlant, L: Law + ?Sized> {
     every: usize,
     cmd: Command,
     in_force: Command,
+    /// The coefficient the damper ends the current step at (in force
+    /// from the next sample).
+    end: Command,
     tick: usize,
     countdown: usize,
 }
@@ -217,17 +220,26 @@ impl<'a, P: QuarterPlant, L: Law + ?Sized> Stepper<'a, P, L> {
             every,
             cmd: first,
             in_force: first,
+            end: first,
             tick: 0,
             countdown: 0,
         })
     }
 
-    /// Sample `n` (road `r`): the signals there, the law's command at a
-    /// control sample, the damper, then the step to `n + 1`; returns what
-    /// the sample observed (module doc).
+    /// Sample `n` and the step from it (module doc); returns what the
+    /// sample observed.
     #[inline(always)]
     fn advance(&mut self, r: &[f64], n: usize) -> Result<Sample, ModelError> {
-        let plant = &mut *self.plant;
+        let sample = self.sample(r, n)?;
+        self.step(r, n, &sample);
+        Ok(sample)
+    }
+
+    /// Sample `n` (road `r`): the signals there, the law's command at a
+    /// control sample and the damper (module doc), before the step.
+    #[inline(always)]
+    fn sample(&mut self, r: &[f64], n: usize) -> Result<Sample, ModelError> {
+        let plant = &*self.plant;
         let signals = plant.signals(&self.x, r[n], &self.in_force);
         plant.admits(&signals)?;
         if self.countdown == 0 {
@@ -245,15 +257,21 @@ impl<'a, P: QuarterPlant, L: Law + ?Sized> Stepper<'a, P, L> {
         }
         self.countdown -= 1;
         let (applied, end) = self.actuator.apply(|i| plant.design(i).cs(), self.cmd);
-        let sample = Sample {
+        self.end = end;
+        Ok(Sample {
             signals,
             applied,
             damping: coefficient(plant, &applied),
             ks: plant.stiffness(&applied),
-        };
-        plant.step(&mut self.x, r[n], r[n + 1], &applied);
-        self.in_force = end;
-        Ok(sample)
+        })
+    }
+
+    /// The step from sample `n` under `sample.applied`.
+    #[inline(always)]
+    fn step(&mut self, r: &[f64], n: usize, sample: &Sample) {
+        self.plant
+            .step(&mut self.x, r[n], r[n + 1], &sample.applied);
+        self.in_force = self.end;
     }
 }
 
@@ -279,6 +297,34 @@ where
         sink(n, &sample);
     }
     Ok(())
+}
+
+/// [`run`] with the plant in view: `sink(n, sample, plant, state)`
+/// observes every sample `n = 0..N-1` with `state` the plant's state there
+/// (the one the sample's signals come from, before the step from `n`
+/// under `sample.applied`), and the run returns the state it ends in
+/// (after the step from the last sample). What a plant's state holds
+/// beyond the signals (the pneumatic car's pressures, charges and damper
+/// energy) is recorded from this one loop.
+pub fn run_observed<P, L>(
+    plant: &mut P,
+    profile: &Profile,
+    law: &mut L,
+    hardware: &Hardware,
+    mut sink: impl FnMut(usize, &Sample, &P, &P::State),
+) -> Result<P::State, ModelError>
+where
+    P: QuarterPlant,
+    L: Law + ?Sized,
+{
+    let mut run = Stepper::start(plant, profile, law, hardware)?;
+    let r = &profile.elevation;
+    for n in 0..profile.steps() {
+        let sample = run.sample(r, n)?;
+        sink(n, &sample, run.plant, &run.x);
+        run.step(r, n, &sample);
+    }
+    Ok(run.x)
 }
 
 /// [`run`] for two laws on two plants over one profile, both advanced one
