@@ -10,7 +10,8 @@
 //!    law for the command of the next control period (held in between);
 //! 3. the damper lag turns the commanded coefficient into the applied one
 //!    ([`crate::hardware`]); an ideal damper applies the command as is;
-//! 4. report the sample, then step the plant.
+//! 4. report the sample (to [`run_observed`]'s sink with the plant's state
+//!    at `n`), then step the plant.
 //!
 //! A design command on an ideal damper runs the exact discretisation of
 //! that design, so the lookup table and on-off laws are exact; a
@@ -141,6 +142,29 @@ where
     P: QuarterPlant,
     L: Law + ?Sized,
 {
+    run_observed(plant, profile, law, hardware, |n, s, _, _| sink(n, s))?;
+    Ok(())
+}
+
+/// [`run`] with the plant in view: `sink(n, sample, plant, state)`
+/// observes every sample `n = 0..N-1` with `state` the plant's state there
+/// (the one the sample's signals come from, before the step from `n`
+/// under `sample.applied`), and the run returns the state it ends in
+/// (after the step from the last sample). What a plant's state holds
+/// beyond the signals (the pneumatic car's pressures, charges and damper
+/// energy, [`crate::pneumatic::PneumaticObserver`]) is recorded from this
+/// one loop.
+pub fn run_observed<P, L>(
+    plant: &mut P,
+    profile: &Profile,
+    law: &mut L,
+    hardware: &Hardware,
+    mut sink: impl FnMut(usize, &Sample, &P, &P::State),
+) -> Result<P::State, ModelError>
+where
+    P: QuarterPlant,
+    L: Law + ?Sized,
+{
     let dt = profile.dt;
     if plant.dt() != dt {
         return Err(ModelError {
@@ -199,11 +223,13 @@ where
                 damping: coefficient(plant, &applied),
                 ks,
             },
+            plant,
+            &x,
         );
         plant.step(&mut x, r[n], r[n + 1], &applied);
         in_force = end;
     }
-    Ok(())
+    Ok(x)
 }
 
 /// [`run`] for the law an [`AnyLaw`] holds, dispatched once
