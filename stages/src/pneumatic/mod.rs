@@ -12,8 +12,9 @@
 //! |---|---|
 //! | [`spring`] | geometry, force `F(x, p1, p2)`, small-signal stiffness, the polytropic potential, the pressure schedule, the load estimate |
 //! | [`valve`] | ISO 6358 valve flow, the chamber pressure rates, the flow-limited transition between two designs and its fitted first-order lag |
-//! | [`quarter`] | the quarter car with the pneumatic force law, its integrator, and the force / energy step at every switch |
+//! | [`quarter`] | the quarter car with the pneumatic force law and its integrator |
 //! | [`plant`] | that car as a [`crate::plant::QuarterPlant`], so every control law of [`crate::laws`] runs on it through [`crate::closed_loop::run`] |
+//! | [`record`] | what a run on it records beyond the loop's samples (pressures, the charge's stiffness, the force / energy step at every switch, damper energy), observed on the one loop |
 //! | [`feasible`] | the design problem with the spring's reach (and optionally the road-friendly body mode) as a constraint for the GA |
 //! | [`heavy`] | 2-DOF eigen-analysis (body-mode frequency and damping ratio), the EU 96/53/EC road-friendly check, the dynamic load coefficient |
 //!
@@ -30,15 +31,16 @@ pub mod feasible;
 pub mod heavy;
 pub mod plant;
 pub mod quarter;
+pub mod record;
 pub mod spring;
 pub mod valve;
 
 pub use feasible::FeasibleDesignProblem;
 pub use heavy::{BodyMode, RoadFriendly, body_mode, dynamic_load_coefficient, road_friendly};
 pub use plant::{PneumaticPlant, PneumaticState, simulate_pneumatic_any, simulate_pneumatic_law};
-pub use quarter::{
-    Integrator, PneumaticCar, PneumaticRun, Stepper, SwitchEvent, Valving, linear_switch_events,
-    simulate_pneumatic,
+pub use quarter::{Integrator, PneumaticCar, Stepper, Valving, simulate_pneumatic};
+pub use record::{
+    PneumaticObserver, PneumaticRun, SwitchEvent, linear_switch_events, simulate_pneumatic_run,
 };
 pub use spring::{Charge, DualChamberSpring, Infeasible, Schedule, SpringParams};
 pub use valve::{FirstOrderFit, Orifice, Transition, Valves, rig_transition};

@@ -25,6 +25,12 @@
 //! it share one force evaluation (two `powf`), as in [`super::Stepper`].
 //! The state is only made by [`QuarterPlant::stationary_state`] and
 //! [`Plant::step`], which keep the cache equal to the spring at `(x, Π)`.
+//! It also carries the energy the damper has taken since the start,
+//! `E_d = ∫ F_d ż_def dt` \[J\], by the trapezoidal rule on the
+//! integration steps: per step `h`, with the stroke rates `ż0`, `ż1` at its
+//! ends, `E_d += ½ h c (ż0² + ż1²)` for the coefficient `c` in force (`cs`
+//! or a [`Command::Damping`]'s), `½ h (cs (ż0² + ż1²) + F (ż0 + ż1))` with a
+//! [`Command::Force`]'s `F` ([`PneumaticState::damper_energy`]).
 //!
 //! **Commands** (`W = ms g`, `z = xs - xus`, `ż_def = vs - vus`):
 //!
@@ -113,13 +119,14 @@ use crate::sim::{Outputs, stationary_state};
 use crate::vehicle::{QuarterCar, Suspension};
 
 /// The state of a [`PneumaticPlant`] (module doc): mechanical state,
-/// charges, valve transition, multistep memory, commanded design and the
-/// spring evaluated there.
+/// charges, valve transition, multistep memory, commanded design, the
+/// spring evaluated there and the damper energy so far.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PneumaticState {
     core: Core,
     design: usize,
     eval: Eval,
+    damper_energy: f64,
 }
 
 impl PneumaticState {
@@ -149,9 +156,18 @@ impl PneumaticState {
     pub fn spring_force(&self) -> f64 {
         self.eval.force
     }
+    /// Suspension deflection `z = xs - xus` \[m\].
+    pub fn deflection(&self) -> f64 {
+        self.eval.z
+    }
     /// Index of the design whose spring is commanded.
     pub fn design(&self) -> usize {
         self.design
+    }
+    /// Energy the damper has taken since the start, `∫ F_d ż_def dt` \[J\]
+    /// (trapezoidal rule on the integration steps, module doc).
+    pub fn damper_energy(&self) -> f64 {
+        self.damper_energy
     }
 }
 
@@ -230,6 +246,26 @@ impl PneumaticPlant {
             pi2: c[1],
         }
     }
+
+    /// Whether commanding design `i` at `st` changes the spring: `ks_i`
+    /// differs from the commanded design's (then the valves start a
+    /// transition, module doc).
+    #[inline(always)]
+    pub fn changes_spring(&self, st: &PneumaticState, i: usize) -> bool {
+        self.designs[i].suspension.ks() != self.designs[st.design].suspension.ks()
+    }
+
+    /// The charge in force over the step from `st` under design `i`:
+    /// design `i`'s target `Π*_i` when the command changes the spring with
+    /// [`Valving::Instant`], else the charge of `st` (with
+    /// [`Valving::Flow`] the valves move it only during the step).
+    pub fn charge_over_step(&self, st: &PneumaticState, i: usize) -> Charge {
+        if self.kernel.car.valving == Valving::Instant && self.changes_spring(st, i) {
+            self.design_charge(i)
+        } else {
+            st.charge()
+        }
+    }
 }
 
 impl Plant for PneumaticPlant {
@@ -285,10 +321,9 @@ impl Plant for PneumaticPlant {
         let k = &self.kernel;
         let i = u.design();
         if i != st.design {
-            let (to, from) = (&self.designs[i], &self.designs[st.design]);
-            if to.suspension.ks() != from.suspension.ks() {
+            if self.changes_spring(st, i) {
                 let instant = k.car.valving == Valving::Instant;
-                st.core.retarget(to.charge, instant);
+                st.core.retarget(self.designs[i].charge, instant);
                 if instant {
                     st.eval = k.evaluate(&st.core.x, &st.core.c);
                 }
@@ -304,19 +339,24 @@ impl Plant for PneumaticPlant {
         };
         let m = k.car.substeps();
         let dr = (r1 - r0) / m as f64;
+        let stroke_rate = |c: &Core| c.x[1] - c.x[3];
         match k.car.integrator {
             Integrator::Exponential => {
                 let k0 = d.suspension.ks();
                 for j in 0..m {
                     let ra = r0 + dr * j as f64;
+                    let v0 = stroke_rate(&st.core);
                     k.step_exponential(&mut st.core, &d.disc, k0, &st.eval, ra, dr, damper);
                     st.eval = k.evaluate(&st.core.x, &st.core.c);
+                    st.damper_energy += k.damper_work(cs, damper, v0, stroke_rate(&st.core));
                 }
             }
             Integrator::Rk4 => {
                 for j in 0..m {
                     let ra = r0 + dr * j as f64;
+                    let v0 = stroke_rate(&st.core);
                     k.step_rk4(&mut st.core, cs, ra, dr, damper);
+                    st.damper_energy += k.damper_work(cs, damper, v0, stroke_rate(&st.core));
                 }
                 st.eval = k.evaluate(&st.core.x, &st.core.c);
             }
@@ -370,6 +410,7 @@ impl QuarterPlant for PneumaticPlant {
             eval: self.kernel.evaluate(&core.x, &core.c),
             core,
             design: i,
+            damper_energy: 0.0,
         }
     }
 }

@@ -59,18 +59,9 @@
 //! [`super::plant::PneumaticPlant`], which adds the damper coefficient (or
 //! a force) as an input of the step; for a design command both run the
 //! same floating-point operations in the same order.
-//!
-//! ## Switch records
-//!
-//! At every change of the commanded `ks` a [`SwitchEvent`] records, at the
-//! deflection `z` of that instant, the force step and the stored-energy
-//! step of switching the air content at once to the new design,
-//! `F(z, Π*) - F(z, Π)` and `E(z, Π*) - E(z, Π)` ([`DualChamberSpring::potential`]),
-//! beside the linear spring's `-Δk z` and `½ Δk z²`. With
-//! [`Valving::Instant`] that is the step applied; with [`Valving::Flow`] it
-//! is the step an instant switch would have applied there.
 
 use super::PneumaticError;
+use super::record::{PneumaticRun, SwitchEvent};
 use super::spring::{Charge, DualChamberSpring};
 use super::valve::Valves;
 use crate::error::{ModelError, within};
@@ -142,49 +133,6 @@ impl PneumaticCar {
     pub fn substeps(&self) -> usize {
         self.substeps
     }
-}
-
-/// What a change of commanded stiffness does to the spring (module doc).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SwitchEvent {
-    /// Sample index of the decision.
-    pub n: usize,
-    /// Suspension deflection at the decision \[m\].
-    pub deflection: f64,
-    /// Design stiffness before \[N/m\].
-    pub ks_from: f64,
-    /// Design stiffness after \[N/m\].
-    pub ks_to: f64,
-    /// `F(z, Π*) - F(z, Π)` \[N\].
-    pub force_step: f64,
-    /// `E(z, Π*) - E(z, Π)` \[J\].
-    pub energy_step: f64,
-    /// Linear spring: `-(ks_to - ks_from) z` \[N\].
-    pub linear_force_step: f64,
-    /// Linear spring: `½ (ks_to - ks_from) z²` \[J\].
-    pub linear_energy_step: f64,
-}
-
-/// Everything a pneumatic run records.
-#[derive(Debug, Clone, Default)]
-pub struct PneumaticRun {
-    /// Outputs per sample as [`crate::sim::simulate_history`] records them;
-    /// `ks` is the ride-height small-signal stiffness of the charge in force
-    /// during the step from each sample (it lags the design with
-    /// [`Valving::Flow`]).
-    pub history: History,
-    /// Bore-side pressure per sample \[Pa\].
-    pub p1: Vec<f64>,
-    /// Rod-side pressure per sample \[Pa\].
-    pub p2: Vec<f64>,
-    /// One record per change of commanded stiffness.
-    pub switches: Vec<SwitchEvent>,
-    /// Energy dissipated by the damper over the run, `∫ cs (vs - vus)² dt`
-    /// \[J\] (trapezoidal rule on the integration steps).
-    pub damper_energy: f64,
-    /// Samples at which the deflection was outside the stroke (no end stop
-    /// is modelled: the count says how often one would have been hit).
-    pub outside_stroke: usize,
 }
 
 /// First-order-hold discretisation of the linear car `(k0, cs)` with inputs
@@ -386,6 +334,20 @@ impl Kernel {
             p: [p1, p2],
             v: [v1, v2],
             force: s.force(p1, p2),
+        }
+    }
+
+    /// The damper's work over one integration step \[J\], trapezoidal in
+    /// the power `F_d ż_def` between the stroke rates `v0` and `v1` \[m/s\]
+    /// at its ends: `½ h c (v0² + v1²)` for a coefficient `c` (the design's
+    /// `cs` or `damper`'s), `½ h (cs (v0² + v1²) + F (v0 + v1))` with a
+    /// force `F` in parallel.
+    #[inline(always)]
+    pub(crate) fn damper_work(&self, cs: f64, damper: DamperInput, v0: f64, v1: f64) -> f64 {
+        match damper {
+            DamperInput::Design => 0.5 * self.h * cs * (v0 * v0 + v1 * v1),
+            DamperInput::Coefficient { c, .. } => 0.5 * self.h * c * (v0 * v0 + v1 * v1),
+            DamperInput::Force(f) => 0.5 * self.h * (cs * (v0 * v0 + v1 * v1) + f * (v0 + v1)),
         }
     }
 
@@ -782,38 +744,10 @@ pub(crate) fn closed_chamber(z: f64, open: (f64, f64)) -> ModelError {
     }
 }
 
-/// The switch records of a linear run ([`crate::sim::simulate_history`]):
-/// one per sample `n >= 1` whose stiffness differs from the previous
-/// sample's, at the deflection recorded there, with the linear spring's
-/// `-Δk z` and `½ Δk z²` in both the linear and the pneumatic fields (the
-/// spring is linear). With a first-order stiffness lag every controller tick
-/// of the lag is a (small) switch.
-pub fn linear_switch_events(history: &History) -> Vec<SwitchEvent> {
-    let mut out = Vec::new();
-    for n in 1..history.ks.len() {
-        let (k0, k1) = (history.ks[n - 1], history.ks[n]);
-        if k1 != k0 {
-            let z = history.suspension_deflection[n];
-            let dk = k1 - k0;
-            let (f, e) = (-dk * z, 0.5 * dk * z * z);
-            out.push(SwitchEvent {
-                n,
-                deflection: z,
-                ks_from: k0,
-                ks_to: k1,
-                force_step: f,
-                energy_step: e,
-                linear_force_step: f,
-                linear_energy_step: e,
-            });
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::pneumatic::record::linear_switch_events;
     use crate::pneumatic::spring::SpringParams;
     use crate::road::{Band, Course, Segment, synthesize};
     use crate::sim::{Passive, rms, simulate_history};
@@ -908,7 +842,7 @@ mod tests {
                 );
             }
             assert_eq!(pn.switches.len(), 19);
-            let lin_events = linear_switch_events(&lin);
+            let lin_events = linear_switch_events(&lin.ks, &lin.suspension_deflection);
             assert_eq!(lin_events.len(), 19);
             for (l, q) in lin_events.iter().zip(&pn.switches) {
                 assert_eq!((l.n, l.ks_from, l.ks_to), (q.n, q.ks_from, q.ks_to));
