@@ -5,12 +5,15 @@
 //! course, seed), with the same RMS metrics per part, in the long schema
 //! (`model = pneumatic`). One node per (volume factor, mass, course, seed).
 //!
-//! The car is `stages::pneumatic::simulate_pneumatic`: the nonlinear force
-//! law, the chambers' charges following each design change through the
-//! valves (`pneumatic.valving: flow`) or at once (`instant`), and the
-//! exponential integrator stated there (step: the road's sample period /
-//! `pneumatic.substeps`). The controller is the thesis' lookup table with
-//! no added stiffness lag: with valves, the lag is the air's.
+//! The car is `stages::pneumatic::PneumaticPlant` run through the one
+//! closed loop with ideal hardware and recorded by its observer
+//! (`stages::pneumatic::simulate_pneumatic_run`): the nonlinear force law,
+//! the chambers' charges following each design change through the valves
+//! (`pneumatic.valving: flow`) or at once (`instant`), and the exponential
+//! integrator stated in `stages::pneumatic::quarter` (step: the road's
+//! sample period / `pneumatic.substeps`). The laws are `laws::Passive` and
+//! the thesis' lookup table (`laws::LookupTableLaw`), with no added
+//! stiffness lag: with valves, the lag is the air's.
 //!
 //! Every part also has the dynamic load coefficient
 //! `dynamic_load_coefficient = kt RMS(tire deflection) / ((ms + mus) g)`
@@ -44,12 +47,13 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
-use stages::controller::{LookupTable, Switched};
+use stages::controller::LookupTable;
 use stages::evaluation::{self, METRICS};
+use stages::hardware::Hardware;
+use stages::laws::{LookupTableLaw, Passive};
 use stages::pneumatic::{
-    Integrator, PneumaticCar, PneumaticRun, SpringParams, Valves, Valving, simulate_pneumatic,
+    Integrator, PneumaticCar, PneumaticRun, SpringParams, Valves, Valving, simulate_pneumatic_run,
 };
-use stages::sim::Passive;
 
 /// The stage.
 pub struct PneumaticRunStage;
@@ -174,8 +178,9 @@ impl Stage for PneumaticRunStage {
         let parts = evaluation::parts(&prof);
         let mut rows = Rows::default();
         progress(0.0, "passive");
-        let passive = simulate_pneumatic(&car, &prof, &mut Passive(e.passive.suspension()?))
-            .map_err(node_error)?;
+        let mut law = Passive::new(e.passive.suspension()?);
+        let passive =
+            simulate_pneumatic_run(&car, &prof, &mut law, &Hardware::IDEAL).map_err(node_error)?;
         rows.metrics("passive", &passive, &parts, &v);
         rows.push(
             "whole",
@@ -219,8 +224,9 @@ impl Stage for PneumaticRunStage {
         } else {
             progress(0.5, "semi-active");
             let lut = LookupTable::new(e.controller.lookup, thresholds)?;
-            let mut pol = Switched::new(lut, designs, prof.dt, None)?;
-            let semi = simulate_pneumatic(&car, &prof, &mut pol).map_err(node_error)?;
+            let mut law = LookupTableLaw::new(lut, designs);
+            let semi = simulate_pneumatic_run(&car, &prof, &mut law, &Hardware::IDEAL)
+                .map_err(node_error)?;
             rows.metrics("semi_active", &semi, &parts, &v);
             let ev = &semi.switches;
             let sum = |f: &dyn Fn(&stages::pneumatic::SwitchEvent) -> f64| ev.iter().map(f).sum();
