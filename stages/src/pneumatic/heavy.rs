@@ -147,9 +147,11 @@ pub fn dynamic_load_coefficient(vehicle: &Vehicle, tire_deflection: &[f64]) -> f
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::closed_loop::simulate_law_history;
     use crate::freq::SpectralGrid;
+    use crate::hardware::Hardware;
+    use crate::laws::Passive;
     use crate::road::{Band, Course, RoadInput, Segment, synthesize};
-    use crate::sim::{Passive, simulate_history};
 
     fn thesis_car(cs: f64) -> QuarterCar {
         QuarterCar::new(
@@ -253,7 +255,7 @@ mod tests {
             segments: vec![Segment::new(64e-6, 80.0, 200.0).unwrap()],
         };
         let p = synthesize(&course, 1e-3, Band::THESIS, 11).unwrap();
-        let h = simulate_history(&v, &p, &mut Passive(s)).unwrap();
+        let h = simulate_law_history(&v, &p, &mut Passive::new(s), &Hardware::IDEAL).unwrap();
         let dlc_td = dynamic_load_coefficient(&v, &h.tire_deflection);
         let fd = SpectralGrid::new(
             RoadInput::new(64e-6, 80.0 / 3.6).unwrap(),

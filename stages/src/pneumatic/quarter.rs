@@ -747,28 +747,37 @@ pub(crate) fn closed_chamber(z: f64, open: (f64, f64)) -> ModelError {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::pneumatic::record::linear_switch_events;
+    use crate::closed_loop::simulate_law_history;
+    use crate::hardware::Hardware;
+    use crate::laws::{Law, Measured, Passive};
+    use crate::plant::Command;
+    use crate::pneumatic::record::{PneumaticRun, linear_switch_events, simulate_pneumatic_run};
     use crate::pneumatic::spring::SpringParams;
     use crate::road::{Band, Course, Segment, synthesize};
-    use crate::sim::{Passive, rms, simulate_history};
+    use crate::sim::rms;
 
     fn vehicle() -> Vehicle {
         Vehicle::new(504.5, 45.45, 170e3).unwrap()
     }
 
-    /// Switches between two settings every `period` samples.
+    /// Switches between two designs every `period` control ticks (every
+    /// `period` samples with ideal hardware), starting on the first.
     struct Toggle(Suspension, Suspension, usize);
-    impl Policy for Toggle {
-        fn decide(&mut self, n: usize, _out: &Outputs) -> (Suspension, u8) {
-            if (n / self.2).is_multiple_of(2) {
-                (self.0, 1)
-            } else {
-                (self.1, 2)
-            }
+    impl Law for Toggle {
+        fn designs(&self) -> Vec<Suspension> {
+            vec![self.0, self.1]
         }
-        fn decide_initial(&mut self) -> (Suspension, u8) {
-            (self.0, 1)
+        fn start(&mut self, _period: f64) -> Result<Command, ModelError> {
+            Ok(Command::Design(0))
         }
+        fn command(&mut self, tick: usize, _m: &Measured) -> Command {
+            Command::Design((tick / self.2) % 2)
+        }
+    }
+
+    /// `law` on `car` over `p`, recorded ([`simulate_pneumatic_run`]).
+    fn pneumatic(car: &PneumaticCar, p: &Profile, law: &mut impl Law) -> PneumaticRun {
+        simulate_pneumatic_run(car, p, law, &Hardware::IDEAL).unwrap()
     }
 
     /// A nearly linear spring: piston areas and volumes so large that
@@ -789,12 +798,18 @@ mod tests {
         .unwrap()
     }
 
-    fn metrics(h: &History) -> [f64; 3] {
-        [
-            rms(&h.sprung_accel),
-            rms(&h.suspension_deflection),
-            rms(&h.tire_deflection),
-        ]
+    /// RMS sprung acceleration, suspension and tyre deflection.
+    fn metrics(sprung: &[f64], stroke: &[f64], tire: &[f64]) -> [f64; 3] {
+        [rms(sprung), rms(stroke), rms(tire)]
+    }
+
+    fn run_metrics(r: &PneumaticRun) -> [f64; 3] {
+        let h = &r.history;
+        metrics(
+            &h.sprung_accel,
+            &h.suspension_deflection,
+            &h.tire_deflection,
+        )
     }
 
     fn road(seconds: f64, seed: u64) -> Profile {
@@ -808,8 +823,8 @@ mod tests {
     }
 
     /// With a nearly linear spring and instantaneous pressure changes the
-    /// nonlinear time domain reproduces the exact linear one
-    /// (`sim::simulate_history` + `Passive`, and the same two-design
+    /// nonlinear time domain reproduces the exact linear one (the linear
+    /// plant through the same closed loop, `Passive` and the same two-design
     /// toggle): RMS sprung acceleration, suspension and tire deflection
     /// within 1 % (found: below 1e-4), for both integrators; the switch
     /// records match the linear `-Δk z` and `½ Δk z²` within 1 %.
@@ -821,9 +836,18 @@ mod tests {
         let b = Suspension::new(35200.0, 4500.0).unwrap();
         for integrator in [Integrator::Exponential, Integrator::Rk4] {
             let car = PneumaticCar::new(v, near_linear(), Valving::Instant, integrator, 1).unwrap();
-            let lin = simulate_history(&v, &p, &mut Passive(a)).unwrap();
-            let pn = simulate_pneumatic(&car, &p, &mut Passive(a)).unwrap();
-            for (l, q) in metrics(&lin).iter().zip(metrics(&pn.history)) {
+            let linear = |law: &mut dyn Law| {
+                let h = simulate_law_history(&v, &p, law, &Hardware::IDEAL).unwrap();
+                let m = metrics(
+                    &h.sprung_accel,
+                    &h.suspension_deflection,
+                    &h.tire_deflection,
+                );
+                (h, m)
+            };
+            let (_, lin) = linear(&mut Passive::new(a));
+            let pn = pneumatic(&car, &p, &mut Passive::new(a));
+            for (l, q) in lin.iter().zip(run_metrics(&pn)) {
                 assert!(
                     (q / l - 1.0).abs() < 1e-2,
                     "{integrator:?} passive: {q} vs {l}"
@@ -833,9 +857,9 @@ mod tests {
                     "{integrator:?} passive: {q} vs {l}"
                 );
             }
-            let lin = simulate_history(&v, &p, &mut Toggle(a, b, 1000)).unwrap();
-            let pn = simulate_pneumatic(&car, &p, &mut Toggle(a, b, 1000)).unwrap();
-            for (l, q) in metrics(&lin).iter().zip(metrics(&pn.history)) {
+            let (lin, lin_metrics) = linear(&mut Toggle(a, b, 1000));
+            let pn = pneumatic(&car, &p, &mut Toggle(a, b, 1000));
+            for (l, q) in lin_metrics.iter().zip(run_metrics(&pn)) {
                 assert!(
                     (q / l - 1.0).abs() < 1e-2,
                     "{integrator:?} toggle: {q} vs {l}"
@@ -887,13 +911,13 @@ mod tests {
         );
         let run = |integrator, substeps| {
             let car = PneumaticCar::new(v, spring, valves, integrator, substeps).unwrap();
-            simulate_pneumatic(&car, &p, &mut Toggle(a, b, 2000)).unwrap()
+            pneumatic(&car, &p, &mut Toggle(a, b, 2000))
         };
         let coarse = run(Integrator::Exponential, 1);
         let fine = run(Integrator::Exponential, 4);
         let reference = run(Integrator::Rk4, 10);
         for other in [&fine, &reference] {
-            for (c, f) in metrics(&coarse.history).iter().zip(metrics(&other.history)) {
+            for (c, f) in run_metrics(&coarse).iter().zip(run_metrics(other)) {
                 assert!((c / f - 1.0).abs() < 1e-4, "{c} vs {f}");
             }
             let scale = rms(&other.history.suspension_deflection);
@@ -921,7 +945,7 @@ mod tests {
     }
 
     /// A design the spring cannot reach at this mass stops the run with the
-    /// typed error; so does a time step above `MAX_DT`.
+    /// typed error; a car with no integration step per sample is refused.
     #[test]
     fn unreachable_design_is_an_error() {
         let v = vehicle();
@@ -935,7 +959,7 @@ mod tests {
         )
         .unwrap();
         let soft = Suspension::new(5000.0, 3000.0).unwrap();
-        match simulate_pneumatic(&car, &p, &mut Passive(soft)) {
+        match simulate_pneumatic_run(&car, &p, &mut Passive::new(soft), &Hardware::IDEAL) {
             Err(PneumaticError::Infeasible(e)) => assert_eq!(e.chamber, 2),
             other => panic!("{other:?}"),
         }
