@@ -59,18 +59,9 @@
 //! [`super::plant::PneumaticPlant`], which adds the damper coefficient (or
 //! a force) as an input of the step; for a design command both run the
 //! same floating-point operations in the same order.
-//!
-//! ## Switch records
-//!
-//! At every change of the commanded `ks` a [`SwitchEvent`] records, at the
-//! deflection `z` of that instant, the force step and the stored-energy
-//! step of switching the air content at once to the new design,
-//! `F(z, Π*) - F(z, Π)` and `E(z, Π*) - E(z, Π)` ([`DualChamberSpring::potential`]),
-//! beside the linear spring's `-Δk z` and `½ Δk z²`. With
-//! [`Valving::Instant`] that is the step applied; with [`Valving::Flow`] it
-//! is the step an instant switch would have applied there.
 
 use super::PneumaticError;
+use super::record::{PneumaticRun, SwitchEvent};
 use super::spring::{Charge, DualChamberSpring};
 use super::valve::Valves;
 use crate::error::{ModelError, within};
@@ -142,49 +133,6 @@ impl PneumaticCar {
     pub fn substeps(&self) -> usize {
         self.substeps
     }
-}
-
-/// What a change of commanded stiffness does to the spring (module doc).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SwitchEvent {
-    /// Sample index of the decision.
-    pub n: usize,
-    /// Suspension deflection at the decision \[m\].
-    pub deflection: f64,
-    /// Design stiffness before \[N/m\].
-    pub ks_from: f64,
-    /// Design stiffness after \[N/m\].
-    pub ks_to: f64,
-    /// `F(z, Π*) - F(z, Π)` \[N\].
-    pub force_step: f64,
-    /// `E(z, Π*) - E(z, Π)` \[J\].
-    pub energy_step: f64,
-    /// Linear spring: `-(ks_to - ks_from) z` \[N\].
-    pub linear_force_step: f64,
-    /// Linear spring: `½ (ks_to - ks_from) z²` \[J\].
-    pub linear_energy_step: f64,
-}
-
-/// Everything a pneumatic run records.
-#[derive(Debug, Clone, Default)]
-pub struct PneumaticRun {
-    /// Outputs per sample as [`crate::sim::simulate_history`] records them;
-    /// `ks` is the ride-height small-signal stiffness of the charge in force
-    /// during the step from each sample (it lags the design with
-    /// [`Valving::Flow`]).
-    pub history: History,
-    /// Bore-side pressure per sample \[Pa\].
-    pub p1: Vec<f64>,
-    /// Rod-side pressure per sample \[Pa\].
-    pub p2: Vec<f64>,
-    /// One record per change of commanded stiffness.
-    pub switches: Vec<SwitchEvent>,
-    /// Energy dissipated by the damper over the run, `∫ cs (vs - vus)² dt`
-    /// \[J\] (trapezoidal rule on the integration steps).
-    pub damper_energy: f64,
-    /// Samples at which the deflection was outside the stroke (no end stop
-    /// is modelled: the count says how often one would have been hit).
-    pub outside_stroke: usize,
 }
 
 /// First-order-hold discretisation of the linear car `(k0, cs)` with inputs
@@ -386,6 +334,20 @@ impl Kernel {
             p: [p1, p2],
             v: [v1, v2],
             force: s.force(p1, p2),
+        }
+    }
+
+    /// The damper's work over one integration step \[J\], trapezoidal in
+    /// the power `F_d ż_def` between the stroke rates `v0` and `v1` \[m/s\]
+    /// at its ends: `½ h c (v0² + v1²)` for a coefficient `c` (the design's
+    /// `cs` or `damper`'s), `½ h (cs (v0² + v1²) + F (v0 + v1))` with a
+    /// force `F` in parallel.
+    #[inline(always)]
+    pub(crate) fn damper_work(&self, cs: f64, damper: DamperInput, v0: f64, v1: f64) -> f64 {
+        match damper {
+            DamperInput::Design => 0.5 * self.h * cs * (v0 * v0 + v1 * v1),
+            DamperInput::Coefficient { c, .. } => 0.5 * self.h * c * (v0 * v0 + v1 * v1),
+            DamperInput::Force(f) => 0.5 * self.h * (cs * (v0 * v0 + v1 * v1) + f * (v0 + v1)),
         }
     }
 
@@ -782,59 +744,40 @@ pub(crate) fn closed_chamber(z: f64, open: (f64, f64)) -> ModelError {
     }
 }
 
-/// The switch records of a linear run ([`crate::sim::simulate_history`]):
-/// one per sample `n >= 1` whose stiffness differs from the previous
-/// sample's, at the deflection recorded there, with the linear spring's
-/// `-Δk z` and `½ Δk z²` in both the linear and the pneumatic fields (the
-/// spring is linear). With a first-order stiffness lag every controller tick
-/// of the lag is a (small) switch.
-pub fn linear_switch_events(history: &History) -> Vec<SwitchEvent> {
-    let mut out = Vec::new();
-    for n in 1..history.ks.len() {
-        let (k0, k1) = (history.ks[n - 1], history.ks[n]);
-        if k1 != k0 {
-            let z = history.suspension_deflection[n];
-            let dk = k1 - k0;
-            let (f, e) = (-dk * z, 0.5 * dk * z * z);
-            out.push(SwitchEvent {
-                n,
-                deflection: z,
-                ks_from: k0,
-                ks_to: k1,
-                force_step: f,
-                energy_step: e,
-                linear_force_step: f,
-                linear_energy_step: e,
-            });
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::closed_loop::simulate_law_history;
+    use crate::hardware::Hardware;
+    use crate::laws::{Law, Measured, Passive};
+    use crate::plant::Command;
+    use crate::pneumatic::record::{PneumaticRun, linear_switch_events, simulate_pneumatic_run};
     use crate::pneumatic::spring::SpringParams;
     use crate::road::{Band, Course, Segment, synthesize};
-    use crate::sim::{Passive, rms, simulate_history};
+    use crate::sim::rms;
 
     fn vehicle() -> Vehicle {
         Vehicle::new(504.5, 45.45, 170e3).unwrap()
     }
 
-    /// Switches between two settings every `period` samples.
+    /// Switches between two designs every `period` control ticks (every
+    /// `period` samples with ideal hardware), starting on the first.
     struct Toggle(Suspension, Suspension, usize);
-    impl Policy for Toggle {
-        fn decide(&mut self, n: usize, _out: &Outputs) -> (Suspension, u8) {
-            if (n / self.2).is_multiple_of(2) {
-                (self.0, 1)
-            } else {
-                (self.1, 2)
-            }
+    impl Law for Toggle {
+        fn designs(&self) -> Vec<Suspension> {
+            vec![self.0, self.1]
         }
-        fn decide_initial(&mut self) -> (Suspension, u8) {
-            (self.0, 1)
+        fn start(&mut self, _period: f64) -> Result<Command, ModelError> {
+            Ok(Command::Design(0))
         }
+        fn command(&mut self, tick: usize, _m: &Measured) -> Command {
+            Command::Design((tick / self.2) % 2)
+        }
+    }
+
+    /// `law` on `car` over `p`, recorded ([`simulate_pneumatic_run`]).
+    fn pneumatic(car: &PneumaticCar, p: &Profile, law: &mut impl Law) -> PneumaticRun {
+        simulate_pneumatic_run(car, p, law, &Hardware::IDEAL).unwrap()
     }
 
     /// A nearly linear spring: piston areas and volumes so large that
@@ -855,12 +798,18 @@ mod tests {
         .unwrap()
     }
 
-    fn metrics(h: &History) -> [f64; 3] {
-        [
-            rms(&h.sprung_accel),
-            rms(&h.suspension_deflection),
-            rms(&h.tire_deflection),
-        ]
+    /// RMS sprung acceleration, suspension and tyre deflection.
+    fn metrics(sprung: &[f64], stroke: &[f64], tire: &[f64]) -> [f64; 3] {
+        [rms(sprung), rms(stroke), rms(tire)]
+    }
+
+    fn run_metrics(r: &PneumaticRun) -> [f64; 3] {
+        let h = &r.history;
+        metrics(
+            &h.sprung_accel,
+            &h.suspension_deflection,
+            &h.tire_deflection,
+        )
     }
 
     fn road(seconds: f64, seed: u64) -> Profile {
@@ -874,8 +823,8 @@ mod tests {
     }
 
     /// With a nearly linear spring and instantaneous pressure changes the
-    /// nonlinear time domain reproduces the exact linear one
-    /// (`sim::simulate_history` + `Passive`, and the same two-design
+    /// nonlinear time domain reproduces the exact linear one (the linear
+    /// plant through the same closed loop, `Passive` and the same two-design
     /// toggle): RMS sprung acceleration, suspension and tire deflection
     /// within 1 % (found: below 1e-4), for both integrators; the switch
     /// records match the linear `-Δk z` and `½ Δk z²` within 1 %.
@@ -887,9 +836,18 @@ mod tests {
         let b = Suspension::new(35200.0, 4500.0).unwrap();
         for integrator in [Integrator::Exponential, Integrator::Rk4] {
             let car = PneumaticCar::new(v, near_linear(), Valving::Instant, integrator, 1).unwrap();
-            let lin = simulate_history(&v, &p, &mut Passive(a)).unwrap();
-            let pn = simulate_pneumatic(&car, &p, &mut Passive(a)).unwrap();
-            for (l, q) in metrics(&lin).iter().zip(metrics(&pn.history)) {
+            let linear = |law: &mut dyn Law| {
+                let h = simulate_law_history(&v, &p, law, &Hardware::IDEAL).unwrap();
+                let m = metrics(
+                    &h.sprung_accel,
+                    &h.suspension_deflection,
+                    &h.tire_deflection,
+                );
+                (h, m)
+            };
+            let (_, lin) = linear(&mut Passive::new(a));
+            let pn = pneumatic(&car, &p, &mut Passive::new(a));
+            for (l, q) in lin.iter().zip(run_metrics(&pn)) {
                 assert!(
                     (q / l - 1.0).abs() < 1e-2,
                     "{integrator:?} passive: {q} vs {l}"
@@ -899,16 +857,16 @@ mod tests {
                     "{integrator:?} passive: {q} vs {l}"
                 );
             }
-            let lin = simulate_history(&v, &p, &mut Toggle(a, b, 1000)).unwrap();
-            let pn = simulate_pneumatic(&car, &p, &mut Toggle(a, b, 1000)).unwrap();
-            for (l, q) in metrics(&lin).iter().zip(metrics(&pn.history)) {
+            let (lin, lin_metrics) = linear(&mut Toggle(a, b, 1000));
+            let pn = pneumatic(&car, &p, &mut Toggle(a, b, 1000));
+            for (l, q) in lin_metrics.iter().zip(run_metrics(&pn)) {
                 assert!(
                     (q / l - 1.0).abs() < 1e-2,
                     "{integrator:?} toggle: {q} vs {l}"
                 );
             }
             assert_eq!(pn.switches.len(), 19);
-            let lin_events = linear_switch_events(&lin);
+            let lin_events = linear_switch_events(&lin.ks, &lin.suspension_deflection);
             assert_eq!(lin_events.len(), 19);
             for (l, q) in lin_events.iter().zip(&pn.switches) {
                 assert_eq!((l.n, l.ks_from, l.ks_to), (q.n, q.ks_from, q.ks_to));
@@ -953,13 +911,13 @@ mod tests {
         );
         let run = |integrator, substeps| {
             let car = PneumaticCar::new(v, spring, valves, integrator, substeps).unwrap();
-            simulate_pneumatic(&car, &p, &mut Toggle(a, b, 2000)).unwrap()
+            pneumatic(&car, &p, &mut Toggle(a, b, 2000))
         };
         let coarse = run(Integrator::Exponential, 1);
         let fine = run(Integrator::Exponential, 4);
         let reference = run(Integrator::Rk4, 10);
         for other in [&fine, &reference] {
-            for (c, f) in metrics(&coarse.history).iter().zip(metrics(&other.history)) {
+            for (c, f) in run_metrics(&coarse).iter().zip(run_metrics(other)) {
                 assert!((c / f - 1.0).abs() < 1e-4, "{c} vs {f}");
             }
             let scale = rms(&other.history.suspension_deflection);
@@ -987,7 +945,7 @@ mod tests {
     }
 
     /// A design the spring cannot reach at this mass stops the run with the
-    /// typed error; so does a time step above `MAX_DT`.
+    /// typed error; a car with no integration step per sample is refused.
     #[test]
     fn unreachable_design_is_an_error() {
         let v = vehicle();
@@ -1001,7 +959,7 @@ mod tests {
         )
         .unwrap();
         let soft = Suspension::new(5000.0, 3000.0).unwrap();
-        match simulate_pneumatic(&car, &p, &mut Passive(soft)) {
+        match simulate_pneumatic_run(&car, &p, &mut Passive::new(soft), &Hardware::IDEAL) {
             Err(PneumaticError::Infeasible(e)) => assert_eq!(e.chamber, 2),
             other => panic!("{other:?}"),
         }
