@@ -438,15 +438,13 @@ const KNOWN_CONTROLLER_TRAITS: [&str; 4] = [
 ];
 /// The simulation loops `stages` has today (target: one loop and the
 /// lock-step pair): the quarter car's closed loop (`closed_loop::run_observed`,
-/// which `run` wraps) and the corner loop of the cars (the two the laws run
-/// on); the thesis simulator's sample
-/// (`sim::advance`, which its single run and the lock-step pair of two cars
-/// on one road share); the pneumatic car's own loop
-/// (which `PneumaticPlant` reproduces bit for bit); the passive multi-DOF
+/// which `run` wraps; the pneumatic car runs on it, its record an observer
+/// of it) and the corner loop of the cars (the two the laws run on); the
+/// thesis simulator's sample (`sim::advance`, which its single run and the
+/// lock-step pair of two cars on one road share); the passive multi-DOF
 /// loops (fixed-size and general).
-const KNOWN_LOOPS: [&str; 6] = [
+const KNOWN_LOOPS: [&str; 5] = [
     "closed_loop::run_observed",
-    "pneumatic/quarter::simulate_pneumatic",
     "sim::advance",
     "vehicles/corners::run",
     "vehicles/mdof::run_any",

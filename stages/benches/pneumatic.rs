@@ -1,6 +1,7 @@
-//! The pneumatic quarter-car step against the linear exact-discretisation
-//! step, both at 1 ms over the same 10 000 road samples (seeded), with
-//! throughputs so results read as steps per second.
+//! The pneumatic quarter-car step (`Plant::step` of `PneumaticPlant` under
+//! a design command) against the linear exact-discretisation step, both at
+//! 1 ms over the same 10 000 road samples (seeded), with throughputs so
+//! results read as steps per second.
 //!
 //! Variants of the pneumatic step (exponential integrator, one force
 //! evaluation = two `powf` per step unless noted):
@@ -19,14 +20,23 @@
 //! coefficient path of `stages::pneumatic::plant`) and on the linear plant
 //! (`QuarterCarPlant`) for comparison; plant and law built outside the
 //! timing.
+//!
+//! Group `record_1ms`: the pipeline's `pneumatic_run` node's two runs over
+//! the same road, recorded (`simulate_pneumatic_run`: the plant built from
+//! the law's designs, the closed loop, the observer's pressures,
+//! stiffness, switch records and damper energy), flow valving with load
+//! holding: `passive_flow` (one design) and `lookup_flow` (the lookup
+//! table over four designs).
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use stages::closed_loop::{Sample, run};
+use stages::controller::{LookupSettings, LookupTable, Thresholds};
 use stages::hardware::Hardware;
-use stages::laws::{DamperRange, Law, SkyhookContinuous};
-use stages::plant::{QuarterCarPlant, QuarterPlant};
+use stages::laws::{DamperRange, Law, LookupTableLaw, Passive, SkyhookContinuous};
+use stages::plant::{Command, Plant, QuarterCarPlant, QuarterPlant};
 use stages::pneumatic::{
-    DualChamberSpring, Integrator, PneumaticCar, PneumaticPlant, Stepper, Valves, Valving,
+    DualChamberSpring, Integrator, PneumaticCar, PneumaticPlant, PneumaticState, Valves, Valving,
+    simulate_pneumatic_run,
 };
 use stages::road::{Band, Course, Profile, Segment, synthesize};
 use stages::sim::Discrete;
@@ -46,7 +56,9 @@ fn road() -> Vec<f64> {
     profile().elevation
 }
 
-fn stepper(valving: Valving, integrator: Integrator) -> Stepper {
+/// The car on a soft and a stiff design, in the soft one's stationary
+/// state: the first step under `Command::Design(1)` starts the switch.
+fn plant(valving: Valving, integrator: Integrator) -> (PneumaticPlant, PneumaticState) {
     let v = Vehicle::new(504.5, 45.45, 170e3).unwrap();
     let car = PneumaticCar::new(
         v,
@@ -58,9 +70,9 @@ fn stepper(valving: Valving, integrator: Integrator) -> Stepper {
     .unwrap();
     let soft = Suspension::new(17600.0, 1500.0).unwrap();
     let stiff = Suspension::new(35200.0, 4500.0).unwrap();
-    let mut st = Stepper::new(&car, 1e-3, soft, [0.0; 4]).unwrap();
-    st.set_design(stiff, 0).unwrap();
-    st
+    let plant = PneumaticPlant::new(&car, &[soft, stiff], 1e-3).unwrap();
+    let st = plant.stationary_state(&profile(), &Command::Design(0));
+    (plant, st)
 }
 
 fn steps(c: &mut Criterion) {
@@ -102,16 +114,17 @@ fn steps(c: &mut Criterion) {
         ),
         ("pneumatic_rk4_flow", Valving::Flow(valves), Integrator::Rk4),
     ];
+    let stiff = Command::Design(1);
     for (name, valving, integrator) in cases {
-        let prepared = stepper(valving, integrator);
+        let (mut plant, start) = plant(valving, integrator);
         g.bench_function(name, |b| {
             b.iter_batched_ref(
-                || prepared.clone(),
+                || start,
                 |st| {
                     for i in 0..STEPS {
-                        st.step(r[i], r[i + 1]);
+                        plant.step(st, r[i], r[i + 1], &stiff);
                     }
-                    black_box(st.state())
+                    black_box(st.x())
                 },
                 BatchSize::SmallInput,
             )
@@ -185,5 +198,53 @@ fn closed_loop(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, steps, closed_loop);
+/// The lookup table of four designs (Appendix C's settings).
+fn lookup() -> LookupTable {
+    let t = Thresholds::new([
+        [20.0, 10.0, 5.0],
+        [16.0, 8.0, 4.0],
+        [15.0, 7.5, 3.75],
+        [12.0, 6.0, 3.0],
+    ])
+    .unwrap();
+    LookupTable::new(LookupSettings::default(), t).unwrap()
+}
+
+fn record(c: &mut Criterion) {
+    let p = profile();
+    let v = Vehicle::new(504.5, 45.45, 170e3).unwrap();
+    let mut g = c.benchmark_group("record_1ms");
+    g.throughput(Throughput::Elements(p.steps() as u64));
+    let car = PneumaticCar::new(
+        v,
+        DualChamberSpring::passenger_car(),
+        Valving::Flow(Valves::reference_set().with_load_holding(true)),
+        Integrator::Exponential,
+        1,
+    )
+    .unwrap();
+    let designs = [
+        Suspension::new(20000.0, 2000.0).unwrap(),
+        Suspension::new(22000.0, 2500.0).unwrap(),
+        Suspension::new(28000.0, 3300.0).unwrap(),
+        Suspension::new(35200.0, 4500.0).unwrap(),
+    ];
+    let hw = &Hardware::IDEAL;
+    g.bench_function("passive_flow", |b| {
+        b.iter(|| {
+            let mut law = Passive::new(designs[2]);
+            black_box(simulate_pneumatic_run(&car, &p, &mut law, hw).unwrap())
+        })
+    });
+    g.bench_function("lookup_flow", |b| {
+        b.iter_batched(
+            || LookupTableLaw::new(lookup(), designs),
+            |mut law| black_box(simulate_pneumatic_run(&car, &p, &mut law, hw).unwrap()),
+            BatchSize::SmallInput,
+        )
+    });
+    g.finish();
+}
+
+criterion_group!(benches, steps, closed_loop, record);
 criterion_main!(benches);

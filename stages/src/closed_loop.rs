@@ -28,9 +28,12 @@
 //! reach), so no caller sees values the model does not describe.
 //!
 //! The loop is generic over the plant: the same laws run on the pneumatic
-//! quarter car ([`crate::pneumatic::PneumaticPlant`]), where the lookup
-//! table and the passive law reproduce [`crate::pneumatic::simulate_pneumatic`]
-//! bit for bit in turn ([`plant_history`] records any plant's run).
+//! quarter car ([`crate::pneumatic::PneumaticPlant`]; [`plant_history`]
+//! records any plant's run). [`run_observed`] also hands its sink the plant
+//! and the state at each sample and returns the state the run ends in, so
+//! what a plant's state holds beyond the signals is recorded from this one
+//! loop: the pneumatic car's pressures, switch records and damper energy
+//! ([`crate::pneumatic::PneumaticObserver`]).
 //!
 //! [`Passive`]: crate::laws::Passive
 //! [`LookupTableLaw`]: crate::laws::LookupTableLaw

@@ -38,7 +38,7 @@ pub mod valve;
 pub use feasible::FeasibleDesignProblem;
 pub use heavy::{BodyMode, RoadFriendly, body_mode, dynamic_load_coefficient, road_friendly};
 pub use plant::{PneumaticPlant, PneumaticState, simulate_pneumatic_any, simulate_pneumatic_law};
-pub use quarter::{Integrator, PneumaticCar, Stepper, Valving, simulate_pneumatic};
+pub use quarter::{Integrator, PneumaticCar, Valving};
 pub use record::{
     PneumaticObserver, PneumaticRun, SwitchEvent, linear_switch_events, simulate_pneumatic_run,
 };

@@ -3,15 +3,15 @@
 //! [`crate::closed_loop::run`].
 //!
 //! **Design table.** [`PneumaticPlant`] holds the table of designs a law
-//! names ([`crate::laws::Law::designs`]), each with what
-//! [`super::simulate_pneumatic`] would use for it: the target charge
+//! names ([`crate::laws::Law::designs`]), each with the target charge
 //! `Π*_i` of its pressure schedule ([`super::DualChamberSpring::schedule`]
 //! at the car's sprung mass) and the exponential integrator's
 //! discretisation of the linear car `(ks_i, cs_i)` at the integration step
 //! `h = dt / substeps` (`Φ_i`, `Γ1_i`, `Γ2_i`, inputs `[r, N]`, module doc
 //! of [`super::quarter`]). Every design is checked against the spring's
-//! reach when the plant is built ([`PneumaticPlant::new`]), where
-//! `simulate_pneumatic` fails at the first switch to an unreachable one.
+//! reach when the plant is built ([`PneumaticPlant::new`]), so a law
+//! naming an unreachable design is refused before the run, whether it
+//! would switch to that design or not.
 //!
 //! **State** ([`PneumaticState`], a `Copy` value, so one plant runs many
 //! simulations): the mechanical state `x = [xs, vs, xus, vus]`, the charges
@@ -22,8 +22,7 @@
 //! after a change of spring), the index of the design whose spring is
 //! commanded, and the spring evaluated at `(x, Π)` (`z`, `p_i`, `V_i`,
 //! `F(z, Π)`): a cache, so that the signals at a sample and the step from
-//! it share one force evaluation (two `powf`), as in [`super::Stepper`].
-//! The state is only made by [`QuarterPlant::stationary_state`] and
+//! it share one force evaluation (two `powf`). The state is only made by [`QuarterPlant::stationary_state`] and
 //! [`Plant::step`], which keep the cache equal to the spring at `(x, Π)`.
 //! It also carries the energy the damper has taken since the start,
 //! `E_d = ∫ F_d ż_def dt` \[J\], by the trapezoidal rule on the
@@ -35,15 +34,14 @@
 //! **Commands** (`W = ms g`, `z = xs - xus`, `ż_def = vs - vus`):
 //!
 //! * [`Command::Design`]`(i)`: the car runs design `i`. If `ks_i` differs
-//!   from the commanded spring's (the comparison [`super::Stepper::set_design`]
-//!   makes), the valves start a transition `Π_from = Π`, `Π* = Π*_i` and the
+//!   from the commanded spring's ([`PneumaticPlant::changes_spring`]), the
+//!   valves start a transition `Π_from = Π`, `Π* = Π*_i` and the
 //!   multistep memory is dropped (the residual `N = F - W + k0 z` changes
 //!   definition with `k0`); with [`Valving::Instant`] the charge jumps,
 //!   `Π = Π*_i`. A new design with the same `ks` (an on-off law's soft and
 //!   hard design) changes only the damper. The step is then
 //!   `x⁺ = Φ_i x + Γ1_i [r, N] + Γ2_i Δ[r, N]` with `Π` by Adams–Bashforth
-//!   (or RK4), bit for bit [`super::Stepper::set_design`] and
-//!   [`super::Stepper::step`] (shared code, tested below).
+//!   (or RK4).
 //! * [`Command::Damping`]` { design, c }`: the spring of `design` as above
 //!   and the damper coefficient `c` \[N·s/m\] in place of `cs`. As in the
 //!   linear plant ([`crate::plant`], force-input path), the part `cs` stays
@@ -77,31 +75,31 @@
 //! `f = F(z, Π) - W - F_d` (the pneumatic force law in place of
 //! `ks (xus - xs)`), sprung acceleration `f / ms`, unsprung acceleration
 //! `(kt (r - xus) - f) / mus`, suspension deflection `z`, tyre deflection
-//! `xus - r`, body and wheel velocities `vs`, `vus`: for a design command
-//! bit for bit [`super::Stepper::outputs`].
+//! `xus - r`, body and wheel velocities `vs`, `vus`.
 //!
-//! **Start** ([`QuarterPlant::stationary_state`]): as
-//! [`super::simulate_pneumatic`] starts, the linear car's stationary state
-//! for the initial design ([`crate::sim::stationary_state`]; with the
-//! commanded coefficient for a [`Command::Damping`], as the linear plant),
-//! with that design's charge in the chambers and no transition under way.
+//! **Start** ([`QuarterPlant::stationary_state`]): the linear car's
+//! stationary state for the initial design
+//! ([`crate::sim::stationary_state`]; with the commanded coefficient for a
+//! [`Command::Damping`], as the linear plant), with that design's charge in
+//! the chambers, no transition under way and no damper energy.
 //!
-//! **Equivalence** (tests below): [`crate::closed_loop::run`] with
-//! [`crate::laws::Passive`] and with [`crate::laws::LookupTableLaw`] on this
-//! plant reproduces [`super::simulate_pneumatic`] with [`crate::sim::Passive`]
-//! and [`crate::controller::Switched`] (no stiffness lag) bit for bit, for
-//! [`Valving::Instant`] and [`Valving::Flow`] and both integrators.
+//! **What a run records.** The loop's samples ([`plant_history`],
+//! [`simulate_pneumatic_law`]) carry the signals; the stiffness the loop
+//! records ([`crate::closed_loop::Sample::ks`]) is the commanded design's
+//! `ks`, whereas with [`Valving::Flow`] the charge's ride-height stiffness
+//! lags it ([`PneumaticPlant::charge_over_step`]). The chamber pressures,
+//! that stiffness, the switch records and the damper energy are the
+//! [`super::PneumaticObserver`]'s, on the same loop
+//! ([`crate::closed_loop::run_observed`], [`super::simulate_pneumatic_run`]).
+//! The pipeline's `pneumatic_run` values, first recorded from a loop of the
+//! car's own, stay bit for bit (the golden tests of the pneumatic and the
+//! heavy-vehicle experiments).
 //!
 //! **Past the chambers' reach.** [`Plant::step`] cannot fail: a deflection
 //! at which a chamber volume vanishes would give NaN pressures from then on.
 //! The plant refuses such a sample instead ([`QuarterPlant::admits`]), so
-//! [`crate::closed_loop::run`] stops there with the error
-//! [`super::simulate_pneumatic`] gives (the deflection and the open range).
-//! The switch records and the damper energy of
-//! [`super::PneumaticRun`] are not kept. The stiffness the loop records
-//! ([`crate::closed_loop::Sample::ks`]) is the commanded design's `ks`;
-//! with [`Valving::Flow`] the charge's ride-height stiffness lags it
-//! ([`PneumaticState::charge`]).
+//! [`crate::closed_loop::run`] stops there with the deflection and the open
+//! range `(-V1(0)/A1, V2(0)/A2)` (1 nm to spare) in the error.
 
 use super::PneumaticError;
 use super::quarter::{
@@ -278,16 +276,15 @@ impl Plant for PneumaticPlant {
         self.dt
     }
 
-    /// The signals of the module doc; for a design command the arithmetic
-    /// of [`super::Stepper::outputs`].
+    /// The signals of the module doc.
     #[inline(always)]
     fn signals(&self, st: &PneumaticState, r: f64, u: &Command) -> QuarterSignals {
         let e = &st.eval;
         let x = &st.core.x;
         let w = self.kernel.weight;
         let v = &self.kernel.car.vehicle;
-        // cs·(vus - vs) = -(cs·(vs - vus)) exactly: `f` is Stepper's
-        // `F - W + cs (vus - vs)` to the bit and `f = F - W - F_d`.
+        // cs·(vus - vs) = -(cs·(vs - vus)) exactly: `f = F - W + cs (vus - vs)`
+        // is `F - W - F_d` to the bit.
         let (f_susp, fd) = match *u {
             Command::Design(i) => {
                 let cs = self.designs[i].suspension.cs();
@@ -378,12 +375,8 @@ impl QuarterPlant for PneumaticPlant {
         self.designs[i].suspension
     }
 
-    /// The linear car's [`crate::sim::stationary_state`] for the command's
-    /// design (with its coefficient for a [`Command::Damping`]; rest if the
-    /// profile has no harmonics), with that design's charge in place
-    /// (module doc).
     /// Refuses a deflection outside the chambers' reach (or NaN), with the
-    /// error [`super::simulate_pneumatic`] gives for it.
+    /// deflection and the open range in the error (module doc).
     #[inline(always)]
     fn admits(&self, signals: &QuarterSignals) -> Result<(), ModelError> {
         let z = signals.outputs.suspension_deflection;
@@ -394,6 +387,10 @@ impl QuarterPlant for PneumaticPlant {
         }
     }
 
+    /// The linear car's [`crate::sim::stationary_state`] for the command's
+    /// design (with its coefficient for a [`Command::Damping`]; rest if the
+    /// profile has no harmonics), with that design's charge in place
+    /// (module doc).
     fn stationary_state(&self, profile: &Profile, u: &Command) -> PneumaticState {
         let i = u.design();
         let d = &self.designs[i];
@@ -418,9 +415,8 @@ impl QuarterPlant for PneumaticPlant {
 /// Runs `law` on `car` over `profile` through `hardware` (the plant built
 /// from the law's designs at the profile's step, [`crate::closed_loop::run`])
 /// and records every sample. Errors: a design out of the spring's reach, the
-/// loop's own errors, among them (from the plant, as
-/// [`super::simulate_pneumatic`] gives it) a deflection at which a chamber
-/// volume vanishes.
+/// loop's own errors, among them (from the plant) a deflection at which a
+/// chamber volume vanishes.
 pub fn simulate_pneumatic_law<L: Law + ?Sized>(
     car: &PneumaticCar,
     profile: &Profile,
@@ -495,94 +491,14 @@ mod tests {
     use super::testkit::{thesis_car, thesis_flow, thesis_spring};
     use super::*;
     use crate::closed_loop::simulate_any_history;
-    use crate::controller::{LookupSettings, LookupTable, Switched};
-    use crate::laws::testkit::{ANY_LAWS, all_laws, any_name, lookup_parts};
-    use crate::laws::{LookupTableLaw, Passive};
+    use crate::laws::Passive;
+    use crate::laws::testkit::{ANY_LAWS, all_laws, any_name, lookup_parts, thesis_vehicle};
+    use crate::pneumatic::simulate_pneumatic_run;
     use crate::road::{Band, Course, Segment, synthesize};
-    use crate::sim::{self, rms};
-
-    use crate::laws::testkit::{
-        switching_designs as designs, switching_thresholds, thesis_vehicle,
-    };
-
-    /// The lookup table of `closed_loop`'s equivalence test.
-    fn lut() -> LookupTable {
-        LookupTable::new(LookupSettings::default(), switching_thresholds()).unwrap()
-    }
-
-    /// Three classes, 30 s each (closed_loop's switching course).
-    fn switching_profile() -> Profile {
-        let course = Course {
-            segments: vec![
-                Segment::new(16e-6, 100.0, 30.0).unwrap(),
-                Segment::new(1024e-6, 100.0, 30.0).unwrap(),
-                Segment::new(64e-6, 100.0, 30.0).unwrap(),
-            ],
-        };
-        synthesize(&course, 1e-3, Band::THESIS, 3).unwrap()
-    }
+    use crate::sim::rms;
 
     fn same_bits(a: &[f64], b: &[f64]) -> bool {
         a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
-    }
-
-    fn assert_same(what: &str, old: &sim::History, new: &LawHistory) {
-        assert!(
-            same_bits(&old.sprung_accel, &new.sprung_accel),
-            "{what}: z̈_s"
-        );
-        assert!(
-            same_bits(&old.unsprung_accel, &new.unsprung_accel),
-            "{what}: z̈_us"
-        );
-        assert!(
-            same_bits(&old.suspension_deflection, &new.suspension_deflection),
-            "{what}: stroke"
-        );
-        assert!(
-            same_bits(&old.tire_deflection, &new.tire_deflection),
-            "{what}: tyre deflection"
-        );
-    }
-
-    /// The key check: `closed_loop` on this plant is `simulate_pneumatic`.
-    /// `laws::Passive` against `sim::Passive`, and `LookupTableLaw` against
-    /// `Switched` (no stiffness lag) on a 90 s three-class course that makes
-    /// the table switch, for instantaneous and flow-limited charge changes,
-    /// the exponential integrator (1 and 3 steps per sample) and RK4: the
-    /// sprung and unsprung acceleration, the suspension and tyre deflection
-    /// bit for bit at every sample, the designs in force equal.
-    #[test]
-    fn passive_and_lookup_are_bit_identical_to_simulate_pneumatic() {
-        let v = thesis_vehicle();
-        let p = switching_profile();
-        let spring = thesis_spring();
-        for valving in [Valving::Instant, thesis_flow()] {
-            for (integrator, substeps) in [
-                (Integrator::Exponential, 1),
-                (Integrator::Exponential, 3),
-                (Integrator::Rk4, 1),
-            ] {
-                let car = PneumaticCar::new(v, spring, valving, integrator, substeps).unwrap();
-                let what = format!("{valving:?} {integrator:?} ×{substeps}");
-                let mut old_pol = Switched::new(lut(), designs(), p.dt, None).unwrap();
-                let old = super::super::simulate_pneumatic(&car, &p, &mut old_pol).unwrap();
-                let mut law = LookupTableLaw::new(lut(), designs());
-                let new = simulate_pneumatic_law(&car, &p, &mut law, &Hardware::IDEAL).unwrap();
-                assert!(old_pol.controller.switches() >= 2, "the course must switch");
-                assert_eq!(law.controller.switches(), old_pol.controller.switches());
-                assert!(old.switches.len() >= 2);
-                assert_same(&format!("lookup, {what}"), &old.history, &new);
-                let old_states: Vec<u8> = old.history.state.iter().map(|s| s - 1).collect();
-                assert_eq!(old_states, new.design, "{what}");
-
-                let s = designs()[2];
-                let old = super::super::simulate_pneumatic(&car, &p, &mut sim::Passive(s)).unwrap();
-                let new = simulate_pneumatic_law(&car, &p, &mut Passive::new(s), &Hardware::IDEAL)
-                    .unwrap();
-                assert_same(&format!("passive, {what}"), &old.history, &new);
-            }
-        }
     }
 
     /// Holds one command.
@@ -760,9 +676,11 @@ mod tests {
     /// spring at 300 N·s/m on a road of 2048e-6 m³ (the bound of classes E and F) at 72 km/h
     /// strokes beyond the chambers. `closed_loop::run` on the plant returns
     /// the deflection error at the first sample outside the open range,
-    /// every sample it reported before is finite and inside it, and the
-    /// error is the one `simulate_pneumatic` (the second method) gives for
-    /// the same run, deflection and range alike.
+    /// every sample it reported before is finite and inside it with both
+    /// chamber volumes positive, at the refused deflection a chamber is
+    /// within 2 nm of closing (or closed) by the spring's volumes, and the
+    /// recorded run (`simulate_pneumatic_run`) stops with the same error as
+    /// `PneumaticError::Model` (what the pipeline maps to a model error).
     #[test]
     fn the_loop_stops_past_the_chambers_reach() {
         let car = thesis_car(thesis_vehicle(), Valving::Instant);
@@ -772,16 +690,24 @@ mod tests {
         };
         let p = synthesize(&course, 1e-3, Band::THESIS, 1).unwrap();
         let open = open_deflections(&car);
+        // Chamber lengths `V_i(z)/A_i` [m] from the spring's volumes.
+        let spring = car.spring;
+        let lengths = |z: f64| {
+            let (v1, v2) = spring.volumes(z);
+            (v1 / spring.a1(), v2 / spring.a2())
+        };
         let mut plant = PneumaticPlant::new(&car, &[soft], p.dt).unwrap();
         let mut seen = 0usize;
         let err = crate::closed_loop::run(
             &mut plant,
             &p,
             &mut Passive::new(soft),
-            &crate::hardware::Hardware::IDEAL,
+            &Hardware::IDEAL,
             |_, s| {
                 let z = s.signals.outputs.suspension_deflection;
                 assert!(z.is_finite() && z > open.0 && z < open.1, "{z}");
+                let (l1, l2) = lengths(z);
+                assert!(l1 > 0.0 && l2 > 0.0, "{z}: {l1} {l2}");
                 assert!(s.signals.outputs.sprung_accel.is_finite());
                 seen += 1;
             },
@@ -790,8 +716,10 @@ mod tests {
         assert!(seen > 0 && seen < p.steps(), "{seen} of {}", p.steps());
         assert_eq!(err.quantity, "suspension deflection", "{err}");
         assert!(!(err.value > open.0 && err.value < open.1), "{err}");
-        let old = super::super::simulate_pneumatic(&car, &p, &mut sim::Passive(soft))
-            .expect_err("the old loop refuses it too");
-        assert_eq!(old.to_string(), PneumaticError::from(err).to_string());
+        let (l1, l2) = lengths(err.value);
+        assert!(l1.min(l2) < 2e-9, "{err}: {l1} {l2}");
+        let recorded = simulate_pneumatic_run(&car, &p, &mut Passive::new(soft), &Hardware::IDEAL)
+            .expect_err("the recorded run stops there too");
+        assert_eq!(recorded, PneumaticError::Model(err));
     }
 }

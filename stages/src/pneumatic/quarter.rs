@@ -15,13 +15,18 @@
 //! ```
 //!
 //! Between valve actions `Π` is constant and the chambers follow
-//! `p V^n = const`. A policy ([`crate::sim::Policy`], e.g. [`crate::sim::Passive`]
-//! or the thesis' [`crate::controller::Switched`]) picks a design `(ks, cs)`
-//! at every sample; the design's [`super::spring::Schedule`] gives the target
-//! charge. With [`Valving::Instant`] the charge jumps to the target at the
-//! decision (the thesis' instantaneous switch, now with the real force law);
-//! with [`Valving::Flow`] the valves drive it there at the rate air can flow.
-//! Damping switches at once in both.
+//! `p V^n = const`. A control law ([`crate::laws`], e.g.
+//! [`crate::laws::Passive`] or the thesis' lookup table
+//! [`crate::laws::LookupTableLaw`]) commands a design `(ks, cs)` at every
+//! control sample through the one closed loop on this car as a plant
+//! ([`super::plant::PneumaticPlant`]); the design's
+//! [`super::spring::Schedule`] gives the target charge. With
+//! [`Valving::Instant`] the charge jumps to the target at the decision (the
+//! thesis' instantaneous switch, now with the real force law); with
+//! [`Valving::Flow`] the valves drive it there at the rate air can flow.
+//! Damping switches at once in both. What a run records beyond the loop's
+//! samples (pressures, switch records, damper energy) is
+//! [`super::record`]'s.
 //!
 //! ## Integrator
 //!
@@ -55,19 +60,15 @@
 //!
 //! Both schemes live in one kernel (the integrator's constants and a
 //! `Copy` state of `x`, `Π`, the valves' transition and the multistep
-//! memory), shared by [`Stepper`] and by the control-law plant
-//! [`super::plant::PneumaticPlant`], which adds the damper coefficient (or
-//! a force) as an input of the step; for a design command both run the
-//! same floating-point operations in the same order.
+//! memory), which the control-law plant [`super::plant::PneumaticPlant`]
+//! steps, with the damper coefficient (or a force) as an input of the
+//! step.
 
-use super::PneumaticError;
-use super::record::{PneumaticRun, SwitchEvent};
 use super::spring::{Charge, DualChamberSpring};
 use super::valve::Valves;
 use crate::error::{ModelError, within};
-use crate::road::Profile;
-use crate::sim::{History, MAX_DT, Outputs, Policy, stationary_state};
-use crate::vehicle::{QuarterCar, Suspension, Vehicle};
+use crate::sim::MAX_DT;
+use crate::vehicle::Vehicle;
 use nalgebra::SMatrix;
 
 /// How the chamber charges follow a design change.
@@ -139,7 +140,6 @@ impl PneumaticCar {
 /// `u = [r, N]` (module doc).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct ExpDisc {
-    key: (u64, u64),
     phi: [[f64; 4]; 4],
     /// Columns: `Γ1 r`, `Γ1 N`, `Γ2 r`, `Γ2 N` per state row.
     gam: [[f64; 4]; 4],
@@ -186,7 +186,6 @@ impl ExpDisc {
             }
         }
         Self {
-            key: (k0.to_bits(), cs.to_bits()),
             phi,
             gam,
             gf: std::array::from_fn(|i| -gam[i][1]),
@@ -268,8 +267,7 @@ impl Core {
 /// [`super::plant`] for the coefficient path's formulas).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum DamperInput {
-    /// The design's own coefficient `cs`, inside `Φ` (the only input
-    /// [`Stepper`] uses).
+    /// The design's own coefficient `cs`, inside `Φ`.
     Design,
     /// Coefficient `c` \[N·s/m\] instead of `cs`; `dc = c - cs`.
     Coefficient {
@@ -284,9 +282,8 @@ pub(crate) enum DamperInput {
 }
 
 /// The integrator's constants: the car, the integration step and the
-/// weight, and the midpoint-prediction factors of the coefficient path.
-/// Shared by [`Stepper`] and [`super::plant::PneumaticPlant`], so both run
-/// the same floating-point operations in the same order.
+/// weight, and the midpoint-prediction factors of the coefficient path
+/// ([`super::plant::PneumaticPlant`] steps with them).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Kernel {
     pub(crate) car: PneumaticCar,
@@ -462,266 +459,6 @@ impl Kernel {
     }
 }
 
-/// One pneumatic quarter car being stepped: the time-domain kernel behind
-/// [`simulate_pneumatic`], public for benchmarks and custom loops.
-#[derive(Debug, Clone)]
-pub struct Stepper {
-    kernel: Kernel,
-    design: Suspension,
-    core: Core,
-    cache: Vec<ExpDisc>,
-    current: usize,
-    eval: Option<Eval>,
-    damper_energy: f64,
-}
-
-impl Stepper {
-    /// A car at state `x0` (from static equilibrium) with the charge of
-    /// design `design` already in place; `dt` \[s\] is the sample period
-    /// (the integration step is `dt / substeps`).
-    pub fn new(
-        car: &PneumaticCar,
-        dt: f64,
-        design: Suspension,
-        x0: [f64; 4],
-    ) -> Result<Self, PneumaticError> {
-        let kernel = Kernel::new(car, dt)?;
-        let sch = car.spring.schedule(design.ks(), car.vehicle.ms())?;
-        let c = [sch.p1, sch.p2];
-        let d = ExpDisc::new(&car.vehicle, design.ks(), design.cs(), kernel.h);
-        Ok(Self {
-            kernel,
-            design,
-            core: Core::settled(x0, c),
-            cache: vec![d],
-            current: 0,
-            eval: None,
-            damper_energy: 0.0,
-        })
-    }
-
-    /// The mechanical state `[xs, vs, xus, vus]`.
-    pub fn state(&self) -> [f64; 4] {
-        self.core.x
-    }
-    /// The chambers' current charge.
-    pub fn charge(&self) -> Charge {
-        Charge {
-            pi1: self.core.c[0],
-            pi2: self.core.c[1],
-        }
-    }
-    /// The charge the valves are driving toward.
-    pub fn target(&self) -> Charge {
-        Charge {
-            pi1: self.core.target[0],
-            pi2: self.core.target[1],
-        }
-    }
-    /// The commanded design.
-    pub fn design(&self) -> Suspension {
-        self.design
-    }
-    /// Small-signal stiffness at ride height of the current charge \[N/m\].
-    pub fn ride_height_stiffness(&self) -> f64 {
-        self.kernel.car.spring.ride_height_stiffness(&self.charge())
-    }
-    /// Damper energy dissipated so far \[J\].
-    pub fn damper_energy(&self) -> f64 {
-        self.damper_energy
-    }
-
-    #[inline]
-    fn current_eval(&mut self) -> Eval {
-        match self.eval {
-            Some(e) => e,
-            None => {
-                let e = self.kernel.evaluate(&self.core.x, &self.core.c);
-                self.eval = Some(e);
-                e
-            }
-        }
-    }
-
-    /// Chamber pressures at the current state \[Pa\].
-    pub fn pressures(&mut self) -> (f64, f64) {
-        let e = self.current_eval();
-        (e.p[0], e.p[1])
-    }
-
-    /// Outputs at the current state for road elevation `r` \[m\] (the same
-    /// quantities as [`crate::sim`]'s, with the pneumatic force).
-    pub fn outputs(&mut self, r: f64) -> Outputs {
-        let e = self.current_eval();
-        let v = &self.kernel.car.vehicle;
-        let x = &self.core.x;
-        let f_susp = e.force - self.kernel.weight + self.design.cs() * (x[3] - x[1]);
-        Outputs {
-            sprung_accel: f_susp / v.ms(),
-            unsprung_accel: (v.kt() * (r - x[2]) - f_susp) / v.mus(),
-            suspension_deflection: e.z,
-            tire_deflection: x[2] - r,
-        }
-    }
-
-    /// Commands design `s` from sample `n` on. A change of `ks` schedules
-    /// the new target charge (an error if the spring cannot reach it at
-    /// this sprung mass) and returns its [`SwitchEvent`]; with
-    /// [`Valving::Instant`] the charge is replaced at once.
-    pub fn set_design(
-        &mut self,
-        s: Suspension,
-        n: usize,
-    ) -> Result<Option<SwitchEvent>, PneumaticError> {
-        if s == self.design {
-            return Ok(None);
-        }
-        let mut event = None;
-        if s.ks() != self.design.ks() {
-            let car = self.kernel.car;
-            let spring = car.spring;
-            let sch = spring.schedule(s.ks(), car.vehicle.ms())?;
-            let new = sch.charge();
-            let e = self.current_eval();
-            let old = self.charge();
-            let z = e.z;
-            let dk = s.ks() - self.design.ks();
-            event = Some(SwitchEvent {
-                n,
-                deflection: z,
-                ks_from: self.design.ks(),
-                ks_to: s.ks(),
-                force_step: spring.force_at(&new, z) - e.force,
-                energy_step: spring.potential(&new, z) - spring.potential(&old, z),
-                linear_force_step: -dk * z,
-                linear_energy_step: 0.5 * dk * z * z,
-            });
-            let instant = car.valving == Valving::Instant;
-            self.core.retarget([new.pi1, new.pi2], instant);
-            if instant {
-                self.eval = None;
-            }
-        }
-        let key = (s.ks().to_bits(), s.cs().to_bits());
-        self.current = match self.cache.iter().position(|d| d.key == key) {
-            Some(i) => i,
-            None => {
-                self.cache.push(ExpDisc::new(
-                    &self.kernel.car.vehicle,
-                    s.ks(),
-                    s.cs(),
-                    self.kernel.h,
-                ));
-                self.cache.len() - 1
-            }
-        };
-        self.design = s;
-        Ok(event)
-    }
-
-    /// Advances one sample period from road elevation `r0` to `r1` \[m\]
-    /// (road linear in between), in `substeps` integration steps.
-    pub fn step(&mut self, r0: f64, r1: f64) {
-        let m = self.kernel.car.substeps;
-        let dr = (r1 - r0) / m as f64;
-        for j in 0..m {
-            let ra = r0 + dr * j as f64;
-            let vrel0 = self.core.x[1] - self.core.x[3];
-            match self.kernel.car.integrator {
-                Integrator::Exponential => {
-                    let e = self.current_eval();
-                    self.kernel.step_exponential(
-                        &mut self.core,
-                        &self.cache[self.current],
-                        self.design.ks(),
-                        &e,
-                        ra,
-                        dr,
-                        DamperInput::Design,
-                    );
-                }
-                Integrator::Rk4 => {
-                    self.kernel.step_rk4(
-                        &mut self.core,
-                        self.design.cs(),
-                        ra,
-                        dr,
-                        DamperInput::Design,
-                    );
-                }
-            }
-            let vrel1 = self.core.x[1] - self.core.x[3];
-            self.damper_energy +=
-                0.5 * self.kernel.h * self.design.cs() * (vrel0 * vrel0 + vrel1 * vrel1);
-            self.eval = None;
-        }
-    }
-}
-
-/// Simulates `car` over `profile` under `policy`, like
-/// [`crate::sim::simulate_history`] but with the pneumatic spring (module
-/// doc). The run starts in the linear car's stationary state for the
-/// policy's initial design, with that design's charge in the chambers.
-///
-/// Errors: the profile's step outside `[1e-6, MAX_DT]` s, a design the
-/// spring cannot reach at this sprung mass, or a deflection at which a
-/// chamber volume would vanish.
-pub fn simulate_pneumatic(
-    car: &PneumaticCar,
-    profile: &Profile,
-    policy: &mut dyn Policy,
-) -> Result<PneumaticRun, PneumaticError> {
-    let dt = profile.dt;
-    let (first, _) = policy.decide_initial();
-    let x0 = stationary_state(&QuarterCar::new(car.vehicle, first), profile).unwrap_or([0.0; 4]);
-    let mut st = Stepper::new(car, dt, first, x0)?;
-    let steps = profile.steps();
-    let r = &profile.elevation;
-    let mut run = PneumaticRun {
-        history: History {
-            dt,
-            sprung_accel: Vec::with_capacity(steps),
-            unsprung_accel: Vec::with_capacity(steps),
-            suspension_deflection: Vec::with_capacity(steps),
-            tire_deflection: Vec::with_capacity(steps),
-            state: Vec::with_capacity(steps),
-            ks: Vec::with_capacity(steps),
-        },
-        p1: Vec::with_capacity(steps),
-        p2: Vec::with_capacity(steps),
-        ..PneumaticRun::default()
-    };
-    let spring = car.spring;
-    let open = open_deflections(car);
-    for n in 0..steps {
-        let out = st.outputs(r[n]);
-        let z = out.suspension_deflection;
-        if !(z > open.0 && z < open.1) {
-            return Err(closed_chamber(z, open).into());
-        }
-        if !spring.within_stroke(z) {
-            run.outside_stroke += 1;
-        }
-        let (p1, p2) = st.pressures();
-        let (s, id) = policy.decide(n, &out);
-        if let Some(ev) = st.set_design(s, n)? {
-            run.switches.push(ev);
-        }
-        let h = &mut run.history;
-        h.sprung_accel.push(out.sprung_accel);
-        h.unsprung_accel.push(out.unsprung_accel);
-        h.suspension_deflection.push(z);
-        h.tire_deflection.push(out.tire_deflection);
-        h.state.push(id);
-        h.ks.push(st.ride_height_stiffness());
-        run.p1.push(p1);
-        run.p2.push(p2);
-        st.step(r[n], r[n + 1]);
-    }
-    run.damper_energy = st.damper_energy();
-    Ok(run)
-}
-
 /// The deflections `(z_lo, z_hi)` \[m\] between which both chamber volumes
 /// of `car`'s spring are positive, with 1e-9 m to spare:
 /// `z_lo = -V1(0)/A1`, `z_hi = V2(0)/A2`.
@@ -751,10 +488,13 @@ mod tests {
     use crate::hardware::Hardware;
     use crate::laws::{Law, Measured, Passive};
     use crate::plant::Command;
+    use crate::pneumatic::PneumaticError;
     use crate::pneumatic::record::{PneumaticRun, linear_switch_events, simulate_pneumatic_run};
     use crate::pneumatic::spring::SpringParams;
+    use crate::road::Profile;
     use crate::road::{Band, Course, Segment, synthesize};
     use crate::sim::rms;
+    use crate::vehicle::Suspension;
 
     fn vehicle() -> Vehicle {
         Vehicle::new(504.5, 45.45, 170e3).unwrap()

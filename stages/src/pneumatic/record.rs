@@ -242,25 +242,22 @@ pub fn linear_switch_events(ks: &[f64], suspension_deflection: &[f64]) -> Vec<Sw
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::controller::{LookupSettings, LookupTable, Switched};
+    use crate::closed_loop::LawHistory;
+    use crate::controller::{LookupSettings, LookupTable};
     use crate::laws::testkit::{
         switching_designs as designs, switching_thresholds, thesis_vehicle,
     };
     use crate::laws::{LookupTableLaw, Passive};
     use crate::pneumatic::plant::testkit::{thesis_flow, thesis_spring};
     use crate::pneumatic::quarter::{Integrator, Valving};
+    use crate::pneumatic::simulate_pneumatic_law;
+    use crate::pneumatic::spring::Charge;
     use crate::road::{Band, Course, Segment, synthesize};
-    use crate::sim;
-    use crate::vehicle::Suspension;
-
-    fn lut() -> LookupTable {
-        LookupTable::new(LookupSettings::default(), switching_thresholds()).unwrap()
-    }
 
     /// Three classes, 30 s each, that make the lookup table switch, then
     /// 5 s of a class E road at 72 km/h that takes the soft passive design
     /// past the stroke.
-    fn profile() -> crate::road::Profile {
+    fn profile() -> Profile {
         let course = Course {
             segments: vec![
                 Segment::new(16e-6, 100.0, 30.0).unwrap(),
@@ -276,96 +273,204 @@ mod tests {
         a.iter().map(|x| x.to_bits()).collect()
     }
 
-    fn event_bits(e: &SwitchEvent) -> (usize, [u64; 7]) {
-        (
-            e.n,
-            [
-                e.deflection,
-                e.ks_from,
-                e.ks_to,
-                e.force_step,
-                e.energy_step,
-                e.linear_force_step,
-                e.linear_energy_step,
-            ]
-            .map(f64::to_bits),
-        )
-    }
-
-    /// Every field of `new` is `old`'s bit for bit; the state ids differ
-    /// by `id_offset` (the policy's id against the design index).
-    fn assert_same_run(what: &str, old: &PneumaticRun, new: &PneumaticRun, id_offset: u8) {
-        let (a, b) = (&old.history, &new.history);
-        assert_eq!(a.dt.to_bits(), b.dt.to_bits(), "{what}: dt");
-        assert_eq!(bits(&a.sprung_accel), bits(&b.sprung_accel), "{what}");
-        assert_eq!(bits(&a.unsprung_accel), bits(&b.unsprung_accel), "{what}");
+    /// The record of `law` on `car` over `p` against the loop's own samples
+    /// `h` of the same law on the same plant and against the spring (the
+    /// test below); returns the damper energy's deviation from the
+    /// trapezoidal rule on the samples.
+    fn check(
+        what: &str,
+        car: &PneumaticCar,
+        p: &Profile,
+        run: &PneumaticRun,
+        h: &LawHistory,
+    ) -> f64 {
+        let spring = car.spring;
+        let ms = car.vehicle.ms();
+        let n_samples = p.steps();
+        let r = &run.history;
+        // The loop's samples, the state ids the designs in force.
+        assert_eq!(r.dt.to_bits(), p.dt.to_bits(), "{what}");
+        assert_eq!(bits(&r.sprung_accel), bits(&h.sprung_accel), "{what}");
+        assert_eq!(bits(&r.unsprung_accel), bits(&h.unsprung_accel), "{what}");
         assert_eq!(
-            bits(&a.suspension_deflection),
-            bits(&b.suspension_deflection),
+            bits(&r.suspension_deflection),
+            bits(&h.suspension_deflection),
             "{what}"
         );
-        assert_eq!(bits(&a.tire_deflection), bits(&b.tire_deflection), "{what}");
-        let ids: Vec<u8> = b.state.iter().map(|s| s + id_offset).collect();
-        assert_eq!(a.state, ids, "{what}: state");
-        assert_eq!(bits(&a.ks), bits(&b.ks), "{what}: ks");
-        assert_eq!(bits(&old.p1), bits(&new.p1), "{what}: p1");
-        assert_eq!(bits(&old.p2), bits(&new.p2), "{what}: p2");
-        let ev = |r: &PneumaticRun| r.switches.iter().map(event_bits).collect::<Vec<_>>();
-        assert_eq!(ev(old), ev(new), "{what}: switches");
+        assert_eq!(bits(&r.tire_deflection), bits(&h.tire_deflection), "{what}");
+        assert_eq!(r.state, h.design, "{what}");
         assert_eq!(
-            old.damper_energy.to_bits(),
-            new.damper_energy.to_bits(),
-            "{what}: damper energy"
+            (r.ks.len(), run.p1.len(), run.p2.len()),
+            (n_samples, n_samples, n_samples)
         );
-        assert_eq!(old.outside_stroke, new.outside_stroke, "{what}");
+        let sched = |ks: f64| spring.schedule(ks, ms).unwrap().charge();
+        // One switch record where the loop's stiffness changes.
+        let changes: Vec<usize> = (1..n_samples).filter(|&n| h.ks[n] != h.ks[n - 1]).collect();
+        let at: Vec<usize> = run.switches.iter().map(|e| e.n).collect();
+        assert_eq!(at, changes, "{what}");
+        for e in &run.switches {
+            let n = e.n;
+            let z = h.suspension_deflection[n];
+            assert_eq!(
+                [e.deflection, e.ks_from, e.ks_to].map(f64::to_bits),
+                [z, h.ks[n - 1], h.ks[n]].map(f64::to_bits),
+                "{what}: {e:?}"
+            );
+            let dk = e.ks_to - e.ks_from;
+            assert_eq!(e.linear_force_step, -dk * z);
+            assert_eq!(e.linear_energy_step, 0.5 * dk * z * z);
+            // F(z, Π*) - F(z, Π), the force before from the recorded
+            // pressures.
+            let before = spring.force(run.p1[n], run.p2[n]);
+            assert_eq!(
+                e.force_step,
+                spring.force_at(&sched(e.ks_to), z) - before,
+                "{what}"
+            );
+        }
+        let rh = |c: &Charge| spring.ride_height_stiffness(c);
+        let designs_ks: Vec<f64> = h.ks.iter().map(|k| rh(&sched(*k))).collect();
+        if car.valving == Valving::Instant {
+            // The charge is the schedule of the design in force: pressures
+            // at the recorded deflection, the stiffness of the commanded
+            // design's schedule, the energy step between two schedules.
+            for n in 1..n_samples {
+                let z = h.suspension_deflection[n];
+                let (p1, p2) = spring.pressures(&sched(h.ks[n - 1]), z);
+                assert_eq!(
+                    [run.p1[n], run.p2[n]].map(f64::to_bits),
+                    [p1, p2].map(f64::to_bits)
+                );
+            }
+            assert_eq!(bits(&r.ks), bits(&designs_ks), "{what}");
+            for e in &run.switches {
+                let (to, from) = (sched(e.ks_to), sched(e.ks_from));
+                let de =
+                    spring.potential(&to, e.deflection) - spring.potential(&from, e.deflection);
+                assert_eq!(e.energy_step, de, "{what}");
+            }
+        } else {
+            // The charges `Π_i = p_i (V_i(z)/V_i(0))^n` from the recorded
+            // pressures, and the stiffness, stay within the designs'
+            // schedules (to rounding).
+            let span = |xs: &mut dyn Iterator<Item = f64>| {
+                xs.fold((f64::MAX, f64::MIN), |(l, u), x| (l.min(x), u.max(x)))
+            };
+            let inside =
+                |x: f64, (l, u): (f64, f64)| x >= l * (1.0 - 1e-12) && x <= u * (1.0 + 1e-12);
+            let targets: Vec<Charge> = h.ks.iter().map(|k| sched(*k)).collect();
+            let (s1, s2) = (
+                span(&mut targets.iter().map(|c| c.pi1)),
+                span(&mut targets.iter().map(|c| c.pi2)),
+            );
+            let (v10, v20) = spring.ride_height_volumes();
+            for n in 0..n_samples {
+                let (v1, v2) = spring.volumes(h.suspension_deflection[n]);
+                let c1 = run.p1[n] * (v1 / v10).powf(spring.n());
+                let c2 = run.p2[n] * (v2 / v20).powf(spring.n());
+                assert!(inside(c1, s1) && inside(c2, s2), "{what}: {n}");
+            }
+            let sk = span(&mut designs_ks.iter().copied());
+            assert!(r.ks.iter().all(|k| inside(*k, sk)), "{what}");
+            // 0.1 s after a switch (none in between) more than a quarter of
+            // the stiffness' way from the design left to the one commanded
+            // is still to go (ride-height stiffnesses of their schedules;
+            // found: 0.64 and 0.41 of it).
+            let ends = run.switches.iter().skip(1).map(|e| e.n).chain([n_samples]);
+            for (e, end) in run.switches.iter().zip(ends) {
+                let n = e.n + 100;
+                if n < end {
+                    let (from, to) = (designs_ks[e.n - 1], designs_ks[e.n]);
+                    let left = (r.ks[n] - to) / (from - to);
+                    assert!(left > 0.25, "{what}: {left} of the way left at {n}");
+                }
+            }
+        }
+        // Past the stroke: |z| above half the stroke.
+        let outside = h
+            .suspension_deflection
+            .iter()
+            .filter(|z| z.abs() > 0.5 * spring.stroke())
+            .count();
+        assert_eq!(run.outside_stroke, outside, "{what}");
+        // Damper energy: the trapezoidal rule on the samples,
+        // Σ ½ dt c_n (ż_n² + ż_{n+1}²) (the last step's end is not a sample).
+        let trapezoid: f64 = (0..n_samples - 1)
+            .map(|n| {
+                0.5 * p.dt * h.damping[n] * (h.stroke_vel[n].powi(2) + h.stroke_vel[n + 1].powi(2))
+            })
+            .sum();
+        (run.damper_energy / trapezoid - 1.0).abs()
     }
 
-    /// The observer of the one loop records what `simulate_pneumatic` did:
-    /// `LookupTableLaw` against `Switched` (no stiffness lag) and
-    /// `laws::Passive` against `sim::Passive`, instant and flow valving,
-    /// both integrators, 1 and 3 steps per sample: every field of the
-    /// `PneumaticRun` bit for bit.
+    /// The record agrees with the loop's own samples (the same law's
+    /// `LawHistory` from the same loop on the same plant) and with the
+    /// spring, for the lookup table on a course that makes it switch and a
+    /// soft passive design that passes the stroke, instant and flow
+    /// valving, both integrators, 1 and 3 steps per sample:
+    /// * the outputs bit for bit, the state ids the designs in force;
+    /// * one switch record at every change of the loop's `ks`, at its
+    ///   deflection and stiffnesses, with `-Δk z`, `½ Δk z²` and
+    ///   `F(z, Π*) - F(z, Π)` (the force before from the recorded
+    ///   pressures);
+    /// * instant valving: the pressures those of the schedule of the design
+    ///   in force at the recorded deflection, `ks` the ride-height stiffness
+    ///   of the commanded design's schedule and the energy step
+    ///   `E(z, Π*_to) - E(z, Π*_from)`, bit for bit;
+    /// * flow valving: the charges `p_i (V_i(z)/V_i(0))^n` from the recorded
+    ///   pressures and `ks` within the range of the designs' schedules (to
+    ///   1e-12), `ks` 0.1 s after a switch still more than a quarter of its
+    ///   way from the design left;
+    /// * `outside_stroke` the samples with `|z|` above half the stroke
+    ///   (some for the passive design);
+    /// * the damper energy within 1e-4 of the trapezoidal rule on the
+    ///   samples, `Σ ½ dt c_n (ż_n² + ż_(n+1)²)` over the loop's coefficient
+    ///   and stroke rate (found: 1.7e-5, the share of the last step, whose
+    ///   end is no sample).
     #[test]
-    fn the_observed_run_is_simulate_pneumatic() {
+    fn the_record_agrees_with_the_loop_and_the_spring() {
         let v = thesis_vehicle();
         let p = profile();
+        let lut = || LookupTable::new(LookupSettings::default(), switching_thresholds()).unwrap();
+        let mut worst = 0.0f64;
         for valving in [Valving::Instant, thesis_flow()] {
             for integrator in [Integrator::Exponential, Integrator::Rk4] {
                 for substeps in [1, 3] {
                     let car = PneumaticCar::new(v, thesis_spring(), valving, integrator, substeps)
                         .unwrap();
-                    let what = format!("{valving:?} {integrator:?} ×{substeps}");
-                    let mut pol = Switched::new(lut(), designs(), p.dt, None).unwrap();
-                    let old = super::super::simulate_pneumatic(&car, &p, &mut pol).unwrap();
-                    let mut law = LookupTableLaw::new(lut(), designs());
-                    let new = simulate_pneumatic_run(&car, &p, &mut law, &Hardware::IDEAL).unwrap();
-                    assert!(old.switches.len() >= 2, "{what}: the course must switch");
-                    assert_same_run(&format!("lookup, {what}"), &old, &new, 1);
+                    let name = if valving == Valving::Instant {
+                        "instant"
+                    } else {
+                        "flow"
+                    };
+                    let what = format!("{name} {integrator:?} ×{substeps}");
+                    let hw = &Hardware::IDEAL;
+                    let run = simulate_pneumatic_run(
+                        &car,
+                        &p,
+                        &mut LookupTableLaw::new(lut(), designs()),
+                        hw,
+                    )
+                    .unwrap();
+                    let h = simulate_pneumatic_law(
+                        &car,
+                        &p,
+                        &mut LookupTableLaw::new(lut(), designs()),
+                        hw,
+                    )
+                    .unwrap();
+                    assert!(run.switches.len() >= 2, "{what}: the course must switch");
+                    worst = worst.max(check(&format!("lookup, {what}"), &car, &p, &run, &h));
 
                     let s = designs()[0];
-                    let old =
-                        super::super::simulate_pneumatic(&car, &p, &mut sim::Passive(s)).unwrap();
-                    let new =
-                        simulate_pneumatic_run(&car, &p, &mut Passive::new(s), &Hardware::IDEAL)
-                            .unwrap();
-                    assert!(
-                        old.outside_stroke > 0,
-                        "{what}: the course must pass the stroke"
-                    );
-                    assert_same_run(&format!("passive, {what}"), &old, &new, 0);
+                    let run = simulate_pneumatic_run(&car, &p, &mut Passive::new(s), hw).unwrap();
+                    let h = simulate_pneumatic_law(&car, &p, &mut Passive::new(s), hw).unwrap();
+                    assert!(run.switches.is_empty() && run.outside_stroke > 0, "{what}");
+                    worst = worst.max(check(&format!("passive, {what}"), &car, &p, &run, &h));
                 }
             }
         }
-        // Past the chambers' reach both stop with the same error.
-        let car = crate::pneumatic::plant::testkit::thesis_car(v, Valving::Instant);
-        let soft = Suspension::new(26400.0, 300.0).unwrap();
-        let course = Course {
-            segments: vec![Segment::new(2048e-6, 72.0, 20.0).unwrap()],
-        };
-        let p = synthesize(&course, 1e-3, Band::THESIS, 1).unwrap();
-        let old = super::super::simulate_pneumatic(&car, &p, &mut sim::Passive(soft)).unwrap_err();
-        let new = simulate_pneumatic_run(&car, &p, &mut Passive::new(soft), &Hardware::IDEAL)
-            .unwrap_err();
-        assert_eq!(old, new);
+        println!("damper energy against the trapezoidal rule on the samples: {worst:.2e}");
+        assert!(worst < 1e-4, "damper energy {worst:e}");
     }
 }
