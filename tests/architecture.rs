@@ -423,17 +423,17 @@ fn scenario_counts() {
 }
 
 /// The controller interfaces `stages` has today (target: one, `Law`):
-/// `Law` (every controller of the quarter car), `CornerLaws` (a car's laws,
-/// one `Law` per corner or the lookup table classifying once), `Policy`
-/// (the thesis simulator's, with the stiffness lag of the thesis' switched
-/// car) and `RoadEstimator` (a roughness estimate per sample, which the
-/// estimator policies turn into a state). The lookup table is a type with
+/// `Law` (every controller of the quarter car, the thesis' lookup table
+/// with its stiffness lag and the estimator-driven table among them),
+/// `CornerLaws` (a car's laws, one `Law` per corner or the lookup table
+/// classifying once) and `RoadEstimator` (a roughness estimate per sample,
+/// which `EstimatorLaw` turns into a command: an estimator the heuristic
+/// counts, not a controller interface). The lookup table is a type with
 /// its own methods (`controller::LookupTable`), no longer behind a trait
 /// of one implementation.
-const KNOWN_CONTROLLER_TRAITS: [&str; 4] = [
+const KNOWN_CONTROLLER_TRAITS: [&str; 3] = [
     "estimators/mod::RoadEstimator",
     "laws/mod::Law",
-    "sim::Policy",
     "vehicles/corners::CornerLaws",
 ];
 /// The simulation loops `stages` has today (target: one loop and the
@@ -441,11 +441,6 @@ const KNOWN_CONTROLLER_TRAITS: [&str; 4] = [
 /// `Stepper::step`, which one run, the observed run and the lock-step pair
 /// `run_pair` share; the pneumatic car runs on it, its record an observer
 /// of it) and the corner loop of the cars (the two the laws run on; the
-/// passive half and full car run on it too, `corners::run_passive`); the
-/// thesis simulator's sample (`sim::advance`, which only the thesis
-/// simulator's tests of the pneumatic car's removal still reach).
-const KNOWN_LOOPS: [&str; 3] = [
-    "closed_loop::step",
-    "sim::advance",
-    "vehicles/corners::run",
-];
+/// passive half and full car run on it too, `corners::run_passive`). The
+/// thesis' pair is the lock-step pair of the first (`run_pair`).
+const KNOWN_LOOPS: [&str; 2] = ["closed_loop::step", "vehicles/corners::run"];

@@ -1,7 +1,7 @@
 //! The lookup-table controller of the thesis (§3.3, Appendix C). Every
 //! other controller is a [`crate::laws::Law`]; the lookup table is one too
-//! ([`crate::laws::LookupTableLaw`]), and [`Switched`] runs it in the thesis
-//! simulator with the stiffness lag.
+//! ([`crate::laws::LookupTableLaw`]), which runs it in the one loop with
+//! the thesis' optional stiffness lag ([`StiffnessLag`]).
 //!
 //! Semantics (reading notes §5), at a sample rate of 100 Hz on the unsprung
 //! acceleration `u`:
@@ -30,12 +30,12 @@
 //! boundary no longer flips the state back and forth. `h = 0` is the thesis.
 //!
 //! The thesis switches `(ks, cs)` instantly. The pneumatic spring is slow, so
-//! [`Switched`] can give the stiffness a first-order lag (time constant
-//! `tau` \[s\], updated at the controller rate); damping still switches at
-//! once.
+//! the lookup-table law can give the stiffness a first-order lag
+//! ([`StiffnessLag`], time constant `tau` \[s\], updated at the controller
+//! rate); damping still switches at once.
 
 use crate::error::{ModelError, positive};
-use crate::sim::{Outputs, Policy};
+use crate::sim::Outputs;
 use crate::vehicle::Suspension;
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -333,67 +333,6 @@ impl StiffnessLag {
     }
 }
 
-/// A [`Policy`] that runs the [`LookupTable`] at its sample rate and
-/// applies its state's design, optionally with a first-order lag on
-/// stiffness ([`StiffnessLag`]).
-#[derive(Debug, Clone)]
-pub struct Switched {
-    /// The controller.
-    pub controller: LookupTable,
-    designs: [Suspension; 4],
-    decimation: usize,
-    lag: StiffnessLag,
-    /// The setting in force: [`Self::setting`] of the last controller
-    /// sample (it changes only there).
-    now: Suspension,
-}
-
-impl Switched {
-    /// `designs[state-1]` is applied in each state; `dt` is the simulation
-    /// step \[s\]; `stiffness_lag_s` an optional time constant \[s\].
-    pub fn new(
-        controller: LookupTable,
-        designs: [Suspension; 4],
-        dt: f64,
-        stiffness_lag_s: Option<f64>,
-    ) -> Result<Self, ModelError> {
-        let decimation = (controller.sample_period() / dt).round().max(1.0) as usize;
-        let lag = StiffnessLag::new(
-            designs[controller.state() - 1].ks(),
-            decimation as f64 * dt,
-            stiffness_lag_s,
-        )?;
-        let mut s = Self {
-            controller,
-            designs,
-            decimation,
-            lag,
-            now: designs[0],
-        };
-        s.now = s.setting();
-        Ok(s)
-    }
-
-    fn setting(&self) -> Suspension {
-        self.lag.setting(self.designs[self.controller.state() - 1])
-    }
-}
-
-impl Policy for Switched {
-    fn decide(&mut self, n: usize, out: &Outputs) -> (Suspension, u8) {
-        if n.is_multiple_of(self.decimation) {
-            let state = self.controller.update(out);
-            self.lag.step(self.designs[state - 1].ks());
-            self.now = self.setting();
-        }
-        (self.now, self.controller.state() as u8)
-    }
-
-    fn decide_initial(&mut self) -> (Suspension, u8) {
-        (self.now, self.controller.state() as u8)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -450,43 +389,6 @@ mod tests {
             }
             // In state 3, A<->B = 3.75 < 5 < B<->C: only the A<->B count can say rougher.
             assert_eq!(last, expect, "above = {above}");
-        }
-    }
-
-    /// The stiffness lag: after a switch, each 10 ms tick moves ks by the
-    /// fraction `1 - exp(-T/τ)` of the remaining gap (exact first-order
-    /// response sampled at the tick), and damping switches at once.
-    #[test]
-    fn stiffness_lag_is_first_order() {
-        let designs = [
-            Suspension::new(20000.0, 2000.0).unwrap(),
-            Suspension::new(22000.0, 2500.0).unwrap(),
-            Suspension::new(28000.0, 3300.0).unwrap(),
-            Suspension::new(35200.0, 4500.0).unwrap(),
-        ];
-        let lut = LookupTable::new(LookupSettings::default(), thresholds()).unwrap();
-        let mut pol = Switched::new(lut, designs, 1e-3, Some(1.0)).unwrap();
-        let quiet = Outputs::default();
-        let mut ks = vec![];
-        let mut cs = vec![];
-        for n in 0..(1502 * 10 + 1000) {
-            let (s, _) = pol.decide(n, &quiet);
-            if n % 10 == 0 {
-                ks.push(s.ks());
-                cs.push(s.cs());
-            }
-        }
-        // The switch 3 -> 4 happens at tick 1501; then ks relaxes with τ = 1 s.
-        let k0 = ks.iter().position(|&k| k != 28000.0).unwrap();
-        assert_eq!(cs[k0], 4500.0);
-        let alpha = 1.0 - (-0.01f64).exp();
-        for i in 0..50 {
-            let expect = 35200.0 - (35200.0 - 28000.0) * (1.0 - alpha).powi(i as i32 + 1);
-            assert!(
-                (ks[k0 + i] - expect).abs() < 1e-6,
-                "tick {i}: {} vs {expect}",
-                ks[k0 + i]
-            );
         }
     }
 

@@ -1,5 +1,7 @@
-//! Exact time-domain simulation of the quarter car with switchable
-//! `(ks, cs)`.
+//! The exact discretisation of the linear quarter car with switchable
+//! `(ks, cs)`, the thesis simulator's outputs and their record
+//! ([`History`]). The loop that steps it is [`crate::closed_loop`]'s (the
+//! linear car as [`crate::plant::QuarterCarPlant`]).
 //!
 //! **State space.** `x = [xs, vs, xus, vus]`, input road elevation `r`:
 //!
@@ -33,10 +35,9 @@
 //! to the first segment's harmonics (each harmonic's FRF evaluated at t = 0),
 //! so there is no start-up transient to discard.
 
-use crate::error::{ModelError, within};
 use crate::freq::frf;
 use crate::road::Profile;
-use crate::vehicle::{QuarterCar, Suspension, Vehicle};
+use crate::vehicle::QuarterCar;
 use nalgebra::SMatrix;
 use std::f64::consts::TAU;
 
@@ -46,7 +47,6 @@ pub struct Discrete {
     phi: [[f64; 4]; 4],
     g1: [f64; 4],
     g2: [f64; 4],
-    suspension: Suspension,
 }
 
 impl Discrete {
@@ -78,12 +78,7 @@ impl Discrete {
             g1[i] = e[(i, 4)];
             g2[i] = e[(i, 5)];
         }
-        Self {
-            phi,
-            g1,
-            g2,
-            suspension: car.suspension,
-        }
+        Self { phi, g1, g2 }
     }
 
     /// One step: `x <- Φ x + Γ1 r0 + Γ2 (r1 - r0)`.
@@ -132,43 +127,6 @@ pub struct Outputs {
     pub tire_deflection: f64,
 }
 
-#[inline(always)]
-fn outputs(v: &Vehicle, s: &Suspension, x: &[f64; 4], r: f64) -> Outputs {
-    let f_susp = s.ks() * (x[2] - x[0]) + s.cs() * (x[3] - x[1]);
-    Outputs {
-        sprung_accel: f_susp / v.ms(),
-        unsprung_accel: (v.kt() * (r - x[2]) - f_susp) / v.mus(),
-        suspension_deflection: x[0] - x[2],
-        tire_deflection: x[2] - r,
-    }
-}
-
-/// Decides the suspension setting as the simulation runs. The simulator
-/// calls [`Policy::decide`] once before every step with the outputs at the
-/// current sample; the returned setting is used for the step.
-pub trait Policy {
-    /// The setting for the step starting at sample `n` (time `n dt`), given
-    /// the outputs there. `index` is an opaque, small id of the setting
-    /// (e.g. the controller state) recorded in the history.
-    fn decide(&mut self, n: usize, out: &Outputs) -> (Suspension, u8);
-    /// The setting before the first sample (the simulation starts in its
-    /// stationary response).
-    fn decide_initial(&mut self) -> (Suspension, u8);
-}
-
-/// A fixed suspension: the passive car.
-#[derive(Debug, Clone, Copy)]
-pub struct Passive(pub Suspension);
-
-impl Policy for Passive {
-    fn decide(&mut self, _n: usize, _out: &Outputs) -> (Suspension, u8) {
-        (self.0, 0)
-    }
-    fn decide_initial(&mut self) -> (Suspension, u8) {
-        (self.0, 0)
-    }
-}
-
 /// Time histories of a simulation, one entry per sample `n = 0..N-1`.
 #[derive(Debug, Clone, Default)]
 pub struct History {
@@ -182,7 +140,8 @@ pub struct History {
     pub suspension_deflection: Vec<f64>,
     /// Tire deflection \[m\].
     pub tire_deflection: Vec<f64>,
-    /// Setting id chosen by the policy for the step from each sample.
+    /// Setting id for the step from each sample (the controller state,
+    /// 1 = D … 4 = A; 0 for the passive car).
     pub state: Vec<u8>,
     /// Stiffness in force during the step from each sample \[N/m\].
     pub ks: Vec<f64>,
@@ -191,74 +150,6 @@ pub struct History {
 /// Largest time step accepted \[s\]: the comfort filter's 100 Hz section
 /// needs a rate well above 200 Hz.
 pub const MAX_DT: f64 = 2e-3;
-
-/// Simulates `vehicle` over `profile` under `policy`.
-///
-/// `sink(n, outputs, id, ks)` observes every sample `n = 0..N-1`: the
-/// outputs there (computed with the setting in force before the policy's
-/// decision at `n`, i.e. what a sensor reads), the id of the setting the
-/// policy chose for the step from `n`, and its stiffness \[N/m\].
-pub fn simulate(
-    vehicle: &Vehicle,
-    profile: &Profile,
-    policy: &mut dyn Policy,
-    mut sink: impl FnMut(usize, &Outputs, u8, f64),
-) -> Result<(), ModelError> {
-    let dt = within("time step", "dt", profile.dt, "s", 1e-6, MAX_DT)?;
-    let r = &profile.elevation;
-    // The first decision sees the stationary outputs of the initial setting.
-    let mut run = Run::start(vehicle, profile, policy, dt);
-    for n in 0..profile.steps() {
-        let (out, id, ks) = run.advance(vehicle, r, n, dt);
-        sink(n, &out, id, ks);
-    }
-    Ok(())
-}
-
-/// One simulation in progress: the discretisations met so far, the one in
-/// force and the state. [`simulate`]'s loop body, factored so that
-/// [`simulate_histories_lockstep`] can advance several runs per sample.
-struct Run<'p, P: Policy + ?Sized> {
-    policy: &'p mut P,
-    cache: Vec<Discrete>,
-    current: usize,
-    x: [f64; 4],
-}
-
-impl<'p, P: Policy + ?Sized> Run<'p, P> {
-    fn start(vehicle: &Vehicle, profile: &Profile, policy: &'p mut P, dt: f64) -> Self {
-        let (first, _) = policy.decide_initial();
-        let car0 = QuarterCar::new(*vehicle, first);
-        let x = stationary_state(&car0, profile).unwrap_or([0.0; 4]);
-        Self {
-            policy,
-            cache: vec![Discrete::new(&car0, dt)],
-            current: 0,
-            x,
-        }
-    }
-
-    /// Sample `n`: the outputs there, the policy's decision and the step
-    /// to `n + 1`; returns what the sample observed: the outputs, the
-    /// setting's id and its stiffness \[N/m\] (module doc).
-    #[inline(always)]
-    fn advance(&mut self, vehicle: &Vehicle, r: &[f64], n: usize, dt: f64) -> (Outputs, u8, f64) {
-        let out = outputs(vehicle, &self.cache[self.current].suspension, &self.x, r[n]);
-        let (s, id) = self.policy.decide(n, &out);
-        if s != self.cache[self.current].suspension {
-            self.current = match self.cache.iter().position(|d| d.suspension == s) {
-                Some(i) => i,
-                None => {
-                    self.cache
-                        .push(Discrete::new(&QuarterCar::new(*vehicle, s), dt));
-                    self.cache.len() - 1
-                }
-            };
-        }
-        self.cache[self.current].step(&mut self.x, r[n], r[n + 1]);
-        (out, id, s.ks())
-    }
-}
 
 impl History {
     /// An empty history of step `dt` \[s\] with room for `n` samples.
@@ -285,90 +176,6 @@ impl History {
         self.state.push(id);
         self.ks.push(ks);
     }
-}
-
-/// [`simulate_history_observed`] for two policies over one profile, both
-/// advanced one sample at a time in the same loop. Each run performs
-/// exactly the operations of its own [`simulate`] call, so each history is
-/// bit-identical to a separate run (tested); what changes is only that the
-/// two runs' serial dependency chains (the state update, ~25 cycles of
-/// latency per step) overlap in the processor. `observe` gets the simulated
-/// time once per simulated second. Generic over the two policies, so that
-/// concrete ones (the thesis' passive car and [`crate::controller::Switched`])
-/// are inlined into the loop; `dyn Policy` works too.
-pub fn simulate_histories_lockstep<A: Policy + ?Sized, B: Policy + ?Sized>(
-    vehicle: &Vehicle,
-    profile: &Profile,
-    a: &mut A,
-    b: &mut B,
-    observe: &mut dyn FnMut(f64),
-) -> Result<[History; 2], ModelError> {
-    let dt = within("time step", "dt", profile.dt, "s", 1e-6, MAX_DT)?;
-    let r = &profile.elevation;
-    let n = profile.steps();
-    let every = ((1.0 / dt).round() as usize).max(1);
-    let empty = || History {
-        dt,
-        sprung_accel: Vec::with_capacity(n),
-        unsprung_accel: Vec::with_capacity(n),
-        suspension_deflection: Vec::with_capacity(n),
-        tire_deflection: Vec::with_capacity(n),
-        state: Vec::with_capacity(n),
-        ks: Vec::with_capacity(n),
-    };
-    let (mut ha, mut hb) = (empty(), empty());
-    let mut ra = Run::start(vehicle, profile, a, dt);
-    let mut rb = Run::start(vehicle, profile, b, dt);
-    for k in 0..n {
-        if k % every == 0 {
-            observe(k as f64 * dt);
-        }
-        let (oa, ia, ka) = ra.advance(vehicle, r, k, dt);
-        let (ob, ib, kb) = rb.advance(vehicle, r, k, dt);
-        ha.push(&oa, ia, ka);
-        hb.push(&ob, ib, kb);
-    }
-    Ok([ha, hb])
-}
-
-/// Runs [`simulate`] and records every output.
-pub fn simulate_history(
-    vehicle: &Vehicle,
-    profile: &Profile,
-    policy: &mut dyn Policy,
-) -> Result<History, ModelError> {
-    simulate_history_observed(vehicle, profile, policy, &mut |_| {})
-}
-
-/// [`simulate_history`] that also reports the simulated time \[s\] to
-/// `observe` once per simulated second (for progress displays).
-pub fn simulate_history_observed(
-    vehicle: &Vehicle,
-    profile: &Profile,
-    policy: &mut dyn Policy,
-    observe: &mut dyn FnMut(f64),
-) -> Result<History, ModelError> {
-    let every = ((1.0 / profile.dt).round() as usize).max(1);
-    let n = profile.steps();
-    let mut h = History {
-        dt: profile.dt,
-        sprung_accel: Vec::with_capacity(n),
-        unsprung_accel: Vec::with_capacity(n),
-        suspension_deflection: Vec::with_capacity(n),
-        tire_deflection: Vec::with_capacity(n),
-        state: Vec::with_capacity(n),
-        ks: Vec::with_capacity(n),
-    };
-    let mut countdown = 0usize;
-    simulate(vehicle, profile, policy, |n, o, id, ks| {
-        if countdown == 0 {
-            observe(n as f64 * profile.dt);
-            countdown = every;
-        }
-        countdown -= 1;
-        h.push(o, id, ks);
-    })?;
-    Ok(h)
 }
 
 /// The stationary state at `t = 0` for the first segment's harmonics:

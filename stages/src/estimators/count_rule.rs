@@ -163,13 +163,12 @@ mod tests {
     use super::super::testkit::{self, designs, vehicle};
     use super::*;
     use crate::closed_loop::run;
-    use crate::controller::Switched;
     use crate::hardware::Hardware;
     use crate::laws::{Law, LookupTableLaw};
     use crate::plant::QuarterCarPlant;
     use crate::road::{Band, Course, Segment, synthesize};
     use crate::sensors::SensorSpec;
-    use crate::sim::{History, Outputs, simulate_history};
+    use crate::sim::{History, Outputs};
     use crate::thresholds::{Placement, derive};
     use rand::{RngExt, SeedableRng};
     use rand_chacha::ChaCha8Rng;
@@ -304,20 +303,6 @@ mod tests {
                 reference.push(&s.signals.outputs, s.applied.design() as u8 + 1, s.ks)
             })
             .unwrap();
-            // The thesis simulator's own loop, while it exists.
-            let mut sw = Switched::new(lut, designs(), 1e-3, lag).unwrap();
-            let old = simulate_history(&v, &p, &mut sw).unwrap();
-            let bits = |x: &[f64]| x.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
-            assert_eq!(old.state, reference.state);
-            assert_eq!(bits(&old.ks), bits(&reference.ks));
-            assert_eq!(bits(&old.sprung_accel), bits(&reference.sprung_accel));
-            assert_eq!(bits(&old.unsprung_accel), bits(&reference.unsprung_accel));
-            assert_eq!(
-                bits(&old.suspension_deflection),
-                bits(&reference.suspension_deflection)
-            );
-            assert_eq!(bits(&old.tire_deflection), bits(&reference.tire_deflection));
-            assert_eq!(sw.controller.switches(), law.controller.switches());
             let est = TableRule::new(s, t).unwrap();
             let speeds = SpeedSchedule::from_course(&course, &p).unwrap();
             let watch = Watch::new(est, SensorSpec::default(), 7, v, speeds, 1e-3).unwrap();
