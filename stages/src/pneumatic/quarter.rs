@@ -366,9 +366,11 @@ impl Kernel {
     /// `e` the spring at `s`; `damper` adds the coefficient's or the
     /// force's difference from `cs` as a force input held over the step.
     /// (Eight arguments: each is a distinct input of the hot step, and a
-    /// struct around them would only move them through memory.)
+    /// struct around them would only move them through memory.) Always
+    /// inlined into the plant's step, the loop's body (measured: +5 % on
+    /// the pneumatic skyhook loop left out of line).
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub(crate) fn step_exponential(
         &self,
         s: &mut Core,
