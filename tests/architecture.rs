@@ -358,7 +358,7 @@ fn scenario_counts() {
                 .collect();
             let body = &code[i..];
             let body = &body[..body.find("\n}").unwrap_or(body.len())];
-            if ["fn command(", "fn decide(", "fn update("]
+            if ["fn command(", "fn command_all(", "fn decide(", "fn update("]
                 .iter()
                 .any(|m| body.contains(m))
             {
@@ -376,6 +376,8 @@ fn scenario_counts() {
             "elevation[n + 1]",
             "r[n + 1]",
             "r[k + 1]",
+            "][n + 1]",
+            "][k + 1]",
         ] {
             for (i, _) in code.match_indices(pat) {
                 loops.insert(enclosing_fn(file, code, i));
@@ -425,22 +427,26 @@ fn scenario_counts() {
 /// The controller interfaces `stages` has today (target: one, `Law`):
 /// `Law` (every controller of the quarter car, the thesis' lookup table
 /// with its stiffness lag and the estimator-driven table among them),
-/// `CornerLaws` (a car's laws, one `Law` per corner or the lookup table
-/// classifying once) and `RoadEstimator` (a roughness estimate per sample,
-/// which `EstimatorLaw` turns into a command: an estimator the heuristic
-/// counts, not a controller interface). The lookup table is a type with
-/// its own methods (`controller::LookupTable`), no longer behind a trait
-/// of one implementation.
+/// `CornerLaws` (how the one loop reaches the commands of a plant's `C`
+/// corners: every `Law` is a one-corner `CornerLaws` by a blanket impl;
+/// the car adapters — one law per corner, the lookup table classifying
+/// once — and the half car's rear preview law implement it) and
+/// `RoadEstimator` (a roughness estimate per sample, which `EstimatorLaw`
+/// turns into a command: an estimator the heuristic counts, not a
+/// controller interface). The lookup table is a type with its own methods
+/// (`controller::LookupTable`), no longer behind a trait of one
+/// implementation.
 const KNOWN_CONTROLLER_TRAITS: [&str; 3] = [
+    "closed_loop::CornerLaws",
     "estimators/mod::RoadEstimator",
     "laws/mod::Law",
-    "vehicles/corners::CornerLaws",
 ];
 /// The simulation loops `stages` has today (target: one loop and the
-/// lock-step pair): the quarter car's closed loop (its step,
-/// `Stepper::step`, which one run, the observed run and the lock-step pair
-/// `run_pair` share; the pneumatic car runs on it, its record an observer
-/// of it) and the corner loop of the cars (the two the laws run on; the
-/// passive half and full car run on it too, `corners::run_passive`). The
-/// thesis' pair is the lock-step pair of the first (`run_pair`).
-const KNOWN_LOOPS: [&str; 2] = ["closed_loop::step", "vehicles/corners::run"];
+/// lock-step pair): one, the step of `closed_loop::Stepper` (its sample
+/// and its step), generic over a plant of `C` corners (`CornerPlant`:
+/// the linear and the pneumatic quarter car as one corner, the half and
+/// full car) and the laws of those corners (`CornerLaws`). Its drivers
+/// (`closed_loop::run`, `run_observed`, the lock-step pair `run_pair` of
+/// the thesis, and the cars' `vehicles::corners::run`, with
+/// `run_passive` for the passive half and full car) only iterate it.
+const KNOWN_LOOPS: [&str; 1] = ["closed_loop::step"];

@@ -1,16 +1,32 @@
-//! One simulator loop for every controller: a quarter-car [`QuarterPlant`]
-//! driven over a road profile by a [`Law`] through the [`Hardware`]
-//! (sensors, control rate, damper lag).
+//! The one simulation loop: a plant of `C` controlled corners
+//! ([`CornerPlant`]) driven over one road track per corner by the laws of
+//! those corners ([`CornerLaws`]) through the [`Hardware`] (sensors,
+//! control rate, damper lag), one sensor set and one damper per corner.
+//! A quarter car ([`QuarterPlant`]: the linear and the pneumatic car) is a
+//! one-corner plant and a [`Law`] a one-corner controller (blanket impls);
+//! the half and full car of [`crate::vehicles::car_plant`] are 2- and
+//! 4-corner plants, which the adapters of [`crate::vehicles::corners`]
+//! drive with one law per corner or the road classified once.
 //!
 //! **Per simulation step `n`** (step `h`, control every `d` steps):
 //!
-//! 1. signals at sample `n` from the state, the road and the command that
-//!    was in force over the step ending at `n` (what a sensor reads);
-//! 2. if `n` is a control sample (`n mod d = 0`): read the sensors, ask the
-//!    law for the command of the next control period (held in between);
-//! 3. the damper lag turns the commanded coefficient into the applied one
+//! 1. signals at sample `n` from the state, the roads and the commands
+//!    that were in force over the step ending at `n` (what a sensor
+//!    reads); the plant may refuse the sample ([`CornerPlant::admit`]);
+//! 2. if `n` is a control sample (`n mod d = 0`): each corner's sensors
+//!    read ([`CornerPlant::reading`], plus their noise), the laws return
+//!    the commands of the next control period (held in between);
+//! 3. at every sample the laws may pass a command from one corner to
+//!    another ([`CornerLaws::follow`]: a car's rear axle taking the state
+//!    its front axle had a wheelbase back);
+//! 4. each corner's damper lag turns its command into the applied one
 //!    ([`crate::hardware`]); an ideal damper applies the command as is;
-//! 4. report the sample, then step the plant.
+//! 5. report the sample, then step the plant.
+//!
+//! The body is `Stepper::sample` and `Stepper::step`; every driver only
+//! iterates them: [`run`], [`run_observed`] and [`run_pair`] on a quarter
+//! car, [`crate::vehicles::corners::run`] on a car. Noisy sensors draw
+//! from one stream per corner (seed `seed + corner`).
 //!
 //! A design command on an ideal damper runs the exact discretisation of
 //! that design, so the lookup table and on-off laws are exact; a
@@ -24,16 +40,16 @@
 //! **The lock-step pair** ([`run_pair`]): two runs over one profile, each
 //! advanced one sample at a time in one loop (the thesis' passive and
 //! switched car), bit for bit two separate runs; both share [`run`]'s
-//! sample body (`Stepper::advance`).
+//! sample and step.
 //!
 //! The run starts in the stationary response to the first segment of the
-//! car under the law's initial command ([`QuarterPlant::stationary_state`]).
+//! car under the laws' initial commands ([`QuarterPlant::stationary_state`],
+//! the car's own for a car).
 //! It stops with the plant's error at the first sample the plant does not
 //! admit ([`QuarterPlant::admits`]: the pneumatic spring past a chamber's
 //! reach), so no caller sees values the model does not describe.
 //!
-//! The loop is generic over the plant: the same laws run on the pneumatic
-//! quarter car ([`crate::pneumatic::PneumaticPlant`]; [`plant_history`]
+//! The same laws run on the pneumatic quarter car ([`crate::pneumatic::PneumaticPlant`]; [`plant_history`]
 //! records any plant's run). [`run_observed`] also hands its sink the plant
 //! and the state at each sample and returns the state the run ends in, so
 //! what a plant's state holds beyond the signals is recorded from this one
@@ -44,9 +60,9 @@
 //! [`LookupTableLaw`]: crate::laws::LookupTableLaw
 
 use crate::error::ModelError;
-use crate::hardware::{Hardware, SensorSuite};
+use crate::hardware::{Hardware, Measured, SensorSuite};
 use crate::laws::{AnyLaw, Law, LawVisitor, Passive};
-use crate::plant::{Command, QuarterCarPlant, QuarterPlant, QuarterSignals};
+use crate::plant::{Command, Plant, QuarterCarPlant, QuarterPlant, QuarterSignals};
 use crate::road::Profile;
 use crate::sim::History;
 use crate::vehicle::{Suspension, Vehicle};
@@ -138,47 +154,160 @@ fn coefficient<P: QuarterPlant>(plant: &P, u: &Command) -> f64 {
     held_coefficient(|i| plant.design(i).cs(), u)
 }
 
-/// One run of [`run`] in progress: the plant and the law, the hardware in
-/// between, the state and the commands. [`run`]'s loop body, factored so
-/// that [`run_pair`] can advance two runs per sample with exactly the
-/// operations of two separate runs.
-struct Stepper<'a, P: QuarterPlant, L: Law + ?Sized> {
+/// The loop's view of a plant with `C` controlled corners (module doc):
+/// each corner has its table of designs, a road track, a damper command
+/// and a set of sensors. A quarter car ([`QuarterPlant`]: the linear and
+/// the pneumatic car) is a one-corner plant; the half and full car of
+/// [`crate::vehicles::car_plant`] have 2 and 4 corners.
+pub trait CornerPlant<const C: usize>: Plant {
+    /// The plant's road input from the corners' elevations \[m\].
+    fn road_at(r: [f64; C]) -> Self::Road;
+    /// The plant's command from the corners' commands.
+    fn command_of(u: &[Command; C]) -> &Self::Command;
+    /// The number of designs in corner `corner`'s table.
+    fn table_len(&self, corner: usize) -> usize;
+    /// Design `i`'s own damping at corner `corner` \[N·s/m\] (the damper
+    /// lag starts from and snaps to it).
+    fn own_damping(&self, corner: usize, i: usize) -> f64;
+    /// Whether the model holds at a sample (module doc); every sample by
+    /// default.
+    #[inline(always)]
+    fn admit(&self, signals: &Self::Signals) -> Result<(), ModelError> {
+        let _ = signals;
+        Ok(())
+    }
+    /// Whether the plant accepts [`Command::Spring`] at every corner.
+    fn any_stiffness(&self) -> bool {
+        false
+    }
+    /// The mass \[kg\] the sensors' ideal body acceleration of a quarter
+    /// car divides the suspension force by ([`SensorSuite::ideal`]; 1 for
+    /// a car, whose corners read the body point's acceleration itself).
+    fn sensor_mass(&self) -> f64;
+    /// What ideal sensors read at corner `corner` (`suite`: that corner's
+    /// sensors, whose noise the loop adds for real sensors).
+    fn reading(&self, signals: &Self::Signals, corner: usize, suite: &SensorSuite) -> Measured;
+}
+
+impl<Q: QuarterPlant> CornerPlant<1> for Q {
+    #[inline(always)]
+    fn road_at(r: [f64; 1]) -> f64 {
+        r[0]
+    }
+    #[inline(always)]
+    fn command_of(u: &[Command; 1]) -> &Command {
+        &u[0]
+    }
+    fn table_len(&self, _corner: usize) -> usize {
+        QuarterPlant::designs(self)
+    }
+    #[inline(always)]
+    fn own_damping(&self, _corner: usize, i: usize) -> f64 {
+        self.design(i).cs()
+    }
+    #[inline(always)]
+    fn admit(&self, signals: &QuarterSignals) -> Result<(), ModelError> {
+        QuarterPlant::admits(self, signals)
+    }
+    fn any_stiffness(&self) -> bool {
+        QuarterPlant::holds_any_stiffness(self)
+    }
+    fn sensor_mass(&self) -> f64 {
+        self.sprung_mass()
+    }
+    #[inline(always)]
+    fn reading(&self, signals: &QuarterSignals, _corner: usize, suite: &SensorSuite) -> Measured {
+        suite.ideal(signals)
+    }
+}
+
+/// The controllers of a plant's `C` corners as the loop reaches them:
+/// every controller is a [`Law`] (a quarter-car law is a one-corner
+/// controller, below); the car adapters of [`crate::vehicles::corners`]
+/// lift laws to a car's corners (one law per corner, the road classified
+/// once, the rear preview law).
+pub trait CornerLaws<const C: usize> {
+    /// The design table corner `corner`'s commands refer to.
+    fn designs_of(&self, corner: usize) -> Vec<Suspension>;
+    /// Prepares a run with control period `period` \[s\]; the commands in
+    /// force before the first sample.
+    fn start_all(&mut self, period: f64) -> Result<[Command; C], ModelError>;
+    /// Updates `out` at control sample `tick` from each corner's readings.
+    fn command_all(&mut self, tick: usize, m: &[Measured; C], out: &mut [Command; C]);
+    /// Called at every sample `n` after [`CornerLaws::command_all`]: may
+    /// pass a command from one corner to another (nothing by default).
+    #[inline(always)]
+    fn follow(&mut self, _n: usize, _out: &mut [Command; C]) {}
+    /// Whether a corner's law commands [`Command::Spring`].
+    fn spring_commanded(&self) -> bool;
+}
+
+impl<L: Law + ?Sized> CornerLaws<1> for L {
+    fn designs_of(&self, _corner: usize) -> Vec<Suspension> {
+        self.designs()
+    }
+    fn start_all(&mut self, period: f64) -> Result<[Command; 1], ModelError> {
+        Ok([self.start(period)?])
+    }
+    #[inline(always)]
+    fn command_all(&mut self, tick: usize, m: &[Measured; 1], out: &mut [Command; 1]) {
+        out[0] = self.command(tick, &m[0]);
+    }
+    fn spring_commanded(&self) -> bool {
+        self.commands_spring()
+    }
+}
+
+/// What [`Stepper::sample`] observed at one sample: the signals and the
+/// commands applied over the step from it.
+pub(crate) struct Sampled<S, const C: usize> {
+    pub(crate) signals: S,
+    pub(crate) applied: [Command; C],
+    /// The corners' road elevations at the sample \[m\].
+    pub(crate) road: [f64; C],
+}
+
+/// One run in progress: the plant and the laws, the hardware in between,
+/// the state and the commands. The loop's body (module doc), which every
+/// driver shares: [`run`], [`run_observed`] and [`run_pair`] on a quarter
+/// car, [`crate::vehicles::corners::run`] on a car.
+pub(crate) struct Stepper<'a, P: CornerPlant<C>, L: CornerLaws<C> + ?Sized, const C: usize> {
     plant: &'a mut P,
     law: &'a mut L,
-    sensors: SensorSuite,
+    sensors: [SensorSuite; C],
     ideal_sensors: bool,
-    actuator: Actuator,
+    actuators: [Actuator; C],
     x: P::State,
     every: usize,
-    cmd: Command,
-    in_force: Command,
-    /// The coefficient the damper ends the current step at (in force
-    /// from the next sample).
-    end: Command,
+    cmd: [Command; C],
+    /// The commands the dampers end the current step at (in force from
+    /// the next sample).
+    end: [Command; C],
+    in_force: [Command; C],
     tick: usize,
     countdown: usize,
 }
 
-impl<'a, P: QuarterPlant, L: Law + ?Sized> Stepper<'a, P, L> {
-    /// Checks the run and starts it in the stationary response to the
-    /// profile's first segment under the law's initial command.
-    fn start(
+impl<'a, P: CornerPlant<C>, L: CornerLaws<C> + ?Sized, const C: usize> Stepper<'a, P, L, C> {
+    /// Checks the run (roads at step `dt` \[s\]) and starts it in the
+    /// state `init` gives for the laws' initial commands.
+    pub(crate) fn start(
         plant: &'a mut P,
-        profile: &Profile,
+        dt: f64,
         law: &'a mut L,
         hardware: &Hardware,
+        init: impl FnOnce(&P, &[Command; C]) -> P::State,
     ) -> Result<Self, ModelError> {
-        let dt = profile.dt;
         if plant.dt() != dt {
             return Err(ModelError {
-                quantity: "time step of the profile",
+                quantity: "time step of the road",
                 symbol: "dt",
                 value: dt,
                 unit: "s",
                 allowed: format!("the plant's step {} s", plant.dt()),
             });
         }
-        if law.commands_spring() && !plant.holds_any_stiffness() {
+        if law.spring_commanded() && !plant.any_stiffness() {
             return Err(ModelError {
                 quantity: "stiffness lag of the law",
                 symbol: "stiffness_lag_s",
@@ -187,7 +316,7 @@ impl<'a, P: QuarterPlant, L: Law + ?Sized> Stepper<'a, P, L> {
                 allowed: "none on this plant: it holds its designs' stiffnesses only".into(),
             });
         }
-        if law.commands_spring() && !hardware.damper.is_ideal() {
+        if law.spring_commanded() && !hardware.damper.is_ideal() {
             return Err(ModelError {
                 quantity: "stiffness lag of the law",
                 symbol: "stiffness_lag_s",
@@ -199,82 +328,162 @@ impl<'a, P: QuarterPlant, L: Law + ?Sized> Stepper<'a, P, L> {
         }
         let every = hardware.decimation(dt)?;
         let period = every as f64 * dt;
-        let sensors = SensorSuite::new(hardware.sensors, period, plant.sprung_mass())?;
-        let ideal_sensors = hardware.sensors.is_ideal();
-        let first = law.start(period)?;
-        if first.design() >= plant.designs() {
-            return Err(ModelError {
-                quantity: "design index of the law's initial command",
-                symbol: "design",
-                value: first.design() as f64,
-                unit: "",
-                allowed: format!("below the plant's {} designs", plant.designs()),
-            });
+        let mut sensors = Vec::with_capacity(C);
+        for c in 0..C {
+            // One noise stream per corner: seed `seed + corner`.
+            let mut spec = hardware.sensors;
+            spec.seed = spec.seed.wrapping_add(c as u64);
+            sensors.push(SensorSuite::new(spec, period, plant.sensor_mass())?);
         }
-        let actuator = Actuator::new(hardware, dt, coefficient(plant, &first));
-        let x = plant.stationary_state(profile, &first);
+        let sensors: [SensorSuite; C] = sensors
+            .try_into()
+            .unwrap_or_else(|_| unreachable!("one sensor set per corner"));
+        let ideal_sensors = hardware.sensors.is_ideal();
+        let first = law.start_all(period)?;
+        for (c, u) in first.iter().enumerate() {
+            if u.design() >= plant.table_len(c) {
+                return Err(ModelError {
+                    quantity: "design index of a law's initial command",
+                    symbol: "design",
+                    value: u.design() as f64,
+                    unit: "",
+                    allowed: format!("below corner {c}'s {} designs", plant.table_len(c)),
+                });
+            }
+        }
+        let actuators = std::array::from_fn(|c| {
+            Actuator::new(
+                hardware,
+                dt,
+                held_coefficient(|i| plant.own_damping(c, i), &first[c]),
+            )
+        });
+        let x = init(plant, &first);
         Ok(Self {
             plant,
             law,
             sensors,
             ideal_sensors,
-            actuator,
+            actuators,
             x,
             every,
             cmd: first,
-            in_force: first,
             end: first,
+            in_force: first,
             tick: 0,
             countdown: 0,
         })
     }
 
-    /// Sample `n` and the step from it (module doc); returns what the
-    /// sample observed.
+    /// Sample `n` (roads `r`, one per corner): the signals there, the
+    /// laws' commands at a control sample and the dampers (module doc),
+    /// before the step.
     #[inline(always)]
-    fn advance(&mut self, r: &[f64], n: usize) -> Result<Sample, ModelError> {
-        let sample = self.sample(r, n)?;
-        self.step(r, n, &sample);
-        Ok(sample)
-    }
-
-    /// Sample `n` (road `r`): the signals there, the law's command at a
-    /// control sample and the damper (module doc), before the step.
-    #[inline(always)]
-    fn sample(&mut self, r: &[f64], n: usize) -> Result<Sample, ModelError> {
+    pub(crate) fn sample(
+        &mut self,
+        r: &[&[f64]; C],
+        n: usize,
+    ) -> Result<Sampled<P::Signals, C>, ModelError> {
         let plant = &*self.plant;
-        let signals = plant.signals(&self.x, r[n], &self.in_force);
-        plant.admits(&signals)?;
+        let road: [f64; C] = std::array::from_fn(|c| r[c][n]);
+        let signals = plant.signals(&self.x, P::road_at(road), P::command_of(&self.in_force));
+        plant.admit(&signals)?;
         if self.countdown == 0 {
             // Two calls rather than one on a merged value: the ideal
             // readings can then stay in registers when the law is inlined
             // (a reading assembled in memory from two paths costs a
             // store-forwarding stall on the loop's critical path).
-            self.cmd = if self.ideal_sensors {
-                self.law.command(self.tick, &self.sensors.ideal(&signals))
+            if self.ideal_sensors {
+                let m = std::array::from_fn(|c| plant.reading(&signals, c, &self.sensors[c]));
+                self.law.command_all(self.tick, &m, &mut self.cmd);
             } else {
-                self.law.command(self.tick, &self.sensors.read(&signals))
-            };
+                let m = std::array::from_fn(|c| {
+                    let truth = plant.reading(&signals, c, &self.sensors[c]);
+                    self.sensors[c].measure(truth)
+                });
+                self.law.command_all(self.tick, &m, &mut self.cmd);
+            }
             self.tick += 1;
             self.countdown = self.every;
         }
         self.countdown -= 1;
-        let (applied, end) = self.actuator.apply(|i| plant.design(i).cs(), self.cmd);
-        self.end = end;
-        Ok(Sample {
+        self.law.follow(n, &mut self.cmd);
+        let mut applied = self.cmd;
+        let dampers = self.end.iter_mut().zip(self.actuators.iter_mut());
+        for (c, (a, (end, actuator))) in applied.iter_mut().zip(dampers).enumerate() {
+            (*a, *end) = actuator.apply(|i| plant.own_damping(c, i), *a);
+        }
+        Ok(Sampled {
             signals,
+            applied,
+            road,
+        })
+    }
+
+    /// The step from sample `n` (road `r0` there) under `applied`.
+    #[inline(always)]
+    pub(crate) fn step(&mut self, r: &[&[f64]; C], n: usize, r0: [f64; C], applied: &[Command; C]) {
+        let r1 = P::road_at(std::array::from_fn(|c| r[c][n + 1]));
+        // A small state is stepped as a local value: it then stays in
+        // registers across the step (stepped in place in the struct, the
+        // linear car's went through the stack with stalled store-to-load
+        // forwarding, 30 % on the thesis pair). A large one (the pneumatic
+        // car's) is stepped in place, which its copy would cost more than.
+        if std::mem::size_of::<P::State>() <= 64 {
+            let mut x = self.x;
+            self.plant
+                .step(&mut x, P::road_at(r0), r1, P::command_of(applied));
+            self.x = x;
+        } else {
+            self.plant
+                .step(&mut self.x, P::road_at(r0), r1, P::command_of(applied));
+        }
+        self.in_force = self.end;
+    }
+}
+
+/// A quarter car's run in progress ([`Stepper`] on one corner), whose
+/// samples carry the damping and stiffness over the step.
+struct QuarterRun<'a, P: QuarterPlant, L: Law + ?Sized>(Stepper<'a, P, L, 1>, [f64; 1]);
+
+impl<'a, P: QuarterPlant, L: Law + ?Sized> QuarterRun<'a, P, L> {
+    fn start(
+        plant: &'a mut P,
+        profile: &Profile,
+        law: &'a mut L,
+        hardware: &Hardware,
+    ) -> Result<Self, ModelError> {
+        Stepper::start(plant, profile.dt, law, hardware, |p, u| {
+            p.stationary_state(profile, &u[0])
+        })
+        .map(|s| Self(s, [0.0]))
+    }
+
+    #[inline(always)]
+    fn sample(&mut self, r: &[&[f64]; 1], n: usize) -> Result<Sample, ModelError> {
+        let s = self.0.sample(r, n)?;
+        self.1 = s.road;
+        let plant = &*self.0.plant;
+        let applied = s.applied[0];
+        Ok(Sample {
+            signals: s.signals,
             applied,
             damping: coefficient(plant, &applied),
             ks: plant.stiffness(&applied),
         })
     }
 
-    /// The step from sample `n` under `sample.applied`.
     #[inline(always)]
-    fn step(&mut self, r: &[f64], n: usize, sample: &Sample) {
-        self.plant
-            .step(&mut self.x, r[n], r[n + 1], &sample.applied);
-        self.in_force = self.end;
+    fn step(&mut self, r: &[&[f64]; 1], n: usize, sample: &Sample) {
+        let r0 = self.1;
+        self.0.step(r, n, r0, &[sample.applied]);
+    }
+
+    #[inline(always)]
+    fn advance(&mut self, r: &[&[f64]; 1], n: usize) -> Result<Sample, ModelError> {
+        let sample = self.sample(r, n)?;
+        self.step(r, n, &sample);
+        Ok(sample)
     }
 }
 
@@ -293,10 +502,10 @@ where
     P: QuarterPlant,
     L: Law + ?Sized,
 {
-    let mut run = Stepper::start(plant, profile, law, hardware)?;
-    let r = &profile.elevation;
+    let mut run = QuarterRun::start(plant, profile, law, hardware)?;
+    let r = [&profile.elevation[..]];
     for n in 0..profile.steps() {
-        let sample = run.advance(r, n)?;
+        let sample = run.advance(&r, n)?;
         sink(n, &sample);
     }
     Ok(())
@@ -320,14 +529,14 @@ where
     P: QuarterPlant,
     L: Law + ?Sized,
 {
-    let mut run = Stepper::start(plant, profile, law, hardware)?;
-    let r = &profile.elevation;
+    let mut run = QuarterRun::start(plant, profile, law, hardware)?;
+    let r = [&profile.elevation[..]];
     for n in 0..profile.steps() {
-        let sample = run.sample(r, n)?;
-        sink(n, &sample, run.plant, &run.x);
-        run.step(r, n, &sample);
+        let sample = run.sample(&r, n)?;
+        sink(n, &sample, run.0.plant, &run.0.x);
+        run.step(&r, n, &sample);
     }
-    Ok(run.x)
+    Ok(run.0.x)
 }
 
 /// [`run`] for two laws on two plants over one profile, both advanced one
@@ -356,15 +565,15 @@ where
 {
     let dt = profile.dt;
     let every = ((1.0 / dt).round() as usize).max(1);
-    let mut a = Stepper::start(plant_a, profile, law_a, hardware)?;
-    let mut b = Stepper::start(plant_b, profile, law_b, hardware)?;
-    let r = &profile.elevation;
+    let mut a = QuarterRun::start(plant_a, profile, law_a, hardware)?;
+    let mut b = QuarterRun::start(plant_b, profile, law_b, hardware)?;
+    let r = [&profile.elevation[..]];
     for n in 0..profile.steps() {
         if n % every == 0 {
             observe(n as f64 * dt);
         }
-        let sa = a.advance(r, n)?;
-        let sb = b.advance(r, n)?;
+        let sa = a.advance(&r, n)?;
+        let sb = b.advance(&r, n)?;
         sink_a(n, &sa);
         sink_b(n, &sb);
     }
@@ -915,54 +1124,26 @@ mod tests {
         };
         let p = synthesize(&course, 1e-3, Band::THESIS, 9).unwrap();
         let h = simulate_law_history(&v, &p, &mut Toggle(a, b, 250), &Hardware::IDEAL).unwrap();
-        let mut x = stationary_state(&QuarterCar::new(v, a), &p).unwrap();
-        let sub = 40;
-        let hstep = p.dt / sub as f64;
-        let deriv = |x: &[f64; 4], r: f64, s: &Suspension| {
-            let f = s.ks() * (x[2] - x[0]) + s.cs() * (x[3] - x[1]);
-            [x[1], f / v.ms(), x[3], (v.kt() * (r - x[2]) - f) / v.mus()]
-        };
-        let mut worst = 0.0f64;
-        for n in 0..p.steps() {
-            worst = worst.max((x[0] - x[2] - h.suspension_deflection[n]).abs());
+        let x = stationary_state(&QuarterCar::new(v, a), &p).unwrap();
+        let worst = fine_rk4_worst(&v, &p, x, &h.suspension_deflection, |n| {
             let s = if (n / 250) % 2 == 0 { a } else { b };
-            let (r0, r1) = (p.elevation[n], p.elevation[n + 1]);
-            for k in 0..sub {
-                let r = |t: f64| r0 + (r1 - r0) * t;
-                let t0 = k as f64 / sub as f64;
-                let th = 0.5 / sub as f64;
-                let k1 = deriv(&x, r(t0), &s);
-                let x2: [f64; 4] = std::array::from_fn(|i| x[i] + 0.5 * hstep * k1[i]);
-                let k2 = deriv(&x2, r(t0 + th), &s);
-                let x3: [f64; 4] = std::array::from_fn(|i| x[i] + 0.5 * hstep * k2[i]);
-                let k3 = deriv(&x3, r(t0 + th), &s);
-                let x4: [f64; 4] = std::array::from_fn(|i| x[i] + hstep * k3[i]);
-                let k4 = deriv(&x4, r(t0 + 2.0 * th), &s);
-                for i in 0..4 {
-                    x[i] += hstep / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-                }
-            }
-        }
+            (s.ks(), s.cs())
+        });
         let scale = rms(&h.suspension_deflection);
         assert!(worst < 1e-6 * scale, "worst {worst:e}, rms {scale:e}");
     }
 
-    /// A spring command (the lookup table's stiffness lag) is the exact
-    /// discretisation of its own pair: against RK4 at a 40× finer step
-    /// with the stiffness the run recorded at each step, below 1e-6 of the
-    /// deflection's RMS; and some steps run between designs.
-    #[test]
-    fn spring_commands_are_exact() {
-        let v = thesis_vehicle();
-        let p = switching_profile();
-        let lut = LookupTable::new(LookupSettings::default(), thresholds()).unwrap();
-        let mut law = LookupTableLaw::new(lut, designs()).with_stiffness_lag(Some(0.5));
-        let h = simulate_law_history(&v, &p, &mut law, &Hardware::IDEAL).unwrap();
-        let ends: Vec<f64> = designs().iter().map(|d| d.ks()).collect();
-        let between = h.ks.iter().filter(|k| !ends.contains(k)).count();
-        assert!(between > 10, "{between} steps between designs");
-        let first = Suspension::new(h.ks[0], designs()[h.design[0] as usize].cs()).unwrap();
-        let mut x = stationary_state(&QuarterCar::new(v, first), &p).unwrap();
+    /// The reference for the exact steps: RK4 at a 40× finer step of the
+    /// linear quarter car `v` over `p` from `x` (road linear within a
+    /// step, `(ks, cs)` of step `n` from `spring(n)`); the largest gap to
+    /// `deflection` \[m\] over the samples.
+    fn fine_rk4_worst(
+        v: &Vehicle,
+        p: &Profile,
+        mut x: [f64; 4],
+        deflection: &[f64],
+        spring: impl Fn(usize) -> (f64, f64),
+    ) -> f64 {
         let sub = 40;
         let hstep = p.dt / sub as f64;
         let deriv = |x: &[f64; 4], r: f64, ks: f64, cs: f64| {
@@ -970,9 +1151,9 @@ mod tests {
             [x[1], f / v.ms(), x[3], (v.kt() * (r - x[2]) - f) / v.mus()]
         };
         let mut worst = 0.0f64;
-        for n in 0..p.steps() {
-            worst = worst.max((x[0] - x[2] - h.suspension_deflection[n]).abs());
-            let (ks, cs) = (h.ks[n], h.damping[n]);
+        for (n, &want) in deflection.iter().enumerate().take(p.steps()) {
+            worst = worst.max((x[0] - x[2] - want).abs());
+            let (ks, cs) = spring(n);
             let (r0, r1) = (p.elevation[n], p.elevation[n + 1]);
             for k in 0..sub {
                 let r = |t: f64| r0 + (r1 - r0) * t;
@@ -990,6 +1171,28 @@ mod tests {
                 }
             }
         }
+        worst
+    }
+
+    /// A spring command (the lookup table's stiffness lag) is the exact
+    /// discretisation of its own pair: against RK4 at a 40× finer step
+    /// with the stiffness the run recorded at each step, below 1e-6 of the
+    /// deflection's RMS; and some steps run between designs.
+    #[test]
+    fn spring_commands_are_exact() {
+        let v = thesis_vehicle();
+        let p = switching_profile();
+        let lut = LookupTable::new(LookupSettings::default(), thresholds()).unwrap();
+        let mut law = LookupTableLaw::new(lut, designs()).with_stiffness_lag(Some(0.5));
+        let h = simulate_law_history(&v, &p, &mut law, &Hardware::IDEAL).unwrap();
+        let ends: Vec<f64> = designs().iter().map(|d| d.ks()).collect();
+        let between = h.ks.iter().filter(|k| !ends.contains(k)).count();
+        assert!(between > 10, "{between} steps between designs");
+        let first = Suspension::new(h.ks[0], designs()[h.design[0] as usize].cs()).unwrap();
+        let x = stationary_state(&QuarterCar::new(v, first), &p).unwrap();
+        let worst = fine_rk4_worst(&v, &p, x, &h.suspension_deflection, |n| {
+            (h.ks[n], h.damping[n])
+        });
         let scale = rms(&h.suspension_deflection);
         assert!(worst < 1e-6 * scale, "worst {worst:e}, rms {scale:e}");
     }

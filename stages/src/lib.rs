@@ -6,7 +6,8 @@
 //! GA, trade-off selection, threshold derivation and the lookup-table
 //! controller; and beyond the thesis the [`plant`] interface, the
 //! semi-active control [`laws`] on one [`closed_loop`] simulator with its
-//! [`hardware`] (sensors, damper lag, control rate), run [`metrics`] and
+//! [`hardware`] (sensors, damper lag, control rate), a run as one value
+//! ([`scenario`]: model, law, hardware, road, dispatched once), run [`metrics`] and
 //! [`comfort`] bands, road [`estimators`] with [`sensors`], [`robust`]
 //! design, the dual-chamber [`pneumatic`] spring, the half and full car
 //! ([`vehicles`], [`qmc`]), and event roads, measured profiles and shock
@@ -47,6 +48,7 @@ pub mod qmc;
 pub mod riccati;
 pub mod road;
 pub mod robust;
+pub mod scenario;
 pub mod select;
 pub mod sensors;
 pub mod shock;

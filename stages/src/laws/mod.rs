@@ -185,6 +185,24 @@ any_law! {
     LookupSkyhook(LookupSkyhook),
 }
 
+impl AnyLaw {
+    /// The law's name, as the experiment file and the tables write it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            AnyLaw::Passive(_) => "passive",
+            AnyLaw::LookupTable(_) => "lookup_table",
+            AnyLaw::SkyhookOnOff(_) => "skyhook_on_off",
+            AnyLaw::SkyhookContinuous(_) => "skyhook_continuous",
+            AnyLaw::GroundhookOnOff(_) => "groundhook_on_off",
+            AnyLaw::Hybrid(_) => "hybrid",
+            AnyLaw::Add(_) => "add",
+            AnyLaw::ShAdd(_) => "sh_add",
+            AnyLaw::ClippedLqr(_) => "clipped_lqr",
+            AnyLaw::LookupSkyhook(_) => "lookup_skyhook",
+        }
+    }
+}
+
 /// The damper's coefficient range `[c_min, c_max]` \[N·s/m\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DamperRange {

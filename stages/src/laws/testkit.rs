@@ -85,18 +85,7 @@ pub(crate) fn after(law: Option<&LawSpec>, damper: [f64; 2]) -> Option<LawSpec> 
 /// The law's name from the built law itself (exhaustive over [`AnyLaw`],
 /// so a law added there does not compile here either).
 pub(crate) fn any_name(law: &AnyLaw) -> &'static str {
-    match law {
-        AnyLaw::Passive(_) => "passive",
-        AnyLaw::LookupTable(_) => "lookup_table",
-        AnyLaw::SkyhookOnOff(_) => "skyhook_on_off",
-        AnyLaw::SkyhookContinuous(_) => "skyhook_continuous",
-        AnyLaw::GroundhookOnOff(_) => "groundhook_on_off",
-        AnyLaw::Hybrid(_) => "hybrid",
-        AnyLaw::Add(_) => "add",
-        AnyLaw::ShAdd(_) => "sh_add",
-        AnyLaw::ClippedLqr(_) => "clipped_lqr",
-        AnyLaw::LookupSkyhook(_) => "lookup_skyhook",
-    }
+    law.name()
 }
 
 /// Every law of the chain on `damper`.

@@ -38,63 +38,44 @@
 
 use super::car_plant::{CarPlant, CarSignals, CornerModel};
 use super::track::Track;
-use crate::closed_loop::{Actuator, held_coefficient};
+use crate::closed_loop::Stepper;
+pub use crate::closed_loop::{CornerLaws, CornerPlant};
 use crate::controller::LookupTable;
 use crate::error::ModelError;
 use crate::hardware::{Hardware, Measured, SensorSuite};
 use crate::laws::{AnyLaw, Law, LawSpec, LookupParts, LookupTableLaw, Passive};
-use crate::plant::{Command, Plant, QuarterSignals};
+use crate::plant::{Command, Plant};
 use crate::vehicle::Suspension;
-
-/// A plant with `C` controllable corners (module doc).
-pub trait CornerPlant<const C: usize>: Plant<Road = [f64; C], Command = [Command; C]> {
-    /// The number of designs of corner `corner`'s table.
-    fn designs(&self, corner: usize) -> usize;
-    /// Design `i` of corner `corner`.
-    fn design(&self, corner: usize, i: usize) -> Suspension;
-    /// Corner `c`'s view of the signals, as a quarter car's.
-    fn corner(&self, s: &Self::Signals, c: usize) -> QuarterSignals;
-    /// The state at `t = 0`: the stationary response to the tracks'
-    /// initial stretches with `u` in force.
-    fn stationary_state(&self, tracks: &[&Track; C], u: &[Command; C]) -> Self::State;
-}
 
 impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CornerPlant<C>
     for CarPlant<M, N, NS, C>
 {
-    fn designs(&self, corner: usize) -> usize {
+    #[inline(always)]
+    fn road_at(r: [f64; C]) -> [f64; C] {
+        r
+    }
+    #[inline(always)]
+    fn command_of(u: &[Command; C]) -> &[Command; C] {
+        u
+    }
+    fn table_len(&self, corner: usize) -> usize {
         CarPlant::designs(self, corner)
     }
-    fn design(&self, corner: usize, i: usize) -> Suspension {
-        CarPlant::design(self, corner, i)
-    }
-    #[inline]
-    fn corner(&self, s: &Self::Signals, c: usize) -> QuarterSignals {
-        CarPlant::corner(self, s, c)
-    }
-    fn stationary_state(&self, tracks: &[&Track; C], u: &[Command; C]) -> [f64; NS] {
-        CarPlant::stationary_state(self, tracks, u)
-    }
-}
-
-/// The controllers of a car's `C` corners (module doc).
-pub trait CornerLaws<const C: usize> {
-    /// The design table corner `corner`'s commands refer to.
-    fn designs(&self, corner: usize) -> Vec<Suspension>;
-    /// Prepares a run with control period `period` \[s\]; the commands in
-    /// force before the first sample.
-    fn start(&mut self, period: f64) -> Result<[Command; C], ModelError>;
-    /// Updates `out` at control sample `tick` from each corner's readings.
-    fn command(&mut self, tick: usize, m: &[Measured; C], out: &mut [Command; C]);
-    /// Called at every sample `n` after [`CornerLaws::command`]: may pass
-    /// a command from one corner to another (nothing by default).
     #[inline(always)]
-    fn follow(&mut self, _n: usize, _out: &mut [Command; C]) {}
-    /// Whether a corner's law commands [`Command::Spring`] (a stiffness
-    /// between its designs'), which a car plant does not hold: [`run`]
-    /// refuses such laws before the first step.
-    fn commands_spring(&self) -> bool {
-        false
+    fn own_damping(&self, corner: usize, i: usize) -> f64 {
+        CarPlant::design(self, corner, i).cs()
+    }
+    /// 1: the mass only scales [`SensorSuite::ideal`], which a corner
+    /// does not use.
+    fn sensor_mass(&self) -> f64 {
+        1.0
+    }
+    /// The corner's own signals, the body point's acceleration as the
+    /// body accelerometer's.
+    #[inline(always)]
+    fn reading(&self, s: &CarSignals<N, NS, C>, corner: usize, _: &SensorSuite) -> Measured {
+        let q = CarPlant::corner(self, s, corner);
+        Measured::exact(&q, q.outputs.sprung_accel)
     }
 }
 
@@ -103,10 +84,10 @@ pub trait CornerLaws<const C: usize> {
 pub struct PerCorner<L, const C: usize>(pub [L; C]);
 
 impl<L: Law, const C: usize> CornerLaws<C> for PerCorner<L, C> {
-    fn designs(&self, corner: usize) -> Vec<Suspension> {
+    fn designs_of(&self, corner: usize) -> Vec<Suspension> {
         self.0[corner].designs()
     }
-    fn start(&mut self, period: f64) -> Result<[Command; C], ModelError> {
+    fn start_all(&mut self, period: f64) -> Result<[Command; C], ModelError> {
         let mut out = [Command::Design(0); C];
         for (o, l) in out.iter_mut().zip(self.0.iter_mut()) {
             *o = l.start(period)?;
@@ -114,12 +95,12 @@ impl<L: Law, const C: usize> CornerLaws<C> for PerCorner<L, C> {
         Ok(out)
     }
     #[inline]
-    fn command(&mut self, tick: usize, m: &[Measured; C], out: &mut [Command; C]) {
+    fn command_all(&mut self, tick: usize, m: &[Measured; C], out: &mut [Command; C]) {
         for ((o, l), mi) in out.iter_mut().zip(self.0.iter_mut()).zip(m) {
             *o = l.command(tick, mi);
         }
     }
-    fn commands_spring(&self) -> bool {
+    fn spring_commanded(&self) -> bool {
         self.0.iter().any(Law::commands_spring)
     }
 }
@@ -192,10 +173,10 @@ impl<const C: usize> ClassifyOnce<C> {
 }
 
 impl<const C: usize> CornerLaws<C> for ClassifyOnce<C> {
-    fn designs(&self, corner: usize) -> Vec<Suspension> {
+    fn designs_of(&self, corner: usize) -> Vec<Suspension> {
         self.designs[corner].clone()
     }
-    fn start(&mut self, period: f64) -> Result<[Command; C], ModelError> {
+    fn start_all(&mut self, period: f64) -> Result<[Command; C], ModelError> {
         let first = self.leader.start(period)?;
         self.initial = first.design();
         self.current = self.initial;
@@ -204,7 +185,7 @@ impl<const C: usize> CornerLaws<C> for ClassifyOnce<C> {
         Ok([first; C])
     }
     #[inline]
-    fn command(&mut self, tick: usize, m: &[Measured; C], out: &mut [Command; C]) {
+    fn command_all(&mut self, tick: usize, m: &[Measured; C], out: &mut [Command; C]) {
         self.current = self.leader.command(tick, &m[0]).design();
         for (o, &behind) in out.iter_mut().zip(&self.behind) {
             if !behind {
@@ -221,7 +202,7 @@ impl<const C: usize> CornerLaws<C> for ClassifyOnce<C> {
             }
         }
     }
-    fn commands_spring(&self) -> bool {
+    fn spring_commanded(&self) -> bool {
         self.leader.commands_spring()
     }
 }
@@ -251,15 +232,15 @@ pub(crate) fn state_a_wheelbase_back(
 /// `sink(n, signals, applied)` observes every sample `n = 0..N-1` (module
 /// doc). The plant must hold each corner's law designs in the law's order
 /// and be discretised at the tracks' step.
-pub fn run<P, L, const C: usize>(
-    plant: &mut P,
+pub fn run<M, L, const N: usize, const NS: usize, const C: usize>(
+    plant: &mut CarPlant<M, N, NS, C>,
     tracks: [&Track; C],
     laws: &mut L,
     hardware: &Hardware,
-    mut sink: impl FnMut(usize, &P::Signals, &[Command; C]),
+    mut sink: impl FnMut(usize, &CarSignals<N, NS, C>, &[Command; C]),
 ) -> Result<(), ModelError>
 where
-    P: CornerPlant<C>,
+    M: CornerModel<N, C>,
     L: CornerLaws<C> + ?Sized,
 {
     let dt = plant.dt();
@@ -272,7 +253,7 @@ where
             allowed: format!("the plant's step {dt} s"),
         });
     }
-    if laws.commands_spring() {
+    if laws.spring_commanded() {
         return Err(ModelError {
             quantity: "stiffness lag of a corner's law",
             symbol: "stiffness_lag_s",
@@ -281,79 +262,17 @@ where
             allowed: "none on a car plant: it holds its designs' stiffnesses only".into(),
         });
     }
-    let every = hardware.decimation(dt)?;
-    let period = every as f64 * dt;
-    let mut sensors = Vec::with_capacity(C);
-    for c in 0..C {
-        let mut spec = hardware.sensors;
-        spec.seed = spec.seed.wrapping_add(c as u64);
-        // The mass only scales `SensorSuite::ideal`, which a corner does
-        // not use (its truth is the body-point acceleration itself).
-        sensors.push(SensorSuite::new(spec, period, 1.0)?);
-    }
-    let ideal_sensors = hardware.sensors.is_ideal();
-    let first = laws.start(period)?;
-    for (c, u) in first.iter().enumerate() {
-        if u.design() >= plant.designs(c) {
-            return Err(ModelError {
-                quantity: "design index of a corner law's initial command",
-                symbol: "design",
-                value: u.design() as f64,
-                unit: "",
-                allowed: format!("below corner {c}'s {} designs", plant.designs(c)),
-            });
-        }
-    }
-    let mut actuators: [Actuator; C] = std::array::from_fn(|c| {
-        Actuator::new(
-            hardware,
-            dt,
-            held_coefficient(|i| plant.design(c, i).cs(), &first[c]),
-        )
-    });
-    let mut x = plant.stationary_state(&tracks, &first);
+    let mut run = Stepper::start(plant, dt, laws, hardware, |p, u| {
+        p.stationary_state(&tracks, u)
+    })?;
+    let r = tracks.map(|t| &t.elevation[..]);
     let steps = tracks.iter().map(|t| t.steps()).min().unwrap_or(0);
-    let mut cmd = first;
-    let mut in_force = first;
-    let mut applied = first;
-    let mut m = [Measured::default(); C];
-    let mut tick = 0usize;
-    let mut countdown = 0usize;
     for n in 0..steps {
-        let r0: [f64; C] = std::array::from_fn(|c| tracks[c].elevation[n]);
-        let signals = plant.signals(&x, r0, &in_force);
-        if countdown == 0 {
-            for (c, (mc, suite)) in m.iter_mut().zip(sensors.iter_mut()).enumerate() {
-                let truth = truth(&plant.corner(&signals, c));
-                *mc = if ideal_sensors {
-                    truth
-                } else {
-                    suite.measure(truth)
-                };
-            }
-            laws.command(tick, &m, &mut cmd);
-            tick += 1;
-            countdown = every;
-        }
-        countdown -= 1;
-        laws.follow(n, &mut cmd);
-        for c in 0..C {
-            let (a, end) = actuators[c].apply(|i| plant.design(c, i).cs(), cmd[c]);
-            applied[c] = a;
-            in_force[c] = end;
-        }
-        sink(n, &signals, &applied);
-        let r1: [f64; C] = std::array::from_fn(|c| tracks[c].elevation[n + 1]);
-        plant.step(&mut x, r0, r1, &applied);
+        let s = run.sample(&r, n)?;
+        sink(n, &s.signals, &s.applied);
+        run.step(&r, n, s.road, &s.applied);
     }
     Ok(())
-}
-
-/// What ideal sensors read at a corner: its own signals, the body point's
-/// acceleration as the body accelerometer's.
-#[inline(always)]
-fn truth(s: &QuarterSignals) -> Measured {
-    Measured::exact(s, s.outputs.sprung_accel)
 }
 
 /// How a car's corners share the road classification of a lookup law.
@@ -376,29 +295,29 @@ pub enum CarLaws<const C: usize> {
 }
 
 impl<const C: usize> CornerLaws<C> for CarLaws<C> {
-    fn designs(&self, corner: usize) -> Vec<Suspension> {
+    fn designs_of(&self, corner: usize) -> Vec<Suspension> {
         match self {
-            CarLaws::PerCorner(l) => l.designs(corner),
-            CarLaws::Once(l) => l.designs(corner),
+            CarLaws::PerCorner(l) => l.designs_of(corner),
+            CarLaws::Once(l) => l.designs_of(corner),
         }
     }
-    fn start(&mut self, period: f64) -> Result<[Command; C], ModelError> {
+    fn start_all(&mut self, period: f64) -> Result<[Command; C], ModelError> {
         match self {
-            CarLaws::PerCorner(l) => l.start(period),
-            CarLaws::Once(l) => l.start(period),
+            CarLaws::PerCorner(l) => l.start_all(period),
+            CarLaws::Once(l) => l.start_all(period),
         }
     }
     #[inline]
-    fn command(&mut self, tick: usize, m: &[Measured; C], out: &mut [Command; C]) {
+    fn command_all(&mut self, tick: usize, m: &[Measured; C], out: &mut [Command; C]) {
         match self {
-            CarLaws::PerCorner(l) => l.command(tick, m, out),
-            CarLaws::Once(l) => l.command(tick, m, out),
+            CarLaws::PerCorner(l) => l.command_all(tick, m, out),
+            CarLaws::Once(l) => l.command_all(tick, m, out),
         }
     }
-    fn commands_spring(&self) -> bool {
+    fn spring_commanded(&self) -> bool {
         match self {
-            CarLaws::PerCorner(l) => l.commands_spring(),
-            CarLaws::Once(l) => l.commands_spring(),
+            CarLaws::PerCorner(l) => l.spring_commanded(),
+            CarLaws::Once(l) => l.spring_commanded(),
         }
     }
     #[inline]
@@ -497,7 +416,7 @@ pub fn plant_for<M: CornerModel<N, C>, L, const N: usize, const NS: usize, const
 where
     L: CornerLaws<C> + ?Sized,
 {
-    CarPlant::new(car, std::array::from_fn(|c| laws.designs(c)), dt)
+    CarPlant::new(car, std::array::from_fn(|c| laws.designs_of(c)), dt)
 }
 
 #[cfg(test)]

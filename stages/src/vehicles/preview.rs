@@ -358,11 +358,11 @@ impl<const C: usize> PreviewLaws<C> {
 }
 
 impl<const C: usize> CornerLaws<C> for PreviewLaws<C> {
-    fn designs(&self, corner: usize) -> Vec<Suspension> {
-        self.springs.designs(corner)
+    fn designs_of(&self, corner: usize) -> Vec<Suspension> {
+        self.springs.designs_of(corner)
     }
-    fn start(&mut self, period: f64) -> Result<[Command; C], ModelError> {
-        let mut out = self.springs.start(period)?;
+    fn start_all(&mut self, period: f64) -> Result<[Command; C], ModelError> {
+        let mut out = self.springs.start_all(period)?;
         let initial = out[0].design();
         self.segment = 0;
         for r in &self.rears {
@@ -374,12 +374,12 @@ impl<const C: usize> CornerLaws<C> for PreviewLaws<C> {
         Ok(out)
     }
     #[inline]
-    fn command(&mut self, tick: usize, m: &[Measured; C], out: &mut [Command; C]) {
-        self.springs.command(tick, m, out);
+    fn command_all(&mut self, tick: usize, m: &[Measured; C], out: &mut [Command; C]) {
+        self.springs.command_all(tick, m, out);
         self.readings = *m;
     }
-    fn commands_spring(&self) -> bool {
-        self.springs.commands_spring()
+    fn spring_commanded(&self) -> bool {
+        self.springs.spring_commanded()
     }
     /// The rear springs a wheelbase later and the rear dampers (module
     /// doc), from the rear readings of this sample.

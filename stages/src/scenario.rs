@@ -1,0 +1,368 @@
+//! A run as one value: the vehicle model, the law, the hardware and the
+//! road, from which the plant and the law are built and dispatched once
+//! ([`Scenario::run`]), so no caller matches on a model's or a law's name.
+//!
+//! | model | plant | roads | law |
+//! |---|---|---|---|
+//! | [`Model::Quarter`] | [`crate::plant::QuarterCarPlant`] | one profile | the [`LawSpec`] itself |
+//! | [`Model::Pneumatic`] | [`crate::pneumatic::PneumaticPlant`] | one profile | the [`LawSpec`] itself |
+//! | [`Model::Half`] | [`crate::vehicles::car_plant::HalfCarPlant`] | front, rear a wheelbase later | per corner or classified once ([`Classify`]) |
+//! | [`Model::Full`] | [`crate::vehicles::car_plant::FullCarPlant`] | left and right with a coherence, rear a wheelbase later | per corner or classified once |
+//!
+//! The road is the course's ISO 8608 synthesis ([`crate::road::synthesize`])
+//! for the scenario's band and seed: the left (front) track of a car is the
+//! quarter car's profile of the same seed, so the models of one scenario
+//! family drive the same road. The rear tracks follow the front ones a
+//! wheelbase later at each segment's speed
+//! ([`crate::vehicles::track::Track::delayed`]); the full car's right track
+//! is drawn with [`Coherence`] across its track width
+//! ([`crate::vehicles::track::synthesize_pair`]).
+//!
+//! Each corner's law is built for that corner's quarter car
+//! ([`crate::vehicles::car_plant::CornerModel::corner_vehicle`]), and the
+//! lookup-table laws take each corner's [`LookupParts`] (one entry per
+//! corner, or one for all). What the run saw is handed to an observer as
+//! each corner's quarter-car signals ([`QuarterSignals`], the body point
+//! above the wheel) and the command applied there; [`Ran`] says which
+//! model and which laws ran.
+
+use crate::closed_loop::run_any;
+use crate::error::ModelError;
+use crate::hardware::Hardware;
+use crate::laws::{AnyLaw, Law, LawSpec, LookupParts};
+use crate::plant::{Command, QuarterCarPlant, QuarterSignals};
+use crate::pneumatic::{PneumaticCar, PneumaticError, PneumaticPlant};
+use crate::road::{Band, Course, synthesize};
+use crate::vehicles::axle_lookup::distances;
+use crate::vehicles::car_plant::{CarPlant, CornerModel};
+use crate::vehicles::corners::{self, CarLaws, car_laws, plant_for};
+use crate::vehicles::fullcar::FullCar;
+use crate::vehicles::halfcar::{self, HalfCar};
+use crate::vehicles::track::{Coherence, Track, segment_speeds, synthesize_pair};
+
+pub use crate::vehicles::corners::Classify;
+
+/// The vehicle model of a scenario.
+#[derive(Debug, Clone)]
+pub enum Model {
+    /// The linear quarter car (the thesis' model).
+    Quarter(crate::vehicle::Vehicle),
+    /// The quarter car on a dual-chamber pneumatic spring.
+    Pneumatic(PneumaticCar),
+    /// The half car (bounce and pitch, front and rear axle).
+    Half(HalfCar),
+    /// The full car (bounce, pitch, roll, four wheels), with the coherence
+    /// of its left and right tracks.
+    Full(FullCar, Coherence),
+}
+
+impl Model {
+    /// The model's name, as the tables write it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Model::Quarter(_) => "quarter_car",
+            Model::Pneumatic(_) => "pneumatic_quarter_car",
+            Model::Half(_) => HalfCar::NAME,
+            Model::Full(..) => FullCar::NAME,
+        }
+    }
+
+    /// The number of controlled corners (dampers).
+    pub fn corners(&self) -> usize {
+        match self {
+            Model::Quarter(_) | Model::Pneumatic(_) => 1,
+            Model::Half(_) => 2,
+            Model::Full(..) => 4,
+        }
+    }
+}
+
+/// The road of a scenario: a course synthesized at step `dt` \[s\] in
+/// `band` from `seed` (module doc).
+#[derive(Debug, Clone)]
+pub struct Road {
+    /// The course (segments of class and speed).
+    pub course: Course,
+    /// Simulation step \[s\].
+    pub dt: f64,
+    /// Spatial frequency band of the synthesis.
+    pub band: Band,
+    /// Road seed.
+    pub seed: u64,
+}
+
+/// One run: model, law, hardware and road (module doc).
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The vehicle.
+    pub model: Model,
+    /// The law on every corner.
+    pub law: LawSpec,
+    /// The lookup-table inputs: one per corner, or one for every corner
+    /// (empty when the law needs none).
+    pub lookup: Vec<LookupParts>,
+    /// How a car's corners share the road classification (ignored on a
+    /// quarter car).
+    pub classify: Classify,
+    /// Sensors, control rate and damper.
+    pub hardware: Hardware,
+    /// The road.
+    pub road: Road,
+}
+
+/// What a run says of itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ran {
+    /// The model that ran ([`Model::name`]).
+    pub model: &'static str,
+    /// The law of each corner (the built law's name, `lookup_table` for
+    /// the corners of a table classified once).
+    pub laws: Vec<&'static str>,
+    /// Samples run.
+    pub samples: usize,
+}
+
+/// Why a scenario could not run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    /// A parameter, a pairing or a sample the model refuses.
+    #[error("{0}")]
+    Model(#[from] ModelError),
+    /// The pneumatic spring cannot hold a design, or left its reach.
+    #[error("{0}")]
+    Pneumatic(#[from] PneumaticError),
+}
+
+impl Scenario {
+    /// The lookup inputs of corner `c` (module doc).
+    fn parts(&self, c: usize) -> Option<&LookupParts> {
+        match self.lookup.len() {
+            0 => None,
+            1 => self.lookup.first(),
+            _ => self.lookup.get(c),
+        }
+    }
+
+    /// Builds the plant and the laws, runs them on the one loop
+    /// ([`crate::closed_loop`]) and hands every sample `n` to
+    /// `observe(n, corners, applied)`: each corner's signals and the
+    /// command applied over the step from `n`.
+    pub fn run(
+        &self,
+        mut observe: impl FnMut(usize, &[QuarterSignals], &[Command]),
+    ) -> Result<Ran, ScenarioError> {
+        let n = self.model.corners();
+        if self.lookup.len() > 1 && self.lookup.len() != n {
+            return Err(ModelError {
+                quantity: "lookup-table inputs per corner",
+                symbol: "lookup",
+                value: self.lookup.len() as f64,
+                unit: "",
+                allowed: format!("one, or one per corner of the {} ({n})", self.model.name()),
+            }
+            .into());
+        }
+        let r = &self.road;
+        match &self.model {
+            Model::Quarter(v) => {
+                let p = synthesize(&r.course, r.dt, r.band, r.seed)?;
+                let mut law = self.law.build(v, self.parts(0))?;
+                let name = law.name();
+                let mut plant = QuarterCarPlant::new(*v, &law.designs(), p.dt)?;
+                run_any(&mut plant, &p, &mut law, &self.hardware, |n, s| {
+                    observe(n, &[s.signals], &[s.applied])
+                })?;
+                self.ran(vec![name], p.steps())
+            }
+            Model::Pneumatic(car) => {
+                let p = synthesize(&r.course, r.dt, r.band, r.seed)?;
+                let mut law = self.law.build(&car.vehicle, self.parts(0))?;
+                let name = law.name();
+                let mut plant = PneumaticPlant::new(car, &law.designs(), p.dt)?;
+                run_any(&mut plant, &p, &mut law, &self.hardware, |n, s| {
+                    observe(n, &[s.signals], &[s.applied])
+                })?;
+                self.ran(vec![name], p.steps())
+            }
+            Model::Half(car) => {
+                let (front, rear) =
+                    halfcar::tracks(&r.course, r.dt, r.band, r.seed, car.wheelbase())?;
+                self.car::<HalfCar, 4, 8, 2>(*car, [&front, &rear], &mut observe)
+            }
+            Model::Full(car, coherence) => {
+                let p = car.params();
+                let front = synthesize_pair(&r.course, r.dt, r.band, r.seed, *coherence, p.track)?;
+                let rear = front.delayed(&segment_speeds(&r.course), p.wheelbase)?;
+                self.car::<FullCar, 7, 14, 4>(
+                    *car,
+                    [&front.left, &front.right, &rear.left, &rear.right],
+                    &mut observe,
+                )
+            }
+        }
+    }
+
+    fn ran(&self, laws: Vec<&'static str>, samples: usize) -> Result<Ran, ScenarioError> {
+        Ok(Ran {
+            model: self.model.name(),
+            laws,
+            samples,
+        })
+    }
+
+    /// A car's run: the laws per corner or classified once, on its plant.
+    fn car<M: CornerModel<N, C> + Copy, const N: usize, const NS: usize, const C: usize>(
+        &self,
+        car: M,
+        tracks: [&Track; C],
+        observe: &mut impl FnMut(usize, &[QuarterSignals], &[Command]),
+    ) -> Result<Ran, ScenarioError> {
+        let parts: Option<[LookupParts; C]> = match self.lookup.len() {
+            0 => None,
+            _ => Some(std::array::from_fn(|c| {
+                *self
+                    .parts(c)
+                    .unwrap_or_else(|| unreachable!("checked in run"))
+            })),
+        };
+        let distance = (self.classify == Classify::Once)
+            .then(|| distances(tracks[0], &segment_speeds(&self.road.course)));
+        let mut laws = car_laws(&car, &self.law, parts.as_ref(), self.classify, distance)?;
+        let names = match &laws {
+            CarLaws::PerCorner(l) => l.0.iter().map(AnyLaw::name).collect(),
+            CarLaws::Once(_) => vec!["lookup_table"; C],
+        };
+        let mut plant: CarPlant<M, N, NS, C> = plant_for(car, &laws, self.road.dt)?;
+        // The corner views need the plant's geometry only, not its
+        // discretisations: a copy serves them while the loop owns the plant.
+        let view = plant.clone();
+        let mut samples = 0;
+        corners::run(&mut plant, tracks, &mut laws, &self.hardware, |n, s, u| {
+            let q: [QuarterSignals; C] = std::array::from_fn(|c| view.corner(s, c));
+            observe(n, &q, u);
+            samples += 1;
+        })?;
+        self.ran(names, samples)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::laws::testkit::{all_laws, lookup_parts, realistic_hardware, thesis_vehicle};
+    use crate::pneumatic::plant::testkit::{thesis_car, thesis_flow};
+    use crate::vehicles::car_plant::testkit::course;
+
+    fn scenario(model: Model, law: LawSpec, classify: Classify, hardware: Hardware) -> Scenario {
+        let lookup = (0..model.corners())
+            .map(|c| match &model {
+                Model::Quarter(v) => Ok(*v),
+                Model::Pneumatic(car) => Ok(car.vehicle),
+                Model::Half(car) => car.corner_vehicle(c),
+                Model::Full(car, _) => car.corner_vehicle(c),
+            })
+            .map(|v| v.map(|v| lookup_parts(&v)))
+            .collect::<Result<Vec<_>, _>>()
+            .unwrap();
+        Scenario {
+            model,
+            law,
+            lookup,
+            classify,
+            hardware,
+            road: Road {
+                course: course(20.0),
+                dt: 1e-3,
+                band: Band::THESIS,
+                seed: 7,
+            },
+        }
+    }
+
+    /// Every law on every model from one value: on the quarter,
+    /// pneumatic, half and full car, per corner and classified once,
+    /// under realistic hardware, each run reports the model asked for,
+    /// the law asked for on every corner and a finite sample for each
+    /// corner at every step of a 20 s road; the only refusal is
+    /// classifying once with a law other than the lookup table on a car,
+    /// naming the law and the model. On the quarter cars the
+    /// classification does not apply.
+    #[test]
+    fn every_law_runs_on_every_model_from_one_value() {
+        let v = thesis_vehicle();
+        let models = || {
+            [
+                Model::Quarter(v),
+                Model::Pneumatic(thesis_car(v, thesis_flow())),
+                Model::Half(HalfCar::suv()),
+                Model::Full(FullCar::suv(), Coherence::Exponential { rho: 2.0 }),
+            ]
+        };
+        let mut runs = 0;
+        for spec in all_laws([300.0, 4500.0]) {
+            for classify in [Classify::PerCorner, Classify::Once] {
+                for model in models() {
+                    let (name, corners) = (model.name(), model.corners());
+                    let s = scenario(model, spec, classify, realistic_hardware());
+                    let (mut samples, mut finite) = (0, true);
+                    let got = s.run(|_, q, u| {
+                        assert_eq!((q.len(), u.len()), (corners, corners));
+                        samples += 1;
+                        finite &= q.iter().all(|q| {
+                            q.outputs.sprung_accel.is_finite()
+                                && q.outputs.suspension_deflection.is_finite()
+                                && q.outputs.tire_deflection.is_finite()
+                        });
+                    });
+                    let refused =
+                        corners > 1 && classify == Classify::Once && spec != LawSpec::LookupTable;
+                    match got {
+                        Err(e) => {
+                            assert!(refused, "{name} {} {classify:?}: {e}", spec.law_name());
+                            let e = e.to_string();
+                            assert!(e.contains(spec.law_name()) && e.contains(name), "{e}");
+                        }
+                        Ok(ran) => {
+                            assert!(!refused, "{name} {} ran classified once", spec.law_name());
+                            assert_eq!(ran.model, name);
+                            assert_eq!(ran.laws, vec![spec.law_name(); corners], "{name}");
+                            assert_eq!(ran.samples, samples);
+                            assert_eq!(samples, 20_000, "{name} {}", spec.law_name());
+                            assert!(finite, "{name} {}", spec.law_name());
+                            runs += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(runs >= 60, "{runs} runs");
+    }
+
+    /// The scenario is the run its parts make by hand: the quarter car's
+    /// lookup table through `Scenario::run` gives, bit for bit, the
+    /// closed loop's record of the same law, plant and road.
+    #[test]
+    fn a_scenario_is_the_run_of_its_parts() {
+        let v = thesis_vehicle();
+        let s = scenario(
+            Model::Quarter(v),
+            LawSpec::LookupTable,
+            Classify::PerCorner,
+            realistic_hardware(),
+        );
+        let mut acc = vec![];
+        s.run(|_, q, _| acc.push(q[0].outputs.sprung_accel))
+            .unwrap();
+        let p = synthesize(&s.road.course, 1e-3, Band::THESIS, 7).unwrap();
+        let mut law = LawSpec::LookupTable.build(&v, Some(&s.lookup[0])).unwrap();
+        let want =
+            crate::closed_loop::simulate_any_history(&v, &p, &mut law, &realistic_hardware())
+                .unwrap();
+        assert_eq!(acc.len(), want.sprung_accel.len());
+        assert!(
+            acc.iter()
+                .zip(&want.sprung_accel)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        );
+    }
+}
