@@ -1,21 +1,14 @@
-//! The closed loop of a car with several corners: a [`CornerPlant`] (the
-//! half and full car of [`crate::vehicles::car_plant`]) driven over one
+//! A car with several corners on the one loop: the half and full car of
+//! [`crate::vehicles::car_plant`] as a [`CornerPlant`], driven over one
 //! road track per wheel by [`CornerLaws`] through the [`Hardware`], one
-//! sensor set and one damper per corner.
+//! sensor set and one damper per corner ([`run`] iterates the body of
+//! [`crate::closed_loop`], whose module doc gives the step).
 //!
-//! **Per simulation step `n`** (step `h`, control every `d` steps), as the
-//! quarter car's [`crate::closed_loop`]:
-//!
-//! 1. signals at sample `n` from the state, the roads and the commands in
-//!    force over the step ending at `n`;
-//! 2. at a control sample (`n mod d = 0`): each corner's sensors read that
-//!    corner's view ([`CornerPlant::corner`]: body point, wheel, stroke) and
-//!    the laws return one command per corner;
-//! 3. at every sample the laws may pass a command on
-//!    ([`CornerLaws::follow`]: the rear axle taking the state the front
-//!    axle had a wheelbase back);
-//! 4. each corner's damper lag turns its command into the applied one;
-//!    the sample is reported, the plant stepped.
+//! Each corner's sensors read that corner's view
+//! ([`CarPlant::corner`]: the body point above the wheel, the wheel, the
+//! stroke), the body accelerometer the body point's acceleration itself.
+//! At every sample the laws may pass a command on ([`CornerLaws::follow`]:
+//! the rear axle taking the state the front axle had a wheelbase back).
 //!
 //! **Laws per corner.** A law written for the quarter car ([`Law`]) runs on
 //! a car through an adapter:
