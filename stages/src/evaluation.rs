@@ -22,7 +22,7 @@
 //!   samples.
 //! * **Run lengths**: the state sequence as `(start, end, state)` runs.
 
-use crate::closed_loop::run_pair;
+use crate::closed_loop::{Sample, run_pair};
 use crate::controller::{LookupSettings, LookupTable, Thresholds};
 use crate::error::ModelError;
 use crate::hardware::Hardware;
@@ -72,59 +72,82 @@ pub fn parts(profile: &Profile) -> Vec<Part> {
     out
 }
 
-/// The [`METRICS`] of `h` over each part, in the order of `parts`.
-///
-/// The five sums of squares of a part are accumulated in one pass, five
-/// independent chains side by side; each chain adds the same terms in the
-/// same order as [`crate::sim::rms`] on its slice, so the result is bit-identical
-/// to five separate calls (tested) at a fifth of their latency.
+/// The [`METRICS`] of `h` over each part, in the order of `parts`
+/// ([`PartMetrics`] fed with the recorded samples).
 pub fn part_metrics(h: &History, parts: &[Part]) -> Vec<[f64; 5]> {
-    let wk = WkFilter::apply(h.dt, &h.sprung_accel);
-    metrics_with_wk(h, &wk, parts)
+    let mut m = PartMetrics::new(h.dt, parts);
+    for n in 0..h.sprung_accel.len() {
+        m.observe(
+            n,
+            h.sprung_accel[n],
+            h.suspension_deflection[n],
+            h.tire_deflection[n],
+            h.unsprung_accel[n],
+        );
+    }
+    m.finish()
 }
 
-/// [`part_metrics`] of two histories of one profile, their `Wk` filters run
-/// side by side ([`WkFilter::apply_pair`]); bit-identical to two calls.
+/// [`part_metrics`] of two histories of one profile.
 pub fn part_metrics_pair(
     a: &History,
     b: &History,
     parts: &[Part],
 ) -> (Vec<[f64; 5]>, Vec<[f64; 5]>) {
-    let (wa, wb) = WkFilter::apply_pair(a.dt, &a.sprung_accel, &b.sprung_accel);
-    (
-        metrics_with_wk(a, &wa, parts),
-        metrics_with_wk(b, &wb, parts),
-    )
+    (part_metrics(a, parts), part_metrics(b, parts))
 }
 
-/// RMS per part of the five signals, `wk` the weighted sprung acceleration.
-fn metrics_with_wk(h: &History, wk: &[f64], parts: &[Part]) -> Vec<[f64; 5]> {
-    let sig: [&[f64]; 5] = [
-        &h.sprung_accel,
-        wk,
-        &h.suspension_deflection,
-        &h.tire_deflection,
-        &h.unsprung_accel,
-    ];
-    parts
-        .iter()
-        .map(|p| {
-            let (a, b) = (p.start, p.end);
-            let s: [&[f64]; 5] = std::array::from_fn(|j| &sig[j][a..b]);
-            let mut acc = [0.0f64; 5];
-            // Index loops keep the summation order of every metric (sample
-            // by sample), on which the results' bits depend.
-            #[allow(clippy::needless_range_loop)]
-            for i in 0..b - a {
+/// The [`METRICS`] of one run per part, accumulated sample by sample as
+/// the run goes (an observer of the loop; [`part_metrics`] feeds it a
+/// recorded history): the `Wk` filter runs from rest over the whole run
+/// (sample 0 first), and each part's five sums of squares add their
+/// samples in sample order, so the result is the same bit for bit whether
+/// it observes a run or reads its record (tested). `RMS = sqrt(Σx²/n)`
+/// over the part's `n` samples (0 for an empty part).
+#[derive(Debug, Clone)]
+pub struct PartMetrics {
+    wk: WkFilter,
+    ranges: Vec<(usize, usize)>,
+    sums: Vec<[f64; 5]>,
+}
+
+impl PartMetrics {
+    /// A fresh accumulator for `parts` of a run at step `dt` \[s\].
+    pub fn new(dt: f64, parts: &[Part]) -> Self {
+        Self {
+            wk: WkFilter::new(dt),
+            ranges: parts.iter().map(|p| (p.start, p.end)).collect(),
+            sums: vec![[0.0; 5]; parts.len()],
+        }
+    }
+
+    /// Sample `n` (observed in order from 0): sprung acceleration
+    /// \[m/s²\], suspension and tyre deflection \[m\], unsprung
+    /// acceleration \[m/s²\].
+    #[inline(always)]
+    pub fn observe(&mut self, n: usize, sprung: f64, stroke: f64, tyre: f64, unsprung: f64) {
+        let w = self.wk.step(sprung);
+        let v = [sprung, w, stroke, tyre, unsprung];
+        for (&(a, b), acc) in self.ranges.iter().zip(&mut self.sums) {
+            if n >= a && n < b {
                 for j in 0..5 {
-                    let v = s[j][i];
-                    acc[j] += v * v;
+                    acc[j] += v[j] * v[j];
                 }
             }
-            let n = (b - a) as f64;
-            std::array::from_fn(|j| if b > a { (acc[j] / n).sqrt() } else { 0.0 })
-        })
-        .collect()
+        }
+    }
+
+    /// The RMS values per part, in the order of the parts.
+    pub fn finish(self) -> Vec<[f64; 5]> {
+        self.ranges
+            .iter()
+            .zip(self.sums)
+            .map(|(&(a, b), acc)| {
+                let n = (b - a) as f64;
+                std::array::from_fn(|j| if b > a { (acc[j] / n).sqrt() } else { 0.0 })
+            })
+            .collect()
+    }
 }
 
 /// The controller state (1 = D … 4 = A) whose design a road of roughness
@@ -222,29 +245,115 @@ pub fn simulate_pair(
     profile: &Profile,
     progress: &mut dyn FnMut(f64, &str),
 ) -> Result<PairRun, ModelError> {
+    let n = profile.steps();
+    let dt = profile.dt;
+    let (mut hp, mut hs) = (History::with_capacity(dt, n), History::with_capacity(dt, n));
+    let switches = pair(
+        vehicle,
+        passive,
+        semi,
+        profile,
+        progress,
+        |_, s| hp.push(&s.signals.outputs, 0, s.ks),
+        |_, s| hs.push(&s.signals.outputs, s.applied.design() as u8 + 1, s.ks),
+    )?;
+    Ok(PairRun {
+        passive: hp,
+        semi_active: hs,
+        switches,
+    })
+}
+
+/// What an evaluation reports of its two runs, observed as they go
+/// ([`simulate_pair_metrics`]).
+#[derive(Debug, Clone)]
+pub struct PairMetrics {
+    /// The passive car's [`METRICS`] per part.
+    pub passive: Vec<[f64; 5]>,
+    /// The semi-active car's [`METRICS`] per part.
+    pub semi_active: Vec<[f64; 5]>,
+    /// The controller state (design index + 1) per sample.
+    pub state: Vec<u8>,
+    /// State changes of the lookup table over the run.
+    pub switches: usize,
+}
+
+/// [`simulate_pair`] observed instead of recorded: the [`METRICS`] per
+/// part of `parts` ([`PartMetrics`] on each car) and the semi-active car's
+/// state per sample, without the histories (bit for bit
+/// [`part_metrics_pair`] of [`simulate_pair`]'s histories, tested).
+pub fn simulate_pair_metrics(
+    vehicle: &Vehicle,
+    passive: Suspension,
+    semi: &SemiActive,
+    profile: &Profile,
+    parts: &[Part],
+    progress: &mut dyn FnMut(f64, &str),
+) -> Result<PairMetrics, ModelError> {
+    let (mut mp, mut ms) = (
+        PartMetrics::new(profile.dt, parts),
+        PartMetrics::new(profile.dt, parts),
+    );
+    let mut state = Vec::with_capacity(profile.steps());
+    let observe = |m: &mut PartMetrics, n: usize, s: &Sample| {
+        let o = &s.signals.outputs;
+        m.observe(
+            n,
+            o.sprung_accel,
+            o.suspension_deflection,
+            o.tire_deflection,
+            o.unsprung_accel,
+        )
+    };
+    let switches = pair(
+        vehicle,
+        passive,
+        semi,
+        profile,
+        progress,
+        |n, s| observe(&mut mp, n, s),
+        |n, s| {
+            observe(&mut ms, n, s);
+            state.push(s.applied.design() as u8 + 1);
+        },
+    )?;
+    Ok(PairMetrics {
+        passive: mp.finish(),
+        semi_active: ms.finish(),
+        state,
+        switches,
+    })
+}
+
+/// The passive car and the lookup-table car in lock step over `profile`
+/// (the thesis' pair, module doc); the sinks see each car's samples; the
+/// table's switches are returned.
+fn pair(
+    vehicle: &Vehicle,
+    passive: Suspension,
+    semi: &SemiActive,
+    profile: &Profile,
+    progress: &mut dyn FnMut(f64, &str),
+    sink_passive: impl FnMut(usize, &Sample),
+    sink_semi: impl FnMut(usize, &Sample),
+) -> Result<usize, ModelError> {
     let dt = profile.dt;
     let total = profile.steps() as f64 * dt;
     let mut passive_law = Passive::new(passive);
     let mut semi_law = semi.law()?;
     let mut passive_plant = QuarterCarPlant::new(*vehicle, &passive_law.designs(), dt)?;
     let mut semi_plant = QuarterCarPlant::new(*vehicle, &semi_law.designs(), dt)?;
-    let n = profile.steps();
-    let (mut hp, mut hs) = (History::with_capacity(dt, n), History::with_capacity(dt, n));
     // Both cars in one loop (bit-identical to two runs; faster).
     run_pair(
         profile,
         &Hardware::IDEAL,
         (&mut passive_plant, &mut passive_law),
         (&mut semi_plant, &mut semi_law),
-        |_, s| hp.push(&s.signals.outputs, 0, s.ks),
-        |_, s| hs.push(&s.signals.outputs, s.applied.design() as u8 + 1, s.ks),
+        sink_passive,
+        sink_semi,
         &mut |t| progress(t / total, "passive and semi-active"),
     )?;
-    Ok(PairRun {
-        passive: hp,
-        semi_active: hs,
-        switches: semi_law.controller.switches(),
-    })
+    Ok(semi_law.controller.switches())
 }
 
 #[cfg(test)]
@@ -341,5 +450,40 @@ mod tests {
             let ms = (m[0][j].powi(2) * 3000.0 + m[1][j].powi(2) * 2000.0) / 5000.0;
             assert!((ms.sqrt() / m[2][j] - 1.0).abs() < 1e-12, "metric {j}");
         }
+    }
+
+    /// Observing the pair as it runs gives, bit for bit, the metrics of
+    /// its recorded histories, the same states and the same switches (the
+    /// thesis' evaluation, on a two-segment course that makes the table
+    /// switch).
+    #[test]
+    fn observed_pair_is_the_recorded_pair() {
+        use crate::laws::testkit::{switching_designs, switching_thresholds};
+        use crate::road::{Band, Course, Segment, synthesize};
+        let course = Course {
+            segments: vec![
+                Segment::new(256e-6, 100.0, 25.0).unwrap(),
+                Segment::new(16e-6, 100.0, 25.0).unwrap(),
+            ],
+        };
+        let p = synthesize(&course, 1e-3, Band::THESIS, 3).unwrap();
+        let v = Vehicle::new(504.5, 45.45, 170e3).unwrap();
+        let semi = SemiActive {
+            lookup: LookupSettings::default(),
+            thresholds: switching_thresholds(),
+            designs: switching_designs(),
+            stiffness_lag_s: None,
+        };
+        let passive = Suspension::new(26400.0, 3000.0).unwrap();
+        let ps = parts(&p);
+        let run = simulate_pair(&v, passive, &semi, &p, &mut |_, _| {}).unwrap();
+        let seen = simulate_pair_metrics(&v, passive, &semi, &p, &ps, &mut |_, _| {}).unwrap();
+        let (mp, ms) = part_metrics_pair(&run.passive, &run.semi_active, &ps);
+        let bits = |m: &[[f64; 5]]| m.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&seen.passive), bits(&mp));
+        assert_eq!(bits(&seen.semi_active), bits(&ms));
+        assert_eq!(seen.state, run.semi_active.state);
+        assert_eq!(seen.switches, run.switches);
+        assert!(seen.switches > 0, "the table never switched");
     }
 }

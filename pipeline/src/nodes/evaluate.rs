@@ -134,7 +134,18 @@ fn validate_controller(exp: &Experiment) -> Result<(), FieldError> {
         .map_err(|e| FieldError::new(format!("controller.{}", e.symbol), e))
 }
 
-/// Simulates one run from its params and inputs.
+/// The controller of a run from its params and inputs.
+fn semi_active(p: &Params, inputs: &Inputs) -> Result<SemiActive, NodeError> {
+    Ok(SemiActive {
+        lookup: p.controller.lookup,
+        thresholds: thresholds_from(inputs.one("thresholds")?)?,
+        designs: designs_from(inputs.one("selection")?)?,
+        stiffness_lag_s: p.controller.stiffness_lag_s,
+    })
+}
+
+/// Simulates one run from its params and inputs, keeping both histories
+/// (the record stage's).
 pub fn simulate(
     p: &Params,
     inputs: &Inputs,
@@ -142,12 +153,7 @@ pub fn simulate(
 ) -> Result<(stages::road::Profile, PairRun), NodeError> {
     let v = p.vehicle.vehicle()?;
     let (prof, _) = super::events::course_profile(inputs.one("road")?, &p.segments)?;
-    let semi = SemiActive {
-        lookup: p.controller.lookup,
-        thresholds: thresholds_from(inputs.one("thresholds")?)?,
-        designs: designs_from(inputs.one("selection")?)?,
-        stiffness_lag_s: p.controller.stiffness_lag_s,
-    };
+    let semi = semi_active(p, inputs)?;
     let run =
         evaluation::simulate_pair(&v, p.passive.suspension()?, &semi, &prof, &mut |f, what| {
             progress(f, what)
@@ -186,12 +192,22 @@ impl Stage for Evaluate {
         crate::dag::Work::simulated(2.0 * p.segments.iter().map(|s| s.duration_s).sum::<f64>())
     }
     fn run(p: Params, inputs: &Inputs, progress: Progress) -> Result<Output, NodeError> {
-        let (prof, run) = simulate(&p, inputs, progress)?;
+        // The metrics are observed as the pair runs (no histories kept).
+        let v = p.vehicle.vehicle()?;
+        let (prof, _) = super::events::course_profile(inputs.one("road")?, &p.segments)?;
+        let semi = semi_active(&p, inputs)?;
         let parts = evaluation::parts(&prof);
         let nseg = parts.len() - 1;
+        let run = evaluation::simulate_pair_metrics(
+            &v,
+            p.passive.suspension()?,
+            &semi,
+            &prof,
+            &parts,
+            &mut |f, what| progress(f, what),
+        )?;
         let mut rows = Rows::default();
-        let (mp, ms) = evaluation::part_metrics_pair(&run.passive, &run.semi_active, &parts);
-        for (name, metrics) in [("passive", mp), ("semi_active", ms)] {
+        for (name, metrics) in [("passive", run.passive), ("semi_active", run.semi_active)] {
             for (part, vals) in parts.iter().zip(metrics) {
                 for ((m, unit), val) in METRICS.iter().zip(vals) {
                     rows.push(&part.name, name, m, val, unit);
@@ -201,7 +217,7 @@ impl Stage for Evaluate {
         // Controller behaviour: switches, and per segment the time from the
         // segment's start until the controller first holds the segment's
         // class state (NaN if it never does).
-        let states = &run.semi_active.state;
+        let states = &run.state;
         rows.push(
             "whole",
             "semi_active",
