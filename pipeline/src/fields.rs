@@ -321,7 +321,7 @@ pub const FIELDS: &[Field] = &[
     f(
         "controller.window_s",
         "s",
-        "moving window of the last samples (10.02 s: 1002 samples at 100 Hz)",
+        "moving window of the last samples (10.02 s: 1002 samples at 100 Hz); with the spectral road estimators (rms_corrected, psd_fit), which decide over their own fixed 10 s window and 5 s period, only the thesis timing is accepted",
     ),
     f(
         "controller.count_fraction",
