@@ -29,34 +29,38 @@
 //! model. The pneumatic quarter car is not a corner model, so the rear laws
 //! cannot be given to it at all.
 //!
-//! Each run must: finish; give finite signals at every sample; run on the
-//! model asked for (the plant's own name and corner count, recorded by
-//! the run itself); run the law asked for on every corner ([`any_name`] of
-//! the built laws); and, for every law but the passive one, change its
-//! command on every corner at least once.
+//! Every law of the chain runs as a [`crate::scenario::Scenario`], the one
+//! dispatch of a model and a law (the rear laws, car laws of their own,
+//! through [`PreviewLaws`]). Each run must: finish; give finite signals at
+//! every sample; run on the model asked for (the name the run's own arm
+//! reports, the plant's for a car, and the number of corners the observer
+//! sees); run the law asked for on every corner (the built laws' names);
+//! and, for every law but the passive one, change its command on every
+//! corner at least once.
 
-use crate::closed_loop::simulate_any_history;
 use crate::error::ModelError;
 use crate::hardware::Hardware;
-use crate::laws::testkit::{all_laws, any_name, lookup_parts, realistic_hardware, thesis_vehicle};
+use crate::laws::LawSpec;
+use crate::laws::testkit::{all_laws, lookup_parts, realistic_hardware, thesis_vehicle};
 use crate::laws::{DamperRange, LqrWeights};
-use crate::laws::{LawSpec, LookupParts};
 use crate::plant::Command;
 use crate::pneumatic::plant::testkit::{thesis_car, thesis_flow};
-use crate::pneumatic::simulate_pneumatic_any;
-use crate::road::{Band, synthesize};
-use crate::vehicles::axle_lookup::{AxleDesigns, AxleLookup, distances};
+use crate::scenario::tests::scenario;
+use crate::scenario::{Classify, Model};
+use crate::vehicles::axle_lookup::{AxleDesigns, AxleLookup};
 use crate::vehicles::car_plant::testkit::QuarterCorner;
-use crate::vehicles::car_plant::testkit::{course, full_tracks, half_tracks};
+use crate::vehicles::car_plant::testkit::{full_tracks, half_tracks};
 use crate::vehicles::car_plant::{CarPlant, CornerModel};
-use crate::vehicles::corners::{self, CarLaws, Classify, CornerLaws, car_laws, plant_for};
+use crate::vehicles::corners::{self, CornerLaws, plant_for};
 use crate::vehicles::fullcar::FullCar;
 use crate::vehicles::halfcar::HalfCar;
 use crate::vehicles::preview::{PreviewLaws, RearLqr};
-use crate::vehicles::track::Track;
+use crate::vehicles::track::{Coherence, Track};
 
 /// Road length \[s\] and step \[s\].
 const SECONDS: f64 = 40.0;
+/// The full car's left–right coherence (as `full_tracks`).
+const COHERENCE: Coherence = Coherence::Exponential { rho: 2.0 };
 const DT: f64 = 1e-3;
 /// The damper range of every semi-active law \[N·s/m\].
 const DAMPER: [f64; 2] = [300.0, 4500.0];
@@ -99,79 +103,62 @@ struct Ran {
     finite: bool,
 }
 
-fn quarter(spec: &LawSpec, hw: &Hardware, pneumatic: bool) -> Result<Ran, String> {
-    let v = thesis_vehicle();
-    let p = synthesize(&course(SECONDS), DT, Band::THESIS, 7).map_err(|e| e.to_string())?;
-    let mut law = spec
-        .build(&v, Some(&lookup_parts(&v)))
-        .map_err(|e| e.to_string())?;
-    let name = any_name(&law);
-    let (h, model) = if pneumatic {
-        let car = thesis_car(v, thesis_flow());
-        let h = simulate_pneumatic_any(&car, &p, &mut law, hw).map_err(|e| e.to_string())?;
-        (h, "pneumatic_quarter_car")
-    } else {
-        let h = simulate_any_history(&v, &p, &mut law, hw).map_err(|e| e.to_string())?;
-        (h, "quarter_car")
-    };
-    let finite = [
-        &h.sprung_accel,
-        &h.unsprung_accel,
-        &h.suspension_deflection,
-        &h.tire_deflection,
-    ]
-    .iter()
-    .all(|x| x.iter().all(|v| v.is_finite()));
-    let changes = (1..h.design.len())
-        .filter(|&n| {
-            h.design[n] != h.design[n - 1] || h.damping[n].to_bits() != h.damping[n - 1].to_bits()
+/// `spec` on `model` as a [`Scenario`] (the one dispatch of a model and a
+/// law), over the matrix's road, and what the run says of itself.
+fn through_scenario(
+    model: Model,
+    spec: &LawSpec,
+    hw: &Hardware,
+    classify: Classify,
+) -> Result<Ran, String> {
+    let corners = model.corners();
+    let s = scenario(model, *spec, classify, *hw, SECONDS);
+    let (mut samples, mut finite) = (0, true);
+    let mut changes = vec![0; corners];
+    let mut last: Option<Vec<Command>> = None;
+    let ran = s
+        .run(|_, q, u| {
+            assert_eq!((q.len(), u.len()), (corners, corners), "corners seen");
+            samples += 1;
+            finite &= q.iter().all(|q| {
+                let o = &q.outputs;
+                [
+                    o.sprung_accel,
+                    o.unsprung_accel,
+                    o.suspension_deflection,
+                    o.tire_deflection,
+                    q.body_vel,
+                    q.wheel_vel,
+                ]
+                .iter()
+                .all(|x| x.is_finite())
+            });
+            if let Some(l) = &last {
+                for c in 0..corners {
+                    changes[c] += usize::from(changed(&l[c], &u[c]));
+                }
+            }
+            last = Some(u.to_vec());
         })
-        .count();
+        .map_err(|e| e.to_string())?;
     Ok(Ran {
-        model,
-        laws: vec![name],
-        changes: vec![changes],
-        samples: h.sprung_accel.len(),
+        model: ran.model,
+        laws: ran.laws,
+        changes,
+        samples,
         finite,
     })
 }
 
-fn car<M, const N: usize, const NS: usize, const C: usize>(
-    car: M,
-    tracks: [&Track; C],
-    spec: &LawSpec,
-    hw: &Hardware,
-    classify: Classify,
-    speeds: &[f64],
-) -> Result<Ran, String>
-where
-    M: CornerModel<N, C> + Copy,
-{
-    car_run::<M, N, NS, C>(car, tracks, spec, hw, classify, speeds).map_err(|e| e.to_string())
-}
-
-fn car_run<M, const N: usize, const NS: usize, const C: usize>(
-    car: M,
-    tracks: [&Track; C],
-    spec: &LawSpec,
-    hw: &Hardware,
-    classify: Classify,
-    speeds: &[f64],
-) -> Result<Ran, ModelError>
-where
-    M: CornerModel<N, C> + Copy,
-{
-    let parts: Vec<LookupParts> = (0..C)
-        .map(|c| car.corner_vehicle(c).map(|v| lookup_parts(&v)))
-        .collect::<Result<_, _>>()?;
-    let parts: [LookupParts; C] = std::array::from_fn(|c| parts[c]);
-    let distance = Some(distances(tracks[0], speeds));
-    let mut laws = car_laws(&car, spec, Some(&parts), classify, distance)?;
-    let names = match &laws {
-        CarLaws::PerCorner(l) => l.0.iter().map(any_name).collect(),
-        CarLaws::Once(_) => vec!["lookup_table"; C],
-    };
-    observe::<M, _, N, NS, C>(car, tracks, &mut laws, hw, names)
+/// Whether a corner's command changed between two samples (a design, or
+/// a coefficient to the bit).
+fn changed(a: &Command, b: &Command) -> bool {
+    match (a, b) {
+        (Command::Damping { design: i, c: x }, Command::Damping { design: j, c: y }) => {
+            i != j || x.to_bits() != y.to_bits()
+        }
+        _ => a != b,
+    }
 }
 
 /// Runs `laws` on `car` through the corner loop and records what the run
@@ -298,9 +285,19 @@ fn every_law_runs_on_every_model() {
             };
         for spec in all_laws(DAMPER) {
             let law = spec.law_name();
+            let v = thesis_vehicle();
+            let pneumatic = Model::Pneumatic(thesis_car(v, thesis_flow()));
             let mut cases: Vec<(&str, &str, Result<Ran, String>)> = vec![
-                ("quarter_car", "-", quarter(&spec, &hw, false)),
-                ("pneumatic_quarter_car", "-", quarter(&spec, &hw, true)),
+                (
+                    "quarter_car",
+                    "-",
+                    through_scenario(Model::Quarter(v), &spec, &hw, Classify::PerCorner),
+                ),
+                (
+                    "pneumatic_quarter_car",
+                    "-",
+                    through_scenario(pneumatic, &spec, &hw, Classify::PerCorner),
+                ),
             ];
             for (cl, name) in [
                 (Classify::PerCorner, "per_corner"),
@@ -309,13 +306,12 @@ fn every_law_runs_on_every_model() {
                 cases.push((
                     "half_car",
                     name,
-                    car::<_, 4, 8, 2>(half, [&hf, &hr], &spec, &hw, cl, &speeds),
+                    through_scenario(Model::Half(half), &spec, &hw, cl),
                 ));
-                let t = [&ft[0], &ft[1], &ft[2], &ft[3]];
                 cases.push((
                     "full_car",
                     name,
-                    car::<_, 7, 14, 4>(full, t, &spec, &hw, cl, &speeds),
+                    through_scenario(Model::Full(full, COHERENCE), &spec, &hw, cl),
                 ));
             }
             if law == "passive" {

@@ -113,7 +113,8 @@ pub struct Scenario {
 /// What a run says of itself.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ran {
-    /// The model that ran ([`Model::name`]).
+    /// The model that ran, as the arm that ran it names it (the plant's
+    /// own name for a car).
     pub model: &'static str,
     /// The law of each corner (the built law's name, `lookup_table` for
     /// the corners of a table classified once).
@@ -172,7 +173,7 @@ impl Scenario {
                 run_any(&mut plant, &p, &mut law, &self.hardware, |n, s| {
                     observe(n, &[s.signals], &[s.applied])
                 })?;
-                self.ran(vec![name], p.steps())
+                Ok(Ran::new("quarter_car", vec![name], p.steps()))
             }
             Model::Pneumatic(car) => {
                 let p = synthesize(&r.course, r.dt, r.band, r.seed)?;
@@ -182,7 +183,7 @@ impl Scenario {
                 run_any(&mut plant, &p, &mut law, &self.hardware, |n, s| {
                     observe(n, &[s.signals], &[s.applied])
                 })?;
-                self.ran(vec![name], p.steps())
+                Ok(Ran::new("pneumatic_quarter_car", vec![name], p.steps()))
             }
             Model::Half(car) => {
                 let (front, rear) =
@@ -200,14 +201,6 @@ impl Scenario {
                 )
             }
         }
-    }
-
-    fn ran(&self, laws: Vec<&'static str>, samples: usize) -> Result<Ran, ScenarioError> {
-        Ok(Ran {
-            model: self.model.name(),
-            laws,
-            samples,
-        })
     }
 
     /// A car's run: the laws per corner or classified once, on its plant.
@@ -242,18 +235,35 @@ impl Scenario {
             observe(n, &q, u);
             samples += 1;
         })?;
-        self.ran(names, samples)
+        Ok(Ran::new(M::NAME, names, samples))
+    }
+}
+
+impl Ran {
+    fn new(model: &'static str, laws: Vec<&'static str>, samples: usize) -> Self {
+        Self {
+            model,
+            laws,
+            samples,
+        }
     }
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
-    use crate::laws::testkit::{all_laws, lookup_parts, realistic_hardware, thesis_vehicle};
-    use crate::pneumatic::plant::testkit::{thesis_car, thesis_flow};
+    use crate::laws::testkit::{lookup_parts, realistic_hardware, thesis_vehicle};
     use crate::vehicles::car_plant::testkit::course;
 
-    fn scenario(model: Model, law: LawSpec, classify: Classify, hardware: Hardware) -> Scenario {
+    /// `law` on `model` with each corner's lookup inputs from its own
+    /// quarter car, over the test course of `seconds` (seed 7, 1 kHz).
+    pub(crate) fn scenario(
+        model: Model,
+        law: LawSpec,
+        classify: Classify,
+        hardware: Hardware,
+        seconds: f64,
+    ) -> Scenario {
         let lookup = (0..model.corners())
             .map(|c| match &model {
                 Model::Quarter(v) => Ok(*v),
@@ -271,71 +281,12 @@ mod tests {
             classify,
             hardware,
             road: Road {
-                course: course(20.0),
+                course: course(seconds),
                 dt: 1e-3,
                 band: Band::THESIS,
                 seed: 7,
             },
         }
-    }
-
-    /// Every law on every model from one value: on the quarter,
-    /// pneumatic, half and full car, per corner and classified once,
-    /// under realistic hardware, each run reports the model asked for,
-    /// the law asked for on every corner and a finite sample for each
-    /// corner at every step of a 20 s road; the only refusal is
-    /// classifying once with a law other than the lookup table on a car,
-    /// naming the law and the model. On the quarter cars the
-    /// classification does not apply.
-    #[test]
-    fn every_law_runs_on_every_model_from_one_value() {
-        let v = thesis_vehicle();
-        let models = || {
-            [
-                Model::Quarter(v),
-                Model::Pneumatic(thesis_car(v, thesis_flow())),
-                Model::Half(HalfCar::suv()),
-                Model::Full(FullCar::suv(), Coherence::Exponential { rho: 2.0 }),
-            ]
-        };
-        let mut runs = 0;
-        for spec in all_laws([300.0, 4500.0]) {
-            for classify in [Classify::PerCorner, Classify::Once] {
-                for model in models() {
-                    let (name, corners) = (model.name(), model.corners());
-                    let s = scenario(model, spec, classify, realistic_hardware());
-                    let (mut samples, mut finite) = (0, true);
-                    let got = s.run(|_, q, u| {
-                        assert_eq!((q.len(), u.len()), (corners, corners));
-                        samples += 1;
-                        finite &= q.iter().all(|q| {
-                            q.outputs.sprung_accel.is_finite()
-                                && q.outputs.suspension_deflection.is_finite()
-                                && q.outputs.tire_deflection.is_finite()
-                        });
-                    });
-                    let refused =
-                        corners > 1 && classify == Classify::Once && spec != LawSpec::LookupTable;
-                    match got {
-                        Err(e) => {
-                            assert!(refused, "{name} {} {classify:?}: {e}", spec.law_name());
-                            let e = e.to_string();
-                            assert!(e.contains(spec.law_name()) && e.contains(name), "{e}");
-                        }
-                        Ok(ran) => {
-                            assert!(!refused, "{name} {} ran classified once", spec.law_name());
-                            assert_eq!(ran.model, name);
-                            assert_eq!(ran.laws, vec![spec.law_name(); corners], "{name}");
-                            assert_eq!(ran.samples, samples);
-                            assert_eq!(samples, 20_000, "{name} {}", spec.law_name());
-                            assert!(finite, "{name} {}", spec.law_name());
-                            runs += 1;
-                        }
-                    }
-                }
-            }
-        }
-        assert!(runs >= 60, "{runs} runs");
     }
 
     /// The scenario is the run its parts make by hand: the quarter car's
@@ -349,6 +300,7 @@ mod tests {
             LawSpec::LookupTable,
             Classify::PerCorner,
             realistic_hardware(),
+            20.0,
         );
         let mut acc = vec![];
         s.run(|_, q, _| acc.push(q[0].outputs.sprung_accel))
