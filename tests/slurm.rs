@@ -336,7 +336,7 @@ fn slurm_concurrent_submissions_compute_each_node_once() {
 
 /// The thesis reproduction (268 nodes, 20 seeds) through Slurm gives the
 /// same decoded results, table by table, as a local run. About two minutes
-/// on the one-node cluster of a 2-core machine (README, "Overhead per
+/// on the one-node cluster of a 2-core machine (docs/slurm.md, "Overhead per
 /// node"); like the other Slurm tests it is ignored in the default run and
 /// fails, run, without a cluster.
 #[test]

@@ -53,7 +53,7 @@ pub enum Command {
         #[arg(long, value_name = "KEY")]
         node: Option<String>,
         /// Where the nodes run: `local` (this process) or `slurm` (one batch
-        /// job per node, see the README's "Running on a Slurm cluster").
+        /// job per node, see docs/slurm.md).
         #[arg(long, default_value = "local", value_parser = ["local", "slurm"])]
         executor: String,
         /// Options of the Slurm executor.
