@@ -19,43 +19,34 @@
 //!
 //! The rear axle's laws of [`crate::vehicles::preview`] (the clipped LQR
 //! with the front road as preview, `preview`, and its no-preview twin,
-//! `rear_lqr`) are car laws ([`PreviewLaws`]): they run on the half and the
-//! full car (each rear wheel previewing from the front wheel on its side).
+//! `rear_lqr`; [`Control::RearLqr`]) are car laws: they run on the half and
+//! the full car (each rear wheel previewing from the front wheel on its
+//! side).
 //!
 //! **The expected refusals** ([`EXPECTED_REFUSALS`]): classifying once is
 //! the lookup table's alone, so every other law is refused it on the half
-//! and the full car; the rear laws need an axle ahead, so the quarter car
-//! (a one-corner model) refuses them; each refusal names the law and the
-//! model. The pneumatic quarter car is not a corner model, so the rear laws
-//! cannot be given to it at all.
+//! and the full car; the rear laws need an axle ahead, so both quarter
+//! cars refuse them; each refusal names the law and the model.
 //!
-//! Every law of the chain runs as a [`crate::scenario::Scenario`], the one
-//! dispatch of a model and a law (the rear laws, car laws of their own,
-//! through [`PreviewLaws`]). Each run must: finish; give finite signals at
-//! every sample; run on the model asked for (the name the run's own arm
-//! reports, the plant's for a car, and the number of corners the observer
-//! sees); run the law asked for on every corner (the built laws' names);
-//! and, for every law but the passive one, change its command on every
-//! corner at least once.
+//! Every law, the rear laws included, runs as a
+//! [`crate::scenario::Scenario`], the one dispatch of a model and a law.
+//! Each run must: finish; give finite signals at every sample; run on the
+//! model asked for (the name the run's own arm reports, the plant's for a
+//! car, and the number of corners the observer sees); run the law asked
+//! for on every corner (the built laws' names); and, for every law but the
+//! passive one, change its command on every corner at least once.
 
-use crate::error::ModelError;
 use crate::hardware::Hardware;
-use crate::laws::LawSpec;
-use crate::laws::testkit::{all_laws, lookup_parts, realistic_hardware, thesis_vehicle};
+use crate::laws::testkit::{all_laws, realistic_hardware, thesis_vehicle};
 use crate::laws::{DamperRange, LqrWeights};
 use crate::plant::Command;
 use crate::pneumatic::plant::testkit::{thesis_car, thesis_flow};
 use crate::scenario::tests::scenario;
-use crate::scenario::{Classify, Model};
-use crate::vehicles::axle_lookup::{AxleDesigns, AxleLookup};
-use crate::vehicles::car_plant::testkit::QuarterCorner;
-use crate::vehicles::car_plant::testkit::{full_tracks, half_tracks};
-use crate::vehicles::car_plant::{CarPlant, CornerModel};
-use crate::vehicles::corners::{self, CornerLaws, plant_for};
+use crate::scenario::{Classify, Control, Model};
 use crate::vehicles::fullcar::FullCar;
 use crate::vehicles::halfcar::HalfCar;
-use crate::vehicles::preview::{PreviewLaws, RearLqr};
-use crate::vehicles::track::{Coherence, Track};
+use crate::vehicles::preview::RearLqr;
+use crate::vehicles::track::Coherence;
 
 /// Road length \[s\] and step \[s\].
 const SECONDS: f64 = 40.0;
@@ -87,6 +78,8 @@ const EXPECTED_REFUSALS: &[(&str, &str, &str)] = &[
     ("full_car", "clipped_lqr", "once"),
     ("quarter_car", "preview", "once"),
     ("quarter_car", "rear_lqr", "once"),
+    ("pneumatic_quarter_car", "preview", "once"),
+    ("pneumatic_quarter_car", "rear_lqr", "once"),
 ];
 
 /// What a run reports about itself.
@@ -107,12 +100,12 @@ struct Ran {
 /// law), over the matrix's road, and what the run says of itself.
 fn through_scenario(
     model: Model,
-    spec: &LawSpec,
+    control: Control,
     hw: &Hardware,
     classify: Classify,
 ) -> Result<Ran, String> {
     let corners = model.corners();
-    let s = scenario(model, *spec, classify, *hw, SECONDS);
+    let s = scenario(model, control, classify, *hw, SECONDS);
     let (mut samples, mut finite) = (0, true);
     let mut changes = vec![0; corners];
     let mut last: Option<Vec<Command>> = None;
@@ -161,90 +154,11 @@ fn changed(a: &Command, b: &Command) -> bool {
     }
 }
 
-/// Runs `laws` on `car` through the corner loop and records what the run
-/// says of itself ([`Ran`]), `names` the law of each corner.
-fn observe<M, L, const N: usize, const NS: usize, const C: usize>(
-    car: M,
-    tracks: [&Track; C],
-    laws: &mut L,
-    hw: &Hardware,
-    names: Vec<&'static str>,
-) -> Result<Ran, ModelError>
-where
-    M: CornerModel<N, C> + Copy,
-    L: CornerLaws<C>,
-{
-    let mut plant: CarPlant<M, N, NS, C> = plant_for(car, laws, DT)?;
-    let (mut samples, mut finite) = (0, true);
-    let mut changes = vec![0; C];
-    let mut last: Option<[Command; C]> = None;
-    corners::run(&mut plant, tracks, laws, hw, |_, s, u| {
-        samples += 1;
-        finite &= s.acc.iter().chain(&s.x).all(|x| x.is_finite());
-        if let Some(l) = last {
-            for c in 0..C {
-                changes[c] += usize::from(l[c] != u[c]);
-            }
-        }
-        last = Some(*u);
-    })?;
-    Ok(Ran {
-        model: M::NAME,
-        laws: names,
-        changes,
-        samples,
-        finite,
-    })
-}
-
-/// The preview law ([`crate::vehicles::preview::PreviewLaws`], with and
-/// without its feedforward) on a car; on the quarter car (a one-corner
-/// model) it is refused: no corner runs behind another.
-fn preview<M, const N: usize, const NS: usize, const C: usize>(
-    car: M,
-    tracks: [&Track; C],
-    hw: &Hardware,
-    with_preview: bool,
-    speeds: &[f64],
-) -> Result<Ran, String>
-where
-    M: CornerModel<N, C> + Copy,
-{
-    let err = |e: ModelError| e.to_string();
-    let x = car.corner_x();
-    let rear = (0..C).find(|&c| x[c] < x[0]).unwrap_or(0);
-    let (front_parts, rear_parts) = (
-        lookup_parts(&car.corner_vehicle(0).map_err(err)?),
-        lookup_parts(&car.corner_vehicle(rear).map_err(err)?),
-    );
-    let lookup = AxleLookup {
-        settings: front_parts.settings,
-        front: front_parts.thresholds,
-        rear: rear_parts.thresholds,
-        designs: AxleDesigns {
-            front: front_parts.designs,
-            rear: rear_parts.designs,
-        },
-    };
-    let law = RearLqr {
-        weights: LqrWeights::diagonal(1.0, 1e5, 0.0, 1e-6),
-        range: DamperRange::new(DAMPER[0], DAMPER[1]).map_err(err)?,
-        preview: with_preview,
-        preview_points: 8,
-    };
-    let mut laws = PreviewLaws::new(&car, &lookup, &law, tracks, speeds).map_err(err)?;
-    let name = if with_preview { "preview" } else { "rear_lqr" };
-    observe::<M, _, N, NS, C>(car, tracks, &mut laws, hw, vec![name; C]).map_err(err)
-}
-
 #[test]
 fn every_law_runs_on_every_model() {
     let half = HalfCar::suv();
-    let (hf, hr) = half_tracks(SECONDS, DT, half.wheelbase(), 7);
     let full = FullCar::suv();
-    let ft = full_tracks(SECONDS, DT, &full, 7);
-    let speeds = vec![72.0 / 3.6; 4];
-    let steps = hf.steps();
+    let steps = (SECONDS / DT).round() as usize;
     let mut refused = vec![];
     let mut ran = 0;
     for (hw_name, hw) in [
@@ -286,17 +200,18 @@ fn every_law_runs_on_every_model() {
         for spec in all_laws(DAMPER) {
             let law = spec.law_name();
             let v = thesis_vehicle();
+            let law_of = Control::Law(spec);
             let pneumatic = Model::Pneumatic(thesis_car(v, thesis_flow()));
             let mut cases: Vec<(&str, &str, Result<Ran, String>)> = vec![
                 (
                     "quarter_car",
                     "-",
-                    through_scenario(Model::Quarter(v), &spec, &hw, Classify::PerCorner),
+                    through_scenario(Model::Quarter(v), law_of, &hw, Classify::PerCorner),
                 ),
                 (
                     "pneumatic_quarter_car",
                     "-",
-                    through_scenario(pneumatic, &spec, &hw, Classify::PerCorner),
+                    through_scenario(pneumatic, law_of, &hw, Classify::PerCorner),
                 ),
             ];
             for (cl, name) in [
@@ -306,33 +221,32 @@ fn every_law_runs_on_every_model() {
                 cases.push((
                     "half_car",
                     name,
-                    through_scenario(Model::Half(half), &spec, &hw, cl),
+                    through_scenario(Model::Half(half), law_of, &hw, cl),
                 ));
                 cases.push((
                     "full_car",
                     name,
-                    through_scenario(Model::Full(full, COHERENCE), &spec, &hw, cl),
+                    through_scenario(Model::Full(full, COHERENCE), law_of, &hw, cl),
                 ));
             }
             if law == "passive" {
                 // The preview law and its no-preview twin, once per hardware.
-                for (name, with) in [("preview", true), ("rear_lqr", false)] {
-                    let quarter = QuarterCorner(thesis_vehicle());
-                    let t = [&ft[0], &ft[1], &ft[2], &ft[3]];
-                    for (model, result) in [
-                        (
-                            "quarter_car",
-                            preview::<_, 2, 4, 1>(quarter, [&hf], &hw, with, &speeds),
-                        ),
-                        (
-                            "half_car",
-                            preview::<_, 4, 8, 2>(half, [&hf, &hr], &hw, with, &speeds),
-                        ),
-                        (
-                            "full_car",
-                            preview::<_, 7, 14, 4>(full, t, &hw, with, &speeds),
-                        ),
+                for with in [true, false] {
+                    let rear = Control::RearLqr(RearLqr {
+                        weights: LqrWeights::diagonal(1.0, 1e5, 0.0, 1e-6),
+                        range: DamperRange::new(DAMPER[0], DAMPER[1]).unwrap(),
+                        preview: with,
+                        preview_points: 8,
+                    });
+                    let name = rear.name();
+                    let pneumatic = Model::Pneumatic(thesis_car(v, thesis_flow()));
+                    for (model, m) in [
+                        ("quarter_car", Model::Quarter(v)),
+                        ("pneumatic_quarter_car", pneumatic),
+                        ("half_car", Model::Half(half)),
+                        ("full_car", Model::Full(full, COHERENCE)),
                     ] {
+                        let result = through_scenario(m, rear, &hw, Classify::Once);
                         check(model, name, "once", result, &mut refused, &mut ran);
                     }
                 }

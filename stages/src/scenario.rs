@@ -9,6 +9,11 @@
 //! | [`Model::Half`] | [`crate::vehicles::car_plant::HalfCarPlant`] | front, rear a wheelbase later | per corner or classified once ([`Classify`]) |
 //! | [`Model::Full`] | [`crate::vehicles::car_plant::FullCarPlant`] | left and right with a coherence, rear a wheelbase later | per corner or classified once |
 //!
+//! On the cars the rear laws ([`Control::RearLqr`]: the lookup table on the
+//! front axle, the rear dampers by the clipped LQR with or without the
+//! front road as preview) run too; the quarter cars refuse them, naming the
+//! law and the model.
+//!
 //! The road is the course's ISO 8608 synthesis ([`crate::road::synthesize`])
 //! for the scenario's band and seed: the left (front) track of a car is the
 //! quarter car's profile of the same seed, so the models of one scenario
@@ -33,11 +38,12 @@ use crate::laws::{AnyLaw, Law, LawSpec, LookupParts};
 use crate::plant::{Command, QuarterCarPlant, QuarterSignals};
 use crate::pneumatic::{PneumaticCar, PneumaticError, PneumaticPlant};
 use crate::road::{Band, Course, synthesize};
-use crate::vehicles::axle_lookup::distances;
+use crate::vehicles::axle_lookup::{AxleDesigns, AxleLookup, distances};
 use crate::vehicles::car_plant::{CarPlant, CornerModel};
-use crate::vehicles::corners::{self, CarLaws, car_laws, plant_for};
+use crate::vehicles::corners::{self, CarLaws, CornerLaws, car_laws, plant_for};
 use crate::vehicles::fullcar::FullCar;
 use crate::vehicles::halfcar::{self, HalfCar};
+use crate::vehicles::preview::{PreviewLaws, RearLqr};
 use crate::vehicles::track::{Coherence, Track, segment_speeds, synthesize_pair};
 
 pub use crate::vehicles::corners::Classify;
@@ -91,13 +97,37 @@ pub struct Road {
     pub seed: u64,
 }
 
+/// What controls a scenario's dampers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Control {
+    /// A quarter-car law on every corner (built for each corner's quarter
+    /// car; on a car per corner or the lookup table classified once).
+    Law(LawSpec),
+    /// The lookup table classified once on the front axle, the rear
+    /// dampers driven by the rear corner's clipped LQR, with or without
+    /// the front road as preview ([`crate::vehicles::preview`]): a car
+    /// with an axle ahead of another; refused on the quarter cars.
+    RearLqr(RearLqr),
+}
+
+impl Control {
+    /// The name of the law, as the tables write it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Control::Law(l) => l.law_name(),
+            Control::RearLqr(r) if r.preview => "preview",
+            Control::RearLqr(_) => "rear_lqr",
+        }
+    }
+}
+
 /// One run: model, law, hardware and road (module doc).
 #[derive(Debug, Clone)]
 pub struct Scenario {
     /// The vehicle.
     pub model: Model,
-    /// The law on every corner.
-    pub law: LawSpec,
+    /// The law of the dampers.
+    pub control: Control,
     /// The lookup-table inputs: one per corner, or one for every corner
     /// (empty when the law needs none).
     pub lookup: Vec<LookupParts>,
@@ -164,10 +194,29 @@ impl Scenario {
             .into());
         }
         let r = &self.road;
+        let spec = match (&self.control, &self.model) {
+            (Control::Law(spec), _) => Some(spec),
+            (Control::RearLqr(_), Model::Quarter(_) | Model::Pneumatic(_)) => {
+                return Err(ModelError {
+                    quantity: "corners behind another corner",
+                    symbol: "preview",
+                    value: 0.0,
+                    unit: "",
+                    allowed: format!(
+                        "at least one: the rear law {} needs an axle ahead, which the {} lacks",
+                        self.control.name(),
+                        self.model.name()
+                    ),
+                }
+                .into());
+            }
+            (Control::RearLqr(_), _) => None,
+        };
         match &self.model {
             Model::Quarter(v) => {
                 let p = synthesize(&r.course, r.dt, r.band, r.seed)?;
-                let mut law = self.law.build(v, self.parts(0))?;
+                let spec = spec.unwrap_or_else(|| unreachable!("refused above"));
+                let mut law = spec.build(v, self.parts(0))?;
                 let name = law.name();
                 let mut plant = QuarterCarPlant::new(*v, &law.designs(), p.dt)?;
                 run_any(&mut plant, &p, &mut law, &self.hardware, |n, s| {
@@ -177,7 +226,8 @@ impl Scenario {
             }
             Model::Pneumatic(car) => {
                 let p = synthesize(&r.course, r.dt, r.band, r.seed)?;
-                let mut law = self.law.build(&car.vehicle, self.parts(0))?;
+                let spec = spec.unwrap_or_else(|| unreachable!("refused above"));
+                let mut law = spec.build(&car.vehicle, self.parts(0))?;
                 let name = law.name();
                 let mut plant = PneumaticPlant::new(car, &law.designs(), p.dt)?;
                 run_any(&mut plant, &p, &mut law, &self.hardware, |n, s| {
@@ -218,19 +268,70 @@ impl Scenario {
                     .unwrap_or_else(|| unreachable!("checked in run"))
             })),
         };
-        let distance = (self.classify == Classify::Once)
-            .then(|| distances(tracks[0], &segment_speeds(&self.road.course)));
-        let mut laws = car_laws(&car, &self.law, parts.as_ref(), self.classify, distance)?;
-        let names = match &laws {
-            CarLaws::PerCorner(l) => l.0.iter().map(AnyLaw::name).collect(),
-            CarLaws::Once(_) => vec!["lookup_table"; C],
-        };
-        let mut plant: CarPlant<M, N, NS, C> = plant_for(car, &laws, self.road.dt)?;
+        let speeds = segment_speeds(&self.road.course);
+        match self.control {
+            Control::Law(spec) => {
+                let distance =
+                    (self.classify == Classify::Once).then(|| distances(tracks[0], &speeds));
+                let mut laws = car_laws(&car, &spec, parts.as_ref(), self.classify, distance)?;
+                let names = match &laws {
+                    CarLaws::PerCorner(l) => l.0.iter().map(AnyLaw::name).collect(),
+                    CarLaws::Once(_) => vec!["lookup_table"; C],
+                };
+                self.car_run::<M, _, N, NS, C>(car, tracks, &mut laws, names, observe)
+            }
+            Control::RearLqr(rear) => {
+                let x = car.corner_x();
+                let back = (0..C).find(|&c| x[c] < x[0]).unwrap_or(0);
+                let (Some(front), Some(behind)) = (self.parts(0), self.parts(back)) else {
+                    return Err(ModelError {
+                        quantity: "lookup-table inputs",
+                        symbol: "lookup",
+                        value: 0.0,
+                        unit: "",
+                        allowed: format!(
+                            "the front and rear axle's for the rear law {}",
+                            self.control.name()
+                        ),
+                    }
+                    .into());
+                };
+                let lookup = AxleLookup {
+                    settings: front.settings,
+                    front: front.thresholds,
+                    rear: behind.thresholds,
+                    designs: AxleDesigns {
+                        front: front.designs,
+                        rear: behind.designs,
+                    },
+                };
+                let mut laws = PreviewLaws::new(&car, &lookup, &rear, tracks, &speeds)?;
+                let names = vec![self.control.name(); C];
+                self.car_run::<M, _, N, NS, C>(car, tracks, &mut laws, names, observe)
+            }
+        }
+    }
+
+    /// `laws` on `car` through the one loop, each sample handed on as
+    /// the corners' views.
+    fn car_run<M, L, const N: usize, const NS: usize, const C: usize>(
+        &self,
+        car: M,
+        tracks: [&Track; C],
+        laws: &mut L,
+        names: Vec<&'static str>,
+        observe: &mut impl FnMut(usize, &[QuarterSignals], &[Command]),
+    ) -> Result<Ran, ScenarioError>
+    where
+        M: CornerModel<N, C> + Copy,
+        L: CornerLaws<C>,
+    {
+        let mut plant: CarPlant<M, N, NS, C> = plant_for(car, laws, self.road.dt)?;
         // The corner views need the plant's geometry only, not its
         // discretisations: a copy serves them while the loop owns the plant.
         let view = plant.clone();
         let mut samples = 0;
-        corners::run(&mut plant, tracks, &mut laws, &self.hardware, |n, s, u| {
+        corners::run(&mut plant, tracks, laws, &self.hardware, |n, s, u| {
             let q: [QuarterSignals; C] = std::array::from_fn(|c| view.corner(s, c));
             observe(n, &q, u);
             samples += 1;
@@ -259,7 +360,7 @@ pub(crate) mod tests {
     /// quarter car, over the test course of `seconds` (seed 7, 1 kHz).
     pub(crate) fn scenario(
         model: Model,
-        law: LawSpec,
+        control: Control,
         classify: Classify,
         hardware: Hardware,
         seconds: f64,
@@ -276,7 +377,7 @@ pub(crate) mod tests {
             .unwrap();
         Scenario {
             model,
-            law,
+            control,
             lookup,
             classify,
             hardware,
@@ -297,7 +398,7 @@ pub(crate) mod tests {
         let v = thesis_vehicle();
         let s = scenario(
             Model::Quarter(v),
-            LawSpec::LookupTable,
+            Control::Law(LawSpec::LookupTable),
             Classify::PerCorner,
             realistic_hardware(),
             20.0,
