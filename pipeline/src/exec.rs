@@ -159,6 +159,83 @@ pub struct Workspace {
     pub lake: Lake,
     /// Claims under it.
     pub claims: Claims,
+    /// Input tables this process has decoded and verified.
+    inputs: InputCache,
+}
+
+/// Largest total size of the decoded input tables a process keeps for
+/// the nodes that read them after the first \[bytes\] (an estimate: 8
+/// bytes a cell).
+const INPUT_CACHE_BYTES: usize = 256 << 20;
+
+/// The input tables this process has read from the lake, decoded and
+/// checked against their content hash, kept for the next node that reads
+/// them: an input read by many nodes (a thesis road, read by the run of
+/// every mass) is then decoded and verified once per run, not once per
+/// reader. A node's file is content-addressed (its key fixes its values),
+/// so an entry never goes stale; the least recently read go first past
+/// [`INPUT_CACHE_BYTES`].
+struct InputCache {
+    inner: Mutex<InputCacheInner>,
+    /// [`INPUT_CACHE_BYTES`], smaller in tests.
+    budget: usize,
+}
+
+impl Default for InputCache {
+    fn default() -> Self {
+        Self {
+            inner: Mutex::default(),
+            budget: INPUT_CACHE_BYTES,
+        }
+    }
+}
+
+#[derive(Default)]
+struct InputCacheInner {
+    tables: BTreeMap<String, (Table, usize, u64)>,
+    bytes: usize,
+    clock: u64,
+}
+
+impl InputCache {
+    fn get(&self, key: &str) -> Option<Table> {
+        let mut c = self.inner.lock().ok()?;
+        c.clock += 1;
+        let now = c.clock;
+        c.tables.get_mut(key).map(|(t, _, used)| {
+            *used = now;
+            t.clone()
+        })
+    }
+
+    fn put(&self, key: &str, table: &Table) {
+        let size = table.num_rows() * table.columns().len() * 8;
+        if size > self.budget / 4 {
+            return;
+        }
+        let Ok(mut c) = self.inner.lock() else {
+            return;
+        };
+        while c.bytes + size > self.budget {
+            let Some(oldest) = c
+                .tables
+                .iter()
+                .min_by_key(|(_, (_, _, used))| *used)
+                .map(|(k, _)| k.clone())
+            else {
+                break;
+            };
+            if let Some((_, b, _)) = c.tables.remove(&oldest) {
+                c.bytes -= b;
+            }
+        }
+        c.clock += 1;
+        let now = c.clock;
+        if let Some((_, b, _)) = c.tables.insert(key.to_string(), (table.clone(), size, now)) {
+            c.bytes -= b;
+        }
+        c.bytes += size;
+    }
 }
 
 impl Workspace {
@@ -169,6 +246,7 @@ impl Workspace {
             lake: Lake::new(data.clone()),
             claims: Claims::new(&data),
             data,
+            inputs: InputCache::default(),
         }
     }
     /// `data/experiments/<name>`.
@@ -972,6 +1050,10 @@ fn run_node(
         let mut inputs: Vec<(String, Table)> = Vec::with_capacity(n.inputs.len());
         for (role, j) in &n.inputs {
             let m = &dag.nodes[*j];
+            if let Some(t) = ws.inputs.get(&m.key) {
+                inputs.push((role.clone(), t));
+                continue;
+            }
             let t = match ws.lake.read(m.stage.name, &m.key) {
                 Ok((t, _)) => t,
                 // A file whose footer looked fine but whose data does not
@@ -982,6 +1064,7 @@ fn run_node(
                 }
                 Err(e) => return Err(e.into()),
             };
+            ws.inputs.put(&m.key, &t);
             inputs.push((role.clone(), t));
         }
         let sides = input_sides(ws, dag, n)?;
@@ -1286,6 +1369,36 @@ pub fn gc(ws: &Workspace, dry_run: bool) -> Result<GcReport, ExecError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The input cache hands back what it was given, keeps within its
+    /// budget by dropping the least recently read table first, and keeps
+    /// no table larger than a quarter of it.
+    #[test]
+    fn input_cache_keeps_the_recently_read_within_its_budget() {
+        let table = |v: f64| {
+            Table::builder()
+                .with_f64("x", vec![v; 100])
+                .build()
+                .unwrap()
+        };
+        let cache = InputCache {
+            inner: Mutex::default(),
+            budget: 4 * 800,
+        };
+        for (k, v) in [("a", 1.0), ("b", 2.0), ("c", 3.0), ("d", 4.0)] {
+            cache.put(k, &table(v));
+        }
+        assert_eq!(cache.get("a"), Some(table(1.0)));
+        cache.put("e", &table(5.0));
+        assert_eq!(cache.get("b"), None, "the least recently read goes first");
+        for (k, v) in [("a", 1.0), ("c", 3.0), ("d", 4.0), ("e", 5.0)] {
+            assert_eq!(cache.get(k), Some(table(v)), "{k}");
+        }
+        let big = Table::builder().with_f64("x", vec![0.0; 200]).build().unwrap();
+        cache.put("big", &big);
+        assert_eq!(cache.get("big"), None, "over a quarter of the budget");
+        assert!(cache.inner.lock().unwrap().bytes <= 4 * 800);
+    }
 
     /// A stage that asks for side outputs gets those of its inputs whose
     /// names end as asked, per input and by name; temporaries, Parquet
