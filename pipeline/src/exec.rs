@@ -1394,7 +1394,10 @@ mod tests {
         for (k, v) in [("a", 1.0), ("c", 3.0), ("d", 4.0), ("e", 5.0)] {
             assert_eq!(cache.get(k), Some(table(v)), "{k}");
         }
-        let big = Table::builder().with_f64("x", vec![0.0; 200]).build().unwrap();
+        let big = Table::builder()
+            .with_f64("x", vec![0.0; 200])
+            .build()
+            .unwrap();
         cache.put("big", &big);
         assert_eq!(cache.get("big"), None, "over a quarter of the budget");
         assert!(cache.inner.lock().unwrap().bytes <= 4 * 800);

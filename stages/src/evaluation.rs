@@ -412,20 +412,26 @@ mod tests {
         assert_eq!((ps[2].start, ps[2].end), (0, 3000));
     }
 
+    /// A road of two stretches `(s0 [m³], speed [km/h], duration [s])`
+    /// at 1 kHz from `seed`, and the thesis car (504.5 kg).
+    fn two_stretches(stretches: [(f64, f64, f64); 2], seed: u64) -> (Profile, Vehicle) {
+        use crate::road::{Band, Course, Segment, synthesize};
+        let course = Course {
+            segments: stretches
+                .iter()
+                .map(|&(s0, v, d)| Segment::new(s0, v, d).unwrap())
+                .collect(),
+        };
+        let p = synthesize(&course, 1e-3, Band::THESIS, seed).unwrap();
+        (p, Vehicle::new(504.5, 45.45, 170e3).unwrap())
+    }
+
     /// The whole-course RMS is the root of the sample-weighted mean of the
     /// segments' mean squares (to rounding): a consistency check of the
     /// part cuts on a real run.
     #[test]
     fn whole_is_the_weighted_mean_square_of_segments() {
-        use crate::road::{Band, Course, Segment, synthesize};
-        let course = Course {
-            segments: vec![
-                Segment::new(16e-6, 100.0, 3.0).unwrap(),
-                Segment::new(64e-6, 60.0, 2.0).unwrap(),
-            ],
-        };
-        let p = synthesize(&course, 1e-3, Band::THESIS, 4).unwrap();
-        let v = Vehicle::new(504.5, 45.45, 170e3).unwrap();
+        let (p, v) = two_stretches([(16e-6, 100.0, 3.0), (64e-6, 60.0, 2.0)], 4);
         let h = passive_history(&v, &p, Suspension::new(26400.0, 3000.0).unwrap()).unwrap();
         let ps = parts(&p);
         let m = part_metrics(&h, &ps);
@@ -459,15 +465,7 @@ mod tests {
     #[test]
     fn observed_pair_is_the_recorded_pair() {
         use crate::laws::testkit::{switching_designs, switching_thresholds};
-        use crate::road::{Band, Course, Segment, synthesize};
-        let course = Course {
-            segments: vec![
-                Segment::new(256e-6, 100.0, 25.0).unwrap(),
-                Segment::new(16e-6, 100.0, 25.0).unwrap(),
-            ],
-        };
-        let p = synthesize(&course, 1e-3, Band::THESIS, 3).unwrap();
-        let v = Vehicle::new(504.5, 45.45, 170e3).unwrap();
+        let (p, v) = two_stretches([(256e-6, 100.0, 25.0), (16e-6, 100.0, 25.0)], 3);
         let semi = SemiActive {
             lookup: LookupSettings::default(),
             thresholds: switching_thresholds(),

@@ -43,7 +43,7 @@ use crate::vehicles::car_plant::{CarPlant, CornerModel};
 use crate::vehicles::corners::{self, CarLaws, CornerLaws, car_laws, plant_for};
 use crate::vehicles::fullcar::FullCar;
 use crate::vehicles::halfcar::{self, HalfCar};
-use crate::vehicles::preview::{PreviewLaws, RearLqr};
+use crate::vehicles::preview::{PreviewLaws, RearLqr, no_axle_ahead};
 use crate::vehicles::track::{Coherence, Track, segment_speeds, synthesize_pair};
 
 pub use crate::vehicles::corners::Classify;
@@ -197,18 +197,8 @@ impl Scenario {
         let spec = match (&self.control, &self.model) {
             (Control::Law(spec), _) => Some(spec),
             (Control::RearLqr(_), Model::Quarter(_) | Model::Pneumatic(_)) => {
-                return Err(ModelError {
-                    quantity: "corners behind another corner",
-                    symbol: "preview",
-                    value: 0.0,
-                    unit: "",
-                    allowed: format!(
-                        "at least one: the rear law {} needs an axle ahead, which the {} lacks",
-                        self.control.name(),
-                        self.model.name()
-                    ),
-                }
-                .into());
+                let law = format!("the rear law {}", self.control.name());
+                return Err(no_axle_ahead(&law, self.model.name()).into());
             }
             (Control::RearLqr(_), _) => None,
         };

@@ -323,16 +323,7 @@ impl<const C: usize> PreviewLaws<C> {
             wheelbase = x[f] - x[c];
         }
         if rears.is_empty() {
-            return Err(ModelError {
-                quantity: "corners behind another corner",
-                symbol: "preview",
-                value: 0.0,
-                unit: "",
-                allowed: format!(
-                    "at least one: the rear laws (rear_lqr, preview) on the {} need an axle ahead",
-                    M::NAME
-                ),
-            });
+            return Err(no_axle_ahead("the rear laws (rear_lqr, preview)", M::NAME));
         }
         let lut = LookupTable::new(lookup.settings, lookup.front)?;
         Ok(Self {
@@ -413,6 +404,18 @@ impl<const C: usize> CornerLaws<C> for PreviewLaws<C> {
                 c: r.laws[sr].command(x, m.stroke_vel, ff),
             };
         }
+    }
+}
+
+/// The refusal of `what` (a rear law, or the rear laws) on `model`, which
+/// has no corner behind another.
+pub(crate) fn no_axle_ahead(what: &str, model: &str) -> ModelError {
+    ModelError {
+        quantity: "corners behind another corner",
+        symbol: "preview",
+        value: 0.0,
+        unit: "",
+        allowed: format!("at least one for {what}: the {model} has no axle behind another"),
     }
 }
 
