@@ -10,7 +10,7 @@
 use crate::support::*;
 
 /// The viewer the suite tests: the one `make viewerdeps` pins and the SDK
-/// version whose files the recordings are (README, "Viewing recordings").
+/// version whose files the recordings are (README, "What you get": opening a recording).
 const VIEWER_VERSION: &str = "0.36.3";
 
 /// What the judge measured in a screenshot.
