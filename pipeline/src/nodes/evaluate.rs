@@ -1,8 +1,9 @@
 //! `evaluate`: one run of thesis ch. 4 — the passive baseline and the
 //! semi-active car (Appendix C's lookup table over the Table 3-6 designs)
-//! over one road realisation (`stages::evaluation::simulate_pair`), with
-//! RMS metrics per part and the controller's behaviour, in the long
-//! schema. One node per (mass, course, seed). Side output: the controller
+//! over one road realisation, with RMS metrics per part observed as the
+//! pair runs (`stages::evaluation::simulate_pair_metrics`; the record
+//! stage keeps the histories with `simulate_pair`) and the controller's
+//! behaviour, in the long schema. One node per (mass, course, seed). Side output: the controller
 //! state sequence, run-length coded (`states.parquet`).
 
 use super::common::{
