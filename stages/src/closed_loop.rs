@@ -636,7 +636,8 @@ pub struct LawHistory {
 }
 
 impl LawHistory {
-    fn with_capacity(dt: f64, n: usize) -> Self {
+    /// An empty history of step `dt` \[s\] with room for `n` samples.
+    pub fn with_capacity(dt: f64, n: usize) -> Self {
         Self {
             dt,
             sprung_accel: Vec::with_capacity(n),
@@ -651,7 +652,8 @@ impl LawHistory {
         }
     }
 
-    fn push(&mut self, s: &Sample) {
+    /// Appends sample `s`.
+    pub fn push(&mut self, s: &Sample) {
         let o = &s.signals.outputs;
         self.sprung_accel.push(o.sprung_accel);
         self.unsprung_accel.push(o.unsprung_accel);

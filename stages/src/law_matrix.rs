@@ -110,11 +110,11 @@ fn through_scenario(
     let mut changes = vec![0; corners];
     let mut last: Option<Vec<Command>> = None;
     let ran = s
-        .run(|_, q, u| {
-            assert_eq!((q.len(), u.len()), (corners, corners), "corners seen");
+        .run(|_, q| {
+            assert_eq!(q.len(), corners, "corners seen");
             samples += 1;
-            finite &= q.iter().all(|q| {
-                let o = &q.outputs;
+            finite &= q.iter().all(|s| {
+                let (o, q) = (&s.signals.outputs, &s.signals);
                 [
                     o.sprung_accel,
                     o.unsprung_accel,
@@ -126,12 +126,13 @@ fn through_scenario(
                 .iter()
                 .all(|x| x.is_finite())
             });
+            let u: Vec<Command> = q.iter().map(|s| s.applied).collect();
             if let Some(l) = &last {
                 for c in 0..corners {
                     changes[c] += usize::from(changed(&l[c], &u[c]));
                 }
             }
-            last = Some(u.to_vec());
+            last = Some(u);
         })
         .map_err(|e| e.to_string())?;
     Ok(Ran {

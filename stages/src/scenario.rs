@@ -15,13 +15,16 @@
 //! law and the model.
 //!
 //! The road is the course's ISO 8608 synthesis ([`crate::road::synthesize`])
-//! for the scenario's band and seed: the left (front) track of a car is the
-//! quarter car's profile of the same seed, so the models of one scenario
-//! family drive the same road. The rear tracks follow the front ones a
-//! wheelbase later at each segment's speed
-//! ([`crate::vehicles::track::Track::delayed`]); the full car's right track
-//! is drawn with [`Coherence`] across its track width
-//! ([`crate::vehicles::track::synthesize_pair`]).
+//! for the scenario's band and seed ([`Road`]), or a profile given as the
+//! front track ([`GivenRoad`]: the pipeline's `road` node with its events):
+//! the left (front) track of a car is the quarter car's profile of the same
+//! seed, so the models of one scenario family drive the same road. The
+//! rear tracks follow the front ones a wheelbase later at each segment's
+//! speed ([`crate::vehicles::track::Track::delayed`]); the full car's right
+//! track is drawn from the front track's own lines with [`Coherence`]
+//! across its track width ([`crate::vehicles::track::pair_from_profile`]).
+//! A given road that is the synthesis of its seed runs exactly as
+//! [`Road`] (test).
 //!
 //! Each corner's law is built for that corner's quarter car
 //! ([`crate::vehicles::car_plant::CornerModel::corner_vehicle`]), and the
@@ -31,20 +34,22 @@
 //! above the wheel) and the command applied there; [`Ran`] says which
 //! model and which laws ran.
 
-use crate::closed_loop::run_any;
+use crate::closed_loop::{Sample, held_coefficient, run_any};
 use crate::error::ModelError;
 use crate::hardware::Hardware;
 use crate::laws::{AnyLaw, Law, LawSpec, LookupParts};
-use crate::plant::{Command, QuarterCarPlant, QuarterSignals};
+use crate::plant::QuarterCarPlant;
 use crate::pneumatic::{PneumaticCar, PneumaticError, PneumaticPlant};
-use crate::road::{Band, Course, synthesize};
+use crate::road::{Band, Course, Profile, synthesize};
+use crate::vehicle::{Suspension, Vehicle};
 use crate::vehicles::axle_lookup::{AxleDesigns, AxleLookup, distances};
 use crate::vehicles::car_plant::{CarPlant, CornerModel};
 use crate::vehicles::corners::{self, CarLaws, CornerLaws, car_laws, plant_for};
 use crate::vehicles::fullcar::FullCar;
-use crate::vehicles::halfcar::{self, HalfCar};
+use crate::vehicles::halfcar::HalfCar;
 use crate::vehicles::preview::{PreviewLaws, RearLqr, no_axle_ahead};
-use crate::vehicles::track::{Coherence, Track, segment_speeds, synthesize_pair};
+use crate::vehicles::track::{Coherence, Track, pair_from_profile, segment_speeds};
+use std::borrow::Cow;
 
 pub use crate::vehicles::corners::Classify;
 
@@ -73,6 +78,17 @@ impl Model {
         }
     }
 
+    /// The quarter car corner `c`'s law is designed for (the model's own
+    /// on a quarter car; [`CornerModel::corner_vehicle`] on a car).
+    pub fn corner_vehicle(&self, c: usize) -> Result<Vehicle, ModelError> {
+        match self {
+            Model::Quarter(v) => Ok(*v),
+            Model::Pneumatic(car) => Ok(car.vehicle),
+            Model::Half(car) => car.corner_vehicle(c),
+            Model::Full(car, _) => car.corner_vehicle(c),
+        }
+    }
+
     /// The number of controlled corners (dampers).
     pub fn corners(&self) -> usize {
         match self {
@@ -83,7 +99,7 @@ impl Model {
     }
 }
 
-/// The road of a scenario: a course synthesized at step `dt` \[s\] in
+/// The road of a scenario synthesized: a course at step `dt` \[s\] in
 /// `band` from `seed` (module doc).
 #[derive(Debug, Clone)]
 pub struct Road {
@@ -95,6 +111,73 @@ pub struct Road {
     pub band: Band,
     /// Road seed.
     pub seed: u64,
+}
+
+/// A road given as its (left) front track: the profile a caller rendered
+/// (the pipeline's `road` node, events laid on), the speed of each of its
+/// segments \[m/s\] and the seed its lines were drawn from. The rear
+/// tracks follow a wheelbase later at those speeds; the full car's right
+/// track is drawn from the profile's own lines with the scenario's
+/// coherence and `seed` ([`crate::vehicles::track::pair_from_profile`]),
+/// so a given profile that is the synthesis of `seed` makes the same car
+/// run as [`Road`] does.
+#[derive(Debug, Clone)]
+pub struct GivenRoad {
+    /// The front (left) track.
+    pub profile: Profile,
+    /// Speed of each segment \[m/s\].
+    pub speeds: Vec<f64>,
+    /// The seed of the profile's lines.
+    pub seed: u64,
+}
+
+/// Where a scenario's road comes from.
+#[derive(Debug, Clone)]
+pub enum Roads {
+    /// Synthesized from the course ([`Road`]).
+    Synthesized(Road),
+    /// Given as the front track ([`GivenRoad`]).
+    Given(GivenRoad),
+}
+
+impl From<Road> for Roads {
+    fn from(r: Road) -> Self {
+        Roads::Synthesized(r)
+    }
+}
+
+impl Roads {
+    /// The front (left) track's profile.
+    fn front(&self) -> Result<Cow<'_, Profile>, ModelError> {
+        Ok(match self {
+            Roads::Synthesized(r) => Cow::Owned(synthesize(&r.course, r.dt, r.band, r.seed)?),
+            Roads::Given(g) => Cow::Borrowed(&g.profile),
+        })
+    }
+
+    /// Each segment's speed \[m/s\].
+    fn speeds(&self) -> Vec<f64> {
+        match self {
+            Roads::Synthesized(r) => segment_speeds(&r.course),
+            Roads::Given(g) => g.speeds.clone(),
+        }
+    }
+
+    /// The road seed.
+    fn seed(&self) -> u64 {
+        match self {
+            Roads::Synthesized(r) => r.seed,
+            Roads::Given(g) => g.seed,
+        }
+    }
+
+    /// The simulation step \[s\].
+    pub fn dt(&self) -> f64 {
+        match self {
+            Roads::Synthesized(r) => r.dt,
+            Roads::Given(g) => g.profile.dt,
+        }
+    }
 }
 
 /// What controls a scenario's dampers.
@@ -137,7 +220,7 @@ pub struct Scenario {
     /// Sensors, control rate and damper.
     pub hardware: Hardware,
     /// The road.
-    pub road: Road,
+    pub road: Roads,
 }
 
 /// What a run says of itself.
@@ -149,9 +232,18 @@ pub struct Ran {
     /// The law of each corner (the built law's name, `lookup_table` for
     /// the corners of a table classified once).
     pub laws: Vec<&'static str>,
+    /// The name of each corner (`front`, `rear`; the full car's wheels;
+    /// [`QUARTER_CORNER`] on a quarter car).
+    pub corners: Vec<&'static str>,
+    /// Each corner's designs, as its plant holds them: the index of a
+    /// [`Command`] names one of them.
+    pub designs: Vec<Vec<Suspension>>,
     /// Samples run.
     pub samples: usize,
 }
+
+/// The one corner of a quarter car, as the tables name it.
+pub const QUARTER_CORNER: &str = "wheel";
 
 /// Why a scenario could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -176,12 +268,10 @@ impl Scenario {
 
     /// Builds the plant and the laws, runs them on the one loop
     /// ([`crate::closed_loop`]) and hands every sample `n` to
-    /// `observe(n, corners, applied)`: each corner's signals and the
-    /// command applied over the step from `n`.
-    pub fn run(
-        &self,
-        mut observe: impl FnMut(usize, &[QuarterSignals], &[Command]),
-    ) -> Result<Ran, ScenarioError> {
+    /// `observe(n, corners)`: each corner's [`Sample`] (its quarter-car
+    /// signals, the command applied over the step from `n`, the damper
+    /// coefficient and the stiffness over that step).
+    pub fn run(&self, mut observe: impl FnMut(usize, &[Sample])) -> Result<Ran, ScenarioError> {
         let n = self.model.corners();
         if self.lookup.len() > 1 && self.lookup.len() != n {
             return Err(ModelError {
@@ -204,36 +294,37 @@ impl Scenario {
         };
         match &self.model {
             Model::Quarter(v) => {
-                let p = synthesize(&r.course, r.dt, r.band, r.seed)?;
+                let p = r.front()?;
                 let spec = spec.unwrap_or_else(|| unreachable!("refused above"));
                 let mut law = spec.build(v, self.parts(0))?;
-                let name = law.name();
-                let mut plant = QuarterCarPlant::new(*v, &law.designs(), p.dt)?;
+                let (name, designs) = (law.name(), law.designs());
+                let mut plant = QuarterCarPlant::new(*v, &designs, p.dt)?;
                 run_any(&mut plant, &p, &mut law, &self.hardware, |n, s| {
-                    observe(n, &[s.signals], &[s.applied])
+                    observe(n, std::slice::from_ref(s))
                 })?;
-                Ok(Ran::new("quarter_car", vec![name], p.steps()))
+                Ok(Ran::one("quarter_car", name, designs, p.steps()))
             }
             Model::Pneumatic(car) => {
-                let p = synthesize(&r.course, r.dt, r.band, r.seed)?;
+                let p = r.front()?;
                 let spec = spec.unwrap_or_else(|| unreachable!("refused above"));
                 let mut law = spec.build(&car.vehicle, self.parts(0))?;
-                let name = law.name();
-                let mut plant = PneumaticPlant::new(car, &law.designs(), p.dt)?;
+                let (name, designs) = (law.name(), law.designs());
+                let mut plant = PneumaticPlant::new(car, &designs, p.dt)?;
                 run_any(&mut plant, &p, &mut law, &self.hardware, |n, s| {
-                    observe(n, &[s.signals], &[s.applied])
+                    observe(n, std::slice::from_ref(s))
                 })?;
-                Ok(Ran::new("pneumatic_quarter_car", vec![name], p.steps()))
+                Ok(Ran::one("pneumatic_quarter_car", name, designs, p.steps()))
             }
             Model::Half(car) => {
-                let (front, rear) =
-                    halfcar::tracks(&r.course, r.dt, r.band, r.seed, car.wheelbase())?;
+                let p = r.front()?;
+                let front = Track::from_profile(&p);
+                let rear = front.delayed(&r.speeds(), car.wheelbase())?;
                 self.car::<HalfCar, 4, 8, 2>(*car, [&front, &rear], &mut observe)
             }
             Model::Full(car, coherence) => {
-                let p = car.params();
-                let front = synthesize_pair(&r.course, r.dt, r.band, r.seed, *coherence, p.track)?;
-                let rear = front.delayed(&segment_speeds(&r.course), p.wheelbase)?;
+                let (p, speeds, left) = (car.params(), r.speeds(), r.front()?);
+                let front = pair_from_profile(&left, &speeds, r.seed(), *coherence, p.track)?;
+                let rear = front.delayed(&speeds, p.wheelbase)?;
                 self.car::<FullCar, 7, 14, 4>(
                     *car,
                     [&front.left, &front.right, &rear.left, &rear.right],
@@ -248,7 +339,7 @@ impl Scenario {
         &self,
         car: M,
         tracks: [&Track; C],
-        observe: &mut impl FnMut(usize, &[QuarterSignals], &[Command]),
+        observe: &mut impl FnMut(usize, &[Sample]),
     ) -> Result<Ran, ScenarioError> {
         let parts: Option<[LookupParts; C]> = match self.lookup.len() {
             0 => None,
@@ -258,7 +349,7 @@ impl Scenario {
                     .unwrap_or_else(|| unreachable!("checked in run"))
             })),
         };
-        let speeds = segment_speeds(&self.road.course);
+        let speeds = self.road.speeds();
         match self.control {
             Control::Law(spec) => {
                 let distance =
@@ -310,31 +401,57 @@ impl Scenario {
         tracks: [&Track; C],
         laws: &mut L,
         names: Vec<&'static str>,
-        observe: &mut impl FnMut(usize, &[QuarterSignals], &[Command]),
+        observe: &mut impl FnMut(usize, &[Sample]),
     ) -> Result<Ran, ScenarioError>
     where
         M: CornerModel<N, C> + Copy,
         L: CornerLaws<C>,
     {
-        let mut plant: CarPlant<M, N, NS, C> = plant_for(car, laws, self.road.dt)?;
+        let mut plant: CarPlant<M, N, NS, C> = plant_for(car, laws, self.road.dt())?;
         // The corner views need the plant's geometry only, not its
         // discretisations: a copy serves them while the loop owns the plant.
         let view = plant.clone();
+        let designs = (0..C)
+            .map(|c| (0..view.designs(c)).map(|i| view.design(c, i)).collect())
+            .collect();
         let mut samples = 0;
         corners::run(&mut plant, tracks, laws, &self.hardware, |n, s, u| {
-            let q: [QuarterSignals; C] = std::array::from_fn(|c| view.corner(s, c));
-            observe(n, &q, u);
+            let q: [Sample; C] = std::array::from_fn(|c| {
+                let applied = u[c];
+                Sample {
+                    signals: view.corner(s, c),
+                    applied,
+                    // A car holds its designs' stiffnesses only (a law
+                    // that commands a spring is refused by the loop).
+                    damping: held_coefficient(|i| view.design(c, i).cs(), &applied),
+                    ks: view.design(c, applied.design()).ks(),
+                }
+            });
+            observe(n, &q);
             samples += 1;
         })?;
-        Ok(Ran::new(M::NAME, names, samples))
+        Ok(Ran {
+            model: M::NAME,
+            laws: names,
+            corners: M::CORNERS.to_vec(),
+            designs,
+            samples,
+        })
     }
 }
 
 impl Ran {
-    fn new(model: &'static str, laws: Vec<&'static str>, samples: usize) -> Self {
+    fn one(
+        model: &'static str,
+        law: &'static str,
+        designs: Vec<Suspension>,
+        samples: usize,
+    ) -> Self {
         Self {
             model,
-            laws,
+            laws: vec![law],
+            corners: vec![QUARTER_CORNER],
+            designs: vec![designs],
             samples,
         }
     }
@@ -356,13 +473,7 @@ pub(crate) mod tests {
         seconds: f64,
     ) -> Scenario {
         let lookup = (0..model.corners())
-            .map(|c| match &model {
-                Model::Quarter(v) => Ok(*v),
-                Model::Pneumatic(car) => Ok(car.vehicle),
-                Model::Half(car) => car.corner_vehicle(c),
-                Model::Full(car, _) => car.corner_vehicle(c),
-            })
-            .map(|v| v.map(|v| lookup_parts(&v)))
+            .map(|c| model.corner_vehicle(c).map(|v| lookup_parts(&v)))
             .collect::<Result<Vec<_>, _>>()
             .unwrap();
         Scenario {
@@ -376,7 +487,8 @@ pub(crate) mod tests {
                 dt: 1e-3,
                 band: Band::THESIS,
                 seed: 7,
-            },
+            }
+            .into(),
         }
     }
 
@@ -394,9 +506,9 @@ pub(crate) mod tests {
             20.0,
         );
         let mut acc = vec![];
-        s.run(|_, q, _| acc.push(q[0].outputs.sprung_accel))
+        s.run(|_, q| acc.push(q[0].signals.outputs.sprung_accel))
             .unwrap();
-        let p = synthesize(&s.road.course, 1e-3, Band::THESIS, 7).unwrap();
+        let p = synthesize(&course(20.0), 1e-3, Band::THESIS, 7).unwrap();
         let mut law = LawSpec::LookupTable.build(&v, Some(&s.lookup[0])).unwrap();
         let want =
             crate::closed_loop::simulate_any_history(&v, &p, &mut law, &realistic_hardware())
@@ -407,5 +519,67 @@ pub(crate) mod tests {
                 .zip(&want.sprung_accel)
                 .all(|(a, b)| a.to_bits() == b.to_bits())
         );
+    }
+
+    /// Every sample of `s`'s run, per corner, as bits.
+    fn bits(s: &Scenario) -> (Ran, Vec<u64>) {
+        let mut out = vec![];
+        let ran = s
+            .run(|_, q| {
+                for c in q {
+                    let o = &c.signals.outputs;
+                    out.extend(
+                        [o.sprung_accel, o.tire_deflection, c.damping, c.ks].map(f64::to_bits),
+                    );
+                }
+            })
+            .unwrap();
+        (ran, out)
+    }
+
+    /// A road given as the synthesis of its seed runs every model exactly
+    /// as the synthesized road does (the half car's rear track delayed,
+    /// the full car's right track drawn from the given profile's own
+    /// lines): the pipeline's `road` node then drives the cars the tests
+    /// here drive.
+    #[test]
+    fn a_given_road_runs_as_its_synthesis() {
+        let v = thesis_vehicle();
+        let suv = FullCar::suv();
+        let coherence = Coherence::Exponential { rho: 2.0 };
+        for model in [
+            Model::Quarter(v),
+            Model::Half(suv.symmetric_half()),
+            Model::Full(suv, coherence),
+        ] {
+            let synth = scenario(
+                model,
+                Control::Law(LawSpec::SkyhookOnOff {
+                    ks: 20_000.0,
+                    damper: [300.0, 4_000.0],
+                }),
+                Classify::PerCorner,
+                realistic_hardware(),
+                8.0,
+            );
+            let Roads::Synthesized(r) = &synth.road else {
+                unreachable!()
+            };
+            let given = Scenario {
+                road: Roads::Given(GivenRoad {
+                    profile: synthesize(&r.course, r.dt, r.band, r.seed).unwrap(),
+                    speeds: segment_speeds(&r.course),
+                    seed: r.seed,
+                }),
+                ..synth.clone()
+            };
+            let (ran, want) = bits(&synth);
+            let (ran_given, got) = bits(&given);
+            assert_eq!(ran, ran_given);
+            assert_eq!(ran.corners.len(), synth.model.corners());
+            assert_eq!(ran.designs.len(), synth.model.corners());
+            assert!(!want.is_empty());
+            assert!(want == got, "{}: the given road ran otherwise", ran.model);
+        }
     }
 }

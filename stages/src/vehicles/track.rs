@@ -323,14 +323,43 @@ pub fn synthesize_pair(
     coherence.validate()?;
     positive("track width", "track_width", track_width, "m")?;
     let left = synthesize(course, dt, band, seed)?;
-    let lt = Track::from_profile(&left);
+    pair_from_profile(&left, &segment_speeds(course), seed, coherence, track_width)
+}
+
+/// The two tracks of a given left profile: `left` itself, and a right
+/// track drawn from `left`'s own lines (its harmonics) with `coherence`
+/// across `track_width` \[m\] and independent phases from `seed`
+/// (module doc), each segment's spatial frequency from its speed in
+/// `speeds` \[m/s\]. [`synthesize_pair`] is this on the course's
+/// synthesis. What `left` carries beyond its lines (events laid on it)
+/// stays on the left track.
+pub fn pair_from_profile(
+    left: &Profile,
+    speeds: &[f64],
+    seed: u64,
+    coherence: Coherence,
+    track_width: f64,
+) -> Result<TrackPair, ModelError> {
+    coherence.validate()?;
+    positive("track width", "track_width", track_width, "m")?;
+    let h = &left.harmonics;
+    if speeds.len() != h.amplitudes.len() {
+        return Err(ModelError {
+            quantity: "segment speeds of a given track",
+            symbol: "speeds",
+            value: speeds.len() as f64,
+            unit: "",
+            allowed: format!("one per segment of the profile ({})", h.amplitudes.len()),
+        });
+    }
+    let dt = left.dt;
+    let lt = Track::from_profile(left);
     if coherence == Coherence::Full {
         return Ok(TrackPair {
             right: lt.clone(),
             left: lt,
         });
     }
-    let h = &left.harmonics;
     let k_hi = h.k_lo + h.phases.len();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(1);
@@ -342,7 +371,6 @@ pub fn synthesize_pair(
     } else {
         indep[h.k_lo - 1..k_hi - 1].to_vec()
     };
-    let speeds = segment_speeds(course);
     let (mut coh, mut inc) = (Vec::new(), Vec::new());
     for (i, amps) in h.amplitudes.iter().enumerate() {
         let (mut c, mut s) = (
