@@ -74,6 +74,13 @@ full-car: build
 	$(SUSPLAB) run experiments/full_car.yaml
 	@cat data/experiments/full_car/full_car.md
 
+## SH-ADD on every corner of the full car against the passive full car
+## (experiments/full_car_laws.yaml); prints the headline.
+.PHONY: full-car-laws
+full-car-laws: build
+	$(SUSPLAB) run experiments/full_car_laws.yaml
+	@cat data/experiments/full_car_laws/controllers_headline.md
+
 ## NSGA-II against scrambled Sobol' over 10 seeds, half and full car.
 vehicles-compare: build
 	$(SUSPLAB) run experiments/half_car_compare.yaml

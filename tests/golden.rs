@@ -732,6 +732,7 @@ golden!(
     heavy_vehicle,
     half_car,
     full_car,
+    full_car_laws,
     estimation,
     robust,
     events,

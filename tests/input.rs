@@ -842,34 +842,43 @@ fn half_car_preview_refuses_bad_input() {
     assert!(!dir.path().join("data/lake").exists(), "nothing ran");
 }
 
-/// The controllers' laws run on the linear quarter car alone: with a half
-/// or full car, or with the pneumatic spring, they are refused at the first
-/// law's entry (naming the law and the model) rather than silently run on
-/// the quarter car.
+/// The controllers' laws run per corner on a half or full car, but not
+/// what that path cannot carry: a lookup-table law (refused at its entry,
+/// naming law and model and where the car's table runs), courses with
+/// road events (refused at `sweep.course`); and not on the pneumatic
+/// spring (refused at the first law's entry) rather than silently on the
+/// linear spring.
 #[test]
 fn controllers_on_a_model_they_cannot_drive_are_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let laws = "controllers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n    - {name: sky, law: skyhook_on_off}\n";
-    let cases: [(&str, String, &[&str]); 3] = [
+    let laws = "controllers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n    - {name: t, law: lookup_table}\n";
+    let plain = "controllers:\n  laws:\n    - {name: p, law: passive, cs_ns_per_m: 3000}\n    - {name: sky, law: skyhook_on_off}\n";
+    let events = "courses:\n  bump:\n    - {s0: 4.0e-6, speed_kmh: 50, duration_s: 5}\n    - {event: bump, height_m: 0.08, length_m: 3.7, speed_kmh: 30, lead_in_s: 0.5, duration_s: 6}\nsweep: {course: [bump], seed: [0]}\n";
+    let cases: [(&str, String, &[&str]); 4] = [
         (
             "half.yaml",
             format!("name: x\nsweep: {{seed: [0]}}\nvehicle_model:\n  kind: half_car\n{laws}"),
             &[
-                "half.yaml:7:7",
-                "controllers.laws[0]",
-                "passive",
+                "half.yaml:8:7",
+                "controllers.laws[1]",
+                "lookup_table",
                 "half_car",
-                "quarter car",
+                "vehicle_model.lookup.modes",
             ],
         ),
         (
             "full.yaml",
             format!("name: x\nsweep: {{seed: [0]}}\nvehicle_model:\n  kind: full_car\n{laws}"),
-            &["full.yaml:7:7", "full_car"],
+            &["full.yaml:8:7", "lookup_table", "full_car"],
+        ),
+        (
+            "events.yaml",
+            format!("name: x\n{events}vehicle_model:\n  kind: full_car\n{plain}"),
+            &["sweep.course", "\"bump\"", "road events", "full_car"],
         ),
         (
             "pneu.yaml",
-            format!("name: x\nsweep: {{seed: [0]}}\npneumatic: {{}}\n{laws}"),
+            format!("name: x\nsweep: {{seed: [0]}}\npneumatic: {{}}\n{plain}"),
             &["pneu.yaml:6:7", "pneumatic spring", "linear spring"],
         ),
     ];

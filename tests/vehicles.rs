@@ -308,3 +308,75 @@ fn full_car_records_body_motion_and_wheels() {
         roll_rms[1]
     );
 }
+
+/// The laws of `controllers.laws` run per corner on the half car
+/// (`vehicle_model`), and the passive law there is the passive half car:
+/// the front and rear corners' stroke and wheel-acceleration RMS of the
+/// `passive` entry (`control_run`, through `stages::scenario` on the
+/// given road) equal, within 1e-9 relative, the passive car's per-axle
+/// values that `mdof_lookup_run` computes by its own path on the same
+/// `road` node. Every run table names the model and its corners.
+#[test]
+fn controllers_run_per_corner_on_the_half_car_as_its_passive_car_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("hc.yaml");
+    std::fs::write(
+        &p,
+        "name: hc\ntargets: [mdof_lookup, controllers]\nobjectives: {nodes: 400}\n\
+         courses:\n  ad:\n    - {s0: 4.0e-6, speed_kmh: 100, duration_s: 10}\n    - {s0: 256.0e-6, speed_kmh: 60, duration_s: 10}\n\
+         sweep: {mass_kg: [504.5], course: [ad], seed: [0, 1]}\noutputs: {rrd_seeds: []}\n\
+         vehicle_model:\n  kind: half_car\n  search: {methods: [nsga2], seeds: [1], population: 12, generations: 3}\n  quality: {bounds_samples: 64, hv_samples: 1000}\n  lookup: {modes: [once], record_seeds: []}\n\
+         controllers:\n  baseline: passive\n  metrics: {settle_s: 0}\n  laws:\n    - {name: passive, law: passive, cs_ns_per_m: 3000}\n    - {name: sh_add, law: sh_add, crossover_hz: 1.5}\n",
+    )
+    .unwrap();
+    let o = run_in(dir.path(), &["-q", "run", p.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.path().join("data/experiments/hc");
+    for seed in [0, 1] {
+        let (c, _, _) = Lake::read_path(
+            // The car's own mass (vehicle_model.sprung_mass_kg) names the run.
+            &out.join(format!("control_run/passive_2018kg_ad_s{seed}.parquet")),
+        )
+        .unwrap();
+        let (m, _, _) =
+            Lake::read_path(&out.join(format!("mdof_lookup_run/passive_ad_s{seed}.parquet")))
+                .unwrap();
+        assert!(c.strs("model").unwrap().iter().all(|m| m == "half_car"));
+        let corners: std::collections::BTreeSet<&str> = c
+            .strs("corner")
+            .unwrap()
+            .iter()
+            .map(|s| s.as_str())
+            .collect();
+        assert_eq!(corners, ["front", "rear"].into_iter().collect());
+        let value = |t: &susplab::table::Table, corner: Option<&str>, metric: &str| -> f64 {
+            let (pt, me, v) = (
+                t.strs("part").unwrap(),
+                t.strs("metric").unwrap(),
+                t.f64s("value").unwrap(),
+            );
+            let co = corner.map(|_| t.strs("corner").unwrap());
+            (0..t.num_rows())
+                .find(|&i| {
+                    pt[i] == "whole"
+                        && me[i] == metric
+                        && co.is_none_or(|co| Some(co[i].as_str()) == corner)
+                })
+                .map(|i| v[i])
+                .unwrap_or_else(|| panic!("no row {corner:?} {metric}"))
+        };
+        for axle in ["front", "rear"] {
+            for metric in ["suspension_deflection_rms", "unsprung_accel_rms"] {
+                let a = value(&c, Some(axle), metric);
+                let b = value(&m, None, &format!("{axle}_{metric}"));
+                assert!(
+                    (a - b).abs() <= 1e-9 * b.abs() && b > 0.0,
+                    "seed {seed}, {axle} {metric}: control_run {a}, mdof_lookup_run {b}"
+                );
+            }
+        }
+    }
+    let (t, _, _) = Lake::read_path(&out.join("controllers.parquet")).unwrap();
+    let model = t.strs("model").unwrap();
+    assert!(model.iter().all(|m| m == "half_car"), "{model:?}");
+}

@@ -21,6 +21,7 @@
 use crate::lake::Lake;
 use crate::montecarlo::{ci95_half, t975};
 use crate::table::Table;
+use stages::scenario::QUARTER_CORNER;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -182,6 +183,20 @@ impl Side {
                 if t.num_rows() == 0 {
                     continue;
                 }
+                // A car's corners are parts of their own, `<corner>/<part>`
+                // (a quarter car's one corner, or a table from before the
+                // column, keeps the part's name).
+                let corner = match t.column("corner") {
+                    Some(_) => t.strs("corner").map_err(col)?.to_vec(),
+                    None => vec![QUARTER_CORNER.to_string(); t.num_rows()],
+                };
+                let part = |i: usize| -> String {
+                    if corner[i] == QUARTER_CORNER {
+                        p[i].clone()
+                    } else {
+                        format!("{}/{}", corner[i], p[i])
+                    }
+                };
                 let stem = f
                     .file_stem()
                     .map(|x| x.to_string_lossy().into_owned())
@@ -200,7 +215,7 @@ impl Side {
                             m[i].to_bits(),
                             c[i].clone(),
                             s[i],
-                            p[i].clone(),
+                            part(i),
                             me[i].clone(),
                         ),
                         v[i],

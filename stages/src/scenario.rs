@@ -89,6 +89,16 @@ impl Model {
         }
     }
 
+    /// The name of each corner, as the tables write it ([`QUARTER_CORNER`]
+    /// on a quarter car).
+    pub fn corner_names(&self) -> Vec<&'static str> {
+        match self {
+            Model::Quarter(_) | Model::Pneumatic(_) => vec![QUARTER_CORNER],
+            Model::Half(_) => <HalfCar as CornerModel<4, 2>>::CORNERS.to_vec(),
+            Model::Full(..) => <FullCar as CornerModel<7, 4>>::CORNERS.to_vec(),
+        }
+    }
+
     /// The number of controlled corners (dampers).
     pub fn corners(&self) -> usize {
         match self {

@@ -50,7 +50,7 @@ CONTROLLERS_COLUMNS = [
     "controller", "law", "course", "mass_kg", "part", "metric", "mean",
     "ci95_low", "ci95_high", "min", "max", "n_seeds", "baseline",
     "improvement_pct", "improvement_ci95_low", "improvement_ci95_high",
-    "comfort", "model", "unit",
+    "comfort", "model", "corner", "unit",
 ]
 
 

@@ -992,26 +992,52 @@ impl Experiment {
                 }
             }
         }
-        // The laws run on the linear quarter car alone: a vehicle model or a
-        // spring they cannot drive is refused rather than silently replaced
-        // by the quarter car.
-        if let Some((name, law)) = laws.first() {
-            let other = if let Some(vm) = &self.vehicle_model {
-                Some(format!(
-                    "the controllers section does not run its laws on vehicle_model.kind {} yet (the per-corner adapter exists in stages::vehicles::corners, but control_run takes no tracks per wheel and writes no per-corner rows), so they would run on the linear quarter car instead; run them in an experiment without vehicle_model (on the half car, the lookup table and the rear laws run through vehicle_model.lookup.modes)",
-                    vm.kind.name()
-                ))
-            } else if self.pneumatic.is_some() {
-                Some("the controllers section does not drive the pneumatic spring yet (every law runs on it in stages::pneumatic::PneumaticPlant, but which dead-volume factor the laws get and the spring's reach of their designs are not checked at load), so they would run on the linear spring instead; run them in an experiment without the pneumatic section".to_string())
-            } else {
-                None
-            };
-            if let Some(why) = other {
+        // On a car (`vehicle_model`) the laws run per corner, each built for
+        // its corner's quarter car; what that path cannot carry is refused
+        // here rather than run on something else.
+        if let (Some(vm), Some((name, law))) = (&self.vehicle_model, laws.first()) {
+            let model = vm.kind.name();
+            if let Some((i, (name, law))) =
+                laws.iter().enumerate().find(|(_, (_, l))| l.needs_lookup())
+            {
                 return Err((
-                    "controllers.laws[0]".into(),
-                    format!("law {} ({name:?}): {why}", law.law_name()),
+                    format!("controllers.laws[{i}]"),
+                    format!(
+                        "law {} ({name:?}) on the {model}: a lookup-table law needs each axle's designs and thresholds, which the controllers section does not design for a car; run the lookup table on the half car through vehicle_model.lookup.modes, or remove the entry",
+                        law.law_name()
+                    ),
                 ));
             }
+            if self.controllers.mass_kg.is_some() {
+                return Err((
+                    "controllers.mass_kg".into(),
+                    format!(
+                        "the laws run on the {model} at its own mass (vehicle_model.sprung_mass_kg); remove controllers.mass_kg"
+                    ),
+                ));
+            }
+            if let Some(course) = self.sweep.course.iter().find(|c| {
+                self.courses
+                    .get(*c)
+                    .is_some_and(|segs| segs.iter().any(|s| s.event.is_some()))
+            }) {
+                return Err((
+                    "sweep.course".into(),
+                    format!(
+                        "course {course:?} has road events, which the laws of controllers.laws ({name:?}, law {}) do not run over on the {model} yet (its shock metrics and events report take one corner); sweep only courses without events, or run the events on the quarter car in an experiment without vehicle_model",
+                        law.law_name()
+                    ),
+                ));
+            }
+        }
+        if let (Some(_), Some((name, law))) = (&self.pneumatic, laws.first()) {
+            return Err((
+                "controllers.laws[0]".into(),
+                format!(
+                    "law {} ({name:?}): the controllers section does not drive the pneumatic spring yet (every law runs on it in stages::pneumatic::PneumaticPlant, but which dead-volume factor the laws get and the spring's reach of their designs are not checked at load), so they would run on the linear spring instead; run them in an experiment without the pneumatic section",
+                    law.law_name()
+                ),
+            ));
         }
         if let Some(ms) = &self.controllers.mass_kg {
             repeated("controllers.mass_kg", ms, |m| m.to_bits())?;

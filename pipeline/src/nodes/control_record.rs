@@ -7,7 +7,9 @@
 //! of the law's design in force, whose `ks` and damping are the `ks` and
 //! `damping` columns) and one rerun recording with an entity per
 //! controller and signal, so the viewer overlays the controllers of a
-//! signal, the design index a step line. A presentation stage.
+//! signal, the design index a step line. On a car (`vehicle_model`) each
+//! corner is a controller trace of its own, `<controller>_<corner>` (the
+//! road column is the front left track). A presentation stage.
 
 use super::control_run::{self, inputs_of, params_of};
 use crate::dag::{DagBuilder, Stage};
@@ -16,6 +18,7 @@ use crate::recording::{Recording, Series, View, WriteOptions};
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
+use stages::scenario::QUARTER_CORNER;
 
 /// The stage.
 pub struct ControlRecord;
@@ -50,7 +53,10 @@ impl Stage for ControlRecord {
     const COLUMNS: &'static [(&'static str, &'static str)] = &[
         ("time_s", "s"),
         ("road_m", "m"),
-        ("<controller>__<signal>", "see control_record::SIGNALS"),
+        (
+            "<controller>__<signal>",
+            "see control_record::SIGNALS (<controller>_<corner> on a car)",
+        ),
         (
             "<controller>__design",
             "index of the law's design in force (0 = first)",
@@ -66,7 +72,7 @@ impl Stage for ControlRecord {
             .controller_laws()
             .map_err(|(f, m)| FieldError::new(f, m))?;
         let seeds = exp.sweep.seed.values();
-        for m in exp.controller_masses() {
+        for m in control_run::masses(exp) {
             for c in &exp.sweep.course {
                 for &s in exp.outputs.rrd_seeds.iter().filter(|s| seeds.contains(s)) {
                     let mut inputs = vec![];
@@ -104,28 +110,38 @@ impl Stage for ControlRecord {
             .with_f64("time_s", time.clone())
             .with_f64("road_m", pick(&prof.elevation));
         let mut series = vec![Series::new("road/elevation", pick(&prof.elevation))];
+        // On a car every corner is a trace of its own, `<entry>_<corner>`.
+        let mut labels = vec![];
         for (name, run) in &p.runs {
-            let v = run.vehicle.vehicle()?;
-            let (h, _) = control_run::simulate(run, &v, &prof, inputs)?;
-            let load: Vec<f64> = h.tire_deflection.iter().map(|y| -v.kt() * y).collect();
-            let signals: [&[f64]; 5] = [
-                &h.sprung_accel,
-                &h.suspension_deflection,
-                &load,
-                &h.damping,
-                &h.ks,
-            ];
-            for ((sig, _), x) in SIGNALS.iter().zip(signals) {
-                let values = pick(x);
-                b = b.with_f64(&format!("{name}__{sig}"), values.clone());
-                series.push(Series::new(format!("{sig}/{name}"), values));
+            let (_, corners) = control_run::simulate(run, &prof, inputs)?;
+            for cr in &corners {
+                let (v, h) = (&cr.vehicle, &cr.history);
+                let label = if cr.name == QUARTER_CORNER {
+                    name.clone()
+                } else {
+                    format!("{name}_{}", cr.name)
+                };
+                let load: Vec<f64> = h.tire_deflection.iter().map(|y| -v.kt() * y).collect();
+                let signals: [&[f64]; 5] = [
+                    &h.sprung_accel,
+                    &h.suspension_deflection,
+                    &load,
+                    &h.damping,
+                    &h.ks,
+                ];
+                for ((sig, _), x) in SIGNALS.iter().zip(signals) {
+                    let values = pick(x);
+                    b = b.with_f64(&format!("{label}__{sig}"), values.clone());
+                    series.push(Series::new(format!("{sig}/{label}"), values));
+                }
+                let design: Vec<u8> = idx.iter().map(|&i| h.design[i]).collect();
+                b = b.with_i64(
+                    &format!("{label}__design"),
+                    design.iter().map(|&d| i64::from(d)).collect(),
+                );
+                series.push(Series::from_states(format!("design/{label}"), design));
+                labels.push(label);
             }
-            let design: Vec<u8> = idx.iter().map(|&i| h.design[i]).collect();
-            b = b.with_i64(
-                &format!("{name}__design"),
-                design.iter().map(|&d| i64::from(d)).collect(),
-            );
-            series.push(Series::from_states(format!("design/{name}"), design));
         }
         let id = format!(
             "controllers_{}kg_{}_s{}",
@@ -139,20 +155,19 @@ impl Stage for ControlRecord {
             time_s: time,
             series,
         };
-        let stepped = p
-            .runs
+        let stepped = labels
             .iter()
-            .flat_map(|(n, _)| [format!("ks/{n}"), format!("design/{n}")])
+            .flat_map(|n| [format!("ks/{n}"), format!("design/{n}")])
             .collect();
         // One panel per signal with every controller overlaid (the stiffness last of them),
         // the road beneath.
         let mut views: Vec<View> = SIGNALS
             .iter()
-            .map(|(sig, _)| View::new(*sig, p.runs.iter().map(|(n, _)| format!("{sig}/{n}"))))
+            .map(|(sig, _)| View::new(*sig, labels.iter().map(|n| format!("{sig}/{n}"))))
             .collect();
         views.push(View::new(
             "design",
-            p.runs.iter().map(|(n, _)| format!("design/{n}")),
+            labels.iter().map(|n| format!("design/{n}")),
         ));
         views.push(View::new("road", ["road/elevation"]));
         Ok(Output::table(b.build()?).with(

@@ -12,17 +12,22 @@
 use super::common::{SegmentP, VehicleP, designs_from, segments_of, thresholds_from};
 use crate::dag::{DagBuilder, Stage};
 use crate::experiment::Experiment;
+use crate::experiment::vehicle_model::ModelKind;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
-use stages::closed_loop::{LawHistory, simulate_any_history};
+use stages::closed_loop::LawHistory;
 use stages::comfort::wk_weighted_stationary;
 use stages::comparison::{LAW_METRICS, MetricOptions, law_metrics, settled_parts};
 use stages::controller::LookupSettings;
 use stages::evaluation;
 use stages::hardware::Hardware;
 use stages::laws::{LawSpec, LookupParts};
-use stages::vehicle::{QuarterCar, Suspension};
+use stages::road::Profile;
+use stages::scenario::{Classify, Control, GivenRoad, Model, Roads, Scenario};
+use stages::vehicle::{QuarterCar, Suspension, Vehicle};
+use stages::vehicles::fullcar::{FullCar, FullCarParams};
+use stages::vehicles::track::Coherence;
 
 /// The stage.
 pub struct ControlRun;
@@ -47,13 +52,62 @@ pub struct Params {
     pub segments: Vec<SegmentP>,
     /// Road seed.
     pub seed: u64,
-    /// Sprung mass \[kg\].
+    /// Sprung mass \[kg\] (the whole vehicle's on a car).
     pub mass_kg: f64,
+    /// The car the laws run on per corner (`vehicle_model`); absent on the
+    /// quarter car, so its keys do not carry it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub car: Option<CarP>,
+}
+
+/// A car of `vehicle_model` as the laws see it: the whole vehicle at the
+/// experiment's passive suspension on every axle, the anti-roll bars at
+/// the lower end of their range, and (full car) the coherence of its two
+/// tracks. Each corner's law is built for the corner's quarter car
+/// (`stages::vehicles::car_plant::CornerModel::corner_vehicle`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CarP {
+    /// Half or full car.
+    pub kind: ModelKind,
+    /// The whole vehicle (the half car is one side of it).
+    pub car: FullCarParams,
+    /// Left–right coherence (full car; `None` for the half car).
+    pub coherence: Option<Coherence>,
+}
+
+impl CarP {
+    /// The car of the experiment's `vehicle_model`, if any.
+    pub fn of(exp: &Experiment) -> Result<Option<Self>, FieldError> {
+        let Some(vm) = &exp.vehicle_model else {
+            return Ok(None);
+        };
+        let p = super::mdof_search::ProblemP::of(exp, vm)?;
+        Ok(Some(Self {
+            kind: p.kind,
+            car: p.car,
+            coherence: p.coherence,
+        }))
+    }
+
+    /// The scenario's model.
+    pub fn model(&self) -> Result<Model, NodeError> {
+        let full = FullCar::new(self.car)?;
+        Ok(match (self.kind, self.coherence) {
+            (ModelKind::HalfCar, _) => Model::Half(full.symmetric_half()),
+            (ModelKind::FullCar, Some(c)) => Model::Full(full, c),
+            (ModelKind::FullCar, None) => {
+                return Err(NodeError::Other(
+                    "a full car without the coherence of its tracks".into(),
+                ));
+            }
+        })
+    }
 }
 
 /// Output columns and units.
-pub const COLUMNS: [(&str, &str); 8] = [
-    ("mass_kg", "kg"),
+pub const COLUMNS: [(&str, &str); 9] = [
+    ("mass_kg", "kg (the whole vehicle's on a car)"),
     ("course", "name"),
     ("seed", "road seed"),
     ("part", "segment_<i> or whole, after the settling time"),
@@ -62,7 +116,11 @@ pub const COLUMNS: [(&str, &str); 8] = [
         "name: control_run::metric_list (law, shock, settling)",
     ),
     ("value", "see unit"),
-    ("model", "quarter_car"),
+    ("model", "quarter_car, half_car or full_car"),
+    (
+        "corner",
+        "wheel (quarter car); front, rear (half car); LF, RF, LR, RR (full car)",
+    ),
     ("unit", "unit of value"),
 ];
 
@@ -132,27 +190,76 @@ pub fn variant(name: &str, m: f64, course: &str, seed: u64) -> String {
     format!("{name}_{}", super::evaluate::variant(m, course, seed))
 }
 
-/// Runs the law of `p` on `v` over `prof`; the history and the design the
-/// run started in (shared with the recording stage).
-pub fn simulate(
-    p: &Params,
-    v: &stages::vehicle::Vehicle,
-    prof: &stages::road::Profile,
-    inputs: &Inputs,
-) -> Result<(LawHistory, Suspension), NodeError> {
+/// One corner of a run: its name, the quarter car its law was built for,
+/// the design it started in and what it did.
+pub struct CornerRun {
+    /// `wheel` on a quarter car, else the car's corner name.
+    pub name: &'static str,
+    /// The corner's quarter car.
+    pub vehicle: Vehicle,
+    /// The design the run started in.
+    pub start: Suspension,
+    /// Every sample.
+    pub history: LawHistory,
+}
+
+/// The scenario of `p` over `prof` (the road node's profile with the
+/// course's events, seed `p.seed`): the law on the quarter car, or on
+/// every corner of `p.car`.
+pub fn scenario(p: &Params, prof: &Profile, inputs: &Inputs) -> Result<Scenario, NodeError> {
+    let model = match &p.car {
+        None => Model::Quarter(p.vehicle.vehicle()?),
+        Some(car) => car.model()?,
+    };
     let lookup = match p.lookup {
-        Some(settings) if p.law.needs_lookup() => Some(LookupParts {
+        Some(settings) if p.law.needs_lookup() => vec![LookupParts {
             settings,
             thresholds: thresholds_from(inputs.one("thresholds")?)?,
             designs: designs_from(inputs.one("selection")?)?,
-        }),
-        _ => None,
+        }],
+        _ => vec![],
     };
-    let mut law = p.law.build(v, lookup.as_ref())?;
-    let designs = stages::laws::Law::designs(&law);
-    let h = simulate_any_history(v, prof, &mut law, &p.hardware)?;
-    let start = designs[h.design.first().copied().unwrap_or(0) as usize];
-    Ok((h, start))
+    Ok(Scenario {
+        model,
+        control: Control::Law(p.law),
+        lookup,
+        classify: Classify::PerCorner,
+        hardware: p.hardware,
+        road: Roads::Given(GivenRoad {
+            profile: prof.clone(),
+            speeds: p.segments.iter().map(|s| s.speed_kmh / 3.6).collect(),
+            seed: p.seed,
+        }),
+    })
+}
+
+/// Runs the scenario of `p` ([`scenario`]); the model that ran and every
+/// corner's record (shared with the recording stage).
+pub fn simulate(
+    p: &Params,
+    prof: &Profile,
+    inputs: &Inputs,
+) -> Result<(&'static str, Vec<CornerRun>), NodeError> {
+    let sc = scenario(p, prof, inputs)?;
+    let corners = sc.model.corners();
+    let mut hs: Vec<LawHistory> = (0..corners)
+        .map(|_| LawHistory::with_capacity(prof.dt, prof.steps()))
+        .collect();
+    let ran = sc
+        .run(|_, q| hs.iter_mut().zip(q).for_each(|(h, s)| h.push(s)))
+        .map_err(|e| NodeError::Other(e.to_string()))?;
+    let mut out = Vec::with_capacity(corners);
+    for (c, history) in hs.into_iter().enumerate() {
+        let designs = &ran.designs[c];
+        let first = history.design.first().copied().unwrap_or(0) as usize;
+        out.push(CornerRun {
+            name: ran.corners[c],
+            vehicle: sc.model.corner_vehicle(c)?,
+            start: designs[first.min(designs.len() - 1)],
+            history,
+        });
+    }
+    Ok((ran.model, out))
 }
 
 /// The parameters of controller `law` on mass `m`, course `c`, seed `s`.
@@ -177,7 +284,18 @@ pub fn params_of(
         segments: segments_of(exp, c),
         seed: s,
         mass_kg: m,
+        car: CarP::of(exp)?,
     })
+}
+
+/// The masses the laws run at: `controllers.mass_kg` (default
+/// `sweep.mass_kg`) on the quarter car, the whole vehicle's
+/// `vehicle_model.sprung_mass_kg` on a car.
+pub fn masses(exp: &Experiment) -> Vec<f64> {
+    match &exp.vehicle_model {
+        Some(vm) => vec![vm.sprung_mass_kg],
+        None => exp.controller_masses(),
+    }
 }
 
 /// The inputs of a run of `law` on course `c`, seed `s`.
@@ -191,6 +309,43 @@ pub fn inputs_of(dag: &DagBuilder, law: &LawSpec, c: &str, s: u64) -> Vec<(Strin
         inputs.push(("thresholds".into(), dag.get("thresholds", "")));
     }
     inputs
+}
+
+/// A law of `controllers.laws` that cannot be built for some corner of
+/// the experiment's car (`vehicle_model`), refused at plan naming law,
+/// model and corner; every corner's law is built as its run builds it.
+fn refused_on_the_car(exp: &Experiment) -> Result<(), FieldError> {
+    let Some(car) = CarP::of(exp)? else {
+        return Ok(());
+    };
+    if exp.controllers.laws.is_empty() {
+        return Ok(());
+    }
+    let model = car
+        .model()
+        .map_err(|e| FieldError::new("vehicle_model", e.to_string()))?;
+    let laws = exp
+        .controller_laws()
+        .map_err(|(f, m)| FieldError::new(f, m))?;
+    for (i, (name, law)) in laws.iter().enumerate() {
+        for (c, corner) in (0..model.corners()).zip(model.corner_names()) {
+            let built = model
+                .corner_vehicle(c)
+                .map_err(stages::scenario::ScenarioError::from)
+                .and_then(|v| Ok(law.build(&v, None)?));
+            if let Err(e) = built {
+                return Err(FieldError::new(
+                    format!("controllers.laws[{i}]"),
+                    format!(
+                        "law {} ({name:?}) on the {}'s {corner} corner: {e}",
+                        law.law_name(),
+                        model.name()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// One run of the comparison: controller name, law, mass, course, seed.
@@ -219,7 +374,7 @@ pub fn runs(exp: &Experiment) -> Result<Vec<Run>, FieldError> {
         .map_err(|(f, m)| FieldError::new(f, m))?;
     let mut out = vec![];
     for (name, law) in &laws {
-        for m in exp.controller_masses() {
+        for m in masses(exp) {
             for c in &exp.sweep.course {
                 for seed in exp.sweep.seed.values() {
                     out.push(Run {
@@ -241,7 +396,8 @@ impl Stage for ControlRun {
     // 2: the shock metrics of `stages::shock` per part (and the settling
     // time of event parts) after the law metrics. 3: the lookup laws'
     // switches, time to the class state and class state ([`lookup_rows`]).
-    const VERSION: u32 = 3;
+    // 4: through `stages::scenario` on every model, a `corner` column.
+    const VERSION: u32 = 4;
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str =
         "one control law over one road: comfort, road holding, damper activity, shocks per part";
@@ -249,6 +405,7 @@ impl Stage for ControlRun {
     type Params = Params;
 
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
+        refused_on_the_car(exp)?;
         for r in runs(exp)? {
             let (m, c, s) = (r.mass_kg, r.course.as_str(), r.seed);
             let p = params_of(exp, &r.law, m, c, s)?;
@@ -262,33 +419,41 @@ impl Stage for ControlRun {
         crate::dag::Work::simulated(p.segments.iter().map(|s| s.duration_s).sum())
     }
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
-        let v = p.vehicle.vehicle()?;
         let (prof, spans) = super::events::course_profile(inputs.one("road")?, &p.segments)?;
-        let (h, start) = simulate(&p, &v, &prof, inputs)?;
+        let (model, corners) = simulate(&p, &prof, inputs)?;
         let parts = settled_parts(evaluation::parts(&prof), prof.dt, p.metrics.settle_s);
-        let values = law_metrics(&v, start, &prof, &h, &parts, &p.metrics);
-        let a_w = wk_weighted_stationary(&QuarterCar::new(v, start), &prof, &h.sprung_accel);
-        let mut shock = super::events::shock_rows(&v, &a_w, &h, &parts, &spans)?.into_iter();
         let (mut part, mut metric, mut value, mut unit) = (vec![], vec![], vec![], vec![]);
-        let mut row = |pt: &str, name: &str, x: f64, u: &str| {
-            part.push(pt.to_string());
-            metric.push(name.to_string());
-            value.push(x);
-            unit.push(u.to_string());
-        };
-        let mut pending = shock.next();
-        for (pt, vals) in parts.iter().zip(&values) {
-            for ((name, u), x) in LAW_METRICS.iter().zip(vals) {
-                row(&pt.name, name, *x, u);
+        let mut corner = vec![];
+        for cr in &corners {
+            let (v, h) = (&cr.vehicle, &cr.history);
+            let values = law_metrics(v, cr.start, &prof, h, &parts, &p.metrics);
+            // The Wk filter starts stationary on the corner's quarter car
+            // over the front track's lines: on a car an initial condition
+            // only, which the settling time leaves out.
+            let a_w =
+                wk_weighted_stationary(&QuarterCar::new(*v, cr.start), &prof, &h.sprung_accel);
+            let mut shock = super::events::shock_rows(v, &a_w, h, &parts, &spans)?.into_iter();
+            let mut row = |pt: &str, name: &str, x: f64, u: &str| {
+                part.push(pt.to_string());
+                metric.push(name.to_string());
+                value.push(x);
+                unit.push(u.to_string());
+                corner.push(cr.name.to_string());
+            };
+            let mut pending = shock.next();
+            for (pt, vals) in parts.iter().zip(&values) {
+                for ((name, u), x) in LAW_METRICS.iter().zip(vals) {
+                    row(&pt.name, name, *x, u);
+                }
+                while let Some((sp, name, x, u)) = pending.take_if(|r| r.0 == pt.name) {
+                    row(&sp, name, x, u);
+                    pending = shock.next();
+                }
             }
-            while let Some((sp, name, x, u)) = pending.take_if(|r| r.0 == pt.name) {
-                row(&sp, name, x, u);
-                pending = shock.next();
-            }
-        }
-        if p.law.needs_lookup() {
-            for (pt, name, x, u) in lookup_rows(&prof, &p.segments, &h.design) {
-                row(&pt, name, x, u);
+            if p.law.needs_lookup() {
+                for (pt, name, x, u) in lookup_rows(&prof, &p.segments, &h.design) {
+                    row(&pt, name, x, u);
+                }
             }
         }
         let n = part.len();
@@ -300,7 +465,8 @@ impl Stage for ControlRun {
                 .with_str("part", part)
                 .with_str("metric", metric)
                 .with_f64("value", value)
-                .with_str("model", vec!["quarter_car".to_string(); n])
+                .with_str("model", vec![model.to_string(); n])
+                .with_str("corner", corner)
                 .with_str("unit", unit)
                 .build()?,
         ))

@@ -45,6 +45,7 @@ use crate::montecarlo::interval;
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress};
 use crate::table::{Column, ColumnData, Table};
 use serde::{Deserialize, Serialize};
+use stages::scenario::QUARTER_CORNER;
 use std::collections::BTreeMap;
 
 /// The stage.
@@ -68,7 +69,7 @@ pub use crate::experiment::controllers::THESIS_ENTRY;
 pub const THESIS_LAW: &str = "lookup_table";
 
 /// Output columns and units.
-pub const COLUMNS: [(&str, &str); 19] = [
+pub const COLUMNS: [(&str, &str); 20] = [
     ("controller", "entry name"),
     ("law", "law of the entry"),
     ("course", "name"),
@@ -89,7 +90,14 @@ pub const COLUMNS: [(&str, &str); 19] = [
     ("improvement_ci95_low", "% (null: fewer than 3 seeds)"),
     ("improvement_ci95_high", "% (null: fewer than 3 seeds)"),
     ("comfort", "ISO 2631-1 band (indicative)"),
-    ("model", "quarter_car (half_car in mdof_lookup)"),
+    (
+        "model",
+        "quarter_car, half_car or full_car (the thesis entry: quarter_car)",
+    ),
+    (
+        "corner",
+        "wheel on a quarter car, else the car's corner (control_run's corner)",
+    ),
     ("unit", "unit of mean"),
 ];
 
@@ -99,7 +107,8 @@ impl Stage for Controllers {
     // the sign of "better". 3: `min` and `max` over the seeds; the thesis
     // pipeline's lookup table as the entry `semi_active` (what was
     // `controller.parquet`); the lookup laws' time to the class state.
-    const VERSION: u32 = 3;
+    // 4: the runs' model and corner as group keys (laws on a car).
+    const VERSION: u32 = 4;
     const KIND: Kind = Kind::Compute;
     const ABOUT: &'static str = "every control law against the baseline, and the thesis' lookup table: means, intervals, extremes, paired improvements";
     const COLUMNS: &'static [(&'static str, &'static str)] = &COLUMNS;
@@ -195,12 +204,31 @@ pub fn rows_of_thesis(t: &Table, keep: bool) -> Result<Table, NodeError> {
     )?)
 }
 
+/// The `corner` of a run table that has none (module doc of
+/// [`summarise`]'s callers: `mdof_lookup`).
+pub const WHOLE_CAR: &str = "car";
+
 /// Metrics where a larger value is better: their improvement is
 /// `100 (x - b) / |b|`.
 pub const HIGHER_IS_BETTER: [&str; 1] = ["min_tire_load"];
 
-/// Group key: (controller, course, mass bits, part, metric).
-type Key = (String, String, u64, String, String);
+/// Group key: (controller, course, mass bits, part, metric, model,
+/// corner).
+type Key = (String, String, u64, String, String, String, String);
+
+/// A per-seed row: controller, course, mass bits, seed, part, metric,
+/// value, model, corner.
+type SeedRow = (
+    String,
+    String,
+    u64,
+    i64,
+    String,
+    String,
+    f64,
+    String,
+    String,
+);
 
 pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError> {
     // Every per-seed row, with its controller; the baseline's values by
@@ -208,8 +236,10 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
     let (mut ctl, mut course, mut mass, mut part, mut metric, mut value) =
         (vec![], vec![], vec![], vec![], vec![], vec![]);
     let mut units: BTreeMap<String, String> = BTreeMap::new();
-    let mut base: BTreeMap<(String, u64, i64, String, String), f64> = BTreeMap::new();
-    let mut rows: Vec<(String, String, u64, i64, String, String, f64)> = vec![];
+    let (mut model, mut corner) = (vec![], vec![]);
+    type BaseKey = (String, u64, i64, String, String, String, String);
+    let mut base: BTreeMap<BaseKey, f64> = BTreeMap::new();
+    let mut rows: Vec<SeedRow> = vec![];
     for (tag, t) in inputs.all("run") {
         let name = tag.split_once('@').map_or(tag, |(n, _)| n).to_string();
         let (c, m, s, pt, me, v, u) = (
@@ -221,6 +251,13 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
             t.f64s("value")?,
             t.strs("unit")?,
         );
+        // A run table without corners (`mdof_lookup_run`'s, whose metrics
+        // name their axle) is one of the whole car.
+        let mo = t.strs("model")?;
+        let co = match t.column("corner") {
+            Some(_) => t.strs("corner")?.to_vec(),
+            None => vec![WHOLE_CAR.to_string(); t.num_rows()],
+        };
         for i in 0..t.num_rows() {
             units.entry(me[i].clone()).or_insert_with(|| u[i].clone());
             if name == p.baseline {
@@ -231,6 +268,8 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
                         s[i],
                         pt[i].clone(),
                         me[i].clone(),
+                        mo[i].clone(),
+                        co[i].clone(),
                     ),
                     v[i],
                 );
@@ -243,6 +282,8 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
                 pt[i].clone(),
                 me[i].clone(),
                 v[i],
+                mo[i].clone(),
+                co[i].clone(),
             ));
         }
     }
@@ -272,15 +313,25 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
                 pt[i].clone(),
                 me[i].clone(),
                 v[i],
+                "quarter_car".to_string(),
+                QUARTER_CORNER.to_string(),
             ));
         }
     }
     // Extremes over the seeds: `min` of the values there are, `max` NaN
     // as soon as one seed is NaN (module doc).
     let mut extremes: BTreeMap<Key, (f64, f64)> = BTreeMap::new();
-    for (n, c, m, _, pt, me, v) in &rows {
+    for (n, c, m, _, pt, me, v, mo, co) in &rows {
         let e = extremes
-            .entry((n.clone(), c.clone(), *m, pt.clone(), me.clone()))
+            .entry((
+                n.clone(),
+                c.clone(),
+                *m,
+                pt.clone(),
+                me.clone(),
+                mo.clone(),
+                co.clone(),
+            ))
             .or_insert((f64::NAN, f64::NEG_INFINITY));
         e.0 = e.0.min(*v);
         e.1 = if v.is_nan() || e.1.is_nan() {
@@ -291,15 +342,27 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
     }
     let (mut ic, mut icourse, mut imass, mut ipart, mut imetric, mut ival) =
         (vec![], vec![], vec![], vec![], vec![], vec![]);
-    for (n, c, m, s, pt, me, v) in &rows {
+    let (mut imodel, mut icorner) = (vec![], vec![]);
+    for (n, c, m, s, pt, me, v, mo, co) in &rows {
         ctl.push(n.clone());
         course.push(c.clone());
         mass.push(f64::from_bits(*m));
         part.push(pt.clone());
         metric.push(me.clone());
         value.push(*v);
+        model.push(mo.clone());
+        corner.push(co.clone());
+        let bkey = (
+            c.clone(),
+            *m,
+            *s,
+            pt.clone(),
+            me.clone(),
+            mo.clone(),
+            co.clone(),
+        );
         if n != THESIS_ENTRY
-            && let Some(&b) = base.get(&(c.clone(), *m, *s, pt.clone(), me.clone()))
+            && let Some(&b) = base.get(&bkey)
             && b != 0.0
         {
             ic.push(n.clone());
@@ -307,6 +370,8 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
             imass.push(f64::from_bits(*m));
             ipart.push(pt.clone());
             imetric.push(me.clone());
+            imodel.push(mo.clone());
+            icorner.push(co.clone());
             ival.push(if HIGHER_IS_BETTER.contains(&me.as_str()) {
                 100.0 * (v - b) / b.abs()
             } else {
@@ -314,13 +379,23 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
             });
         }
     }
-    let keys = ["controller", "course", "mass_kg", "part", "metric"];
+    let keys = [
+        "controller",
+        "course",
+        "mass_kg",
+        "part",
+        "metric",
+        "model",
+        "corner",
+    ];
     let all = Table::builder()
         .with_str("controller", ctl)
         .with_str("course", course)
         .with_f64("mass_kg", mass)
         .with_str("part", part)
         .with_str("metric", metric)
+        .with_str("model", model)
+        .with_str("corner", corner)
         .with_f64("value", value)
         .build()?;
     let imp = Table::builder()
@@ -329,6 +404,8 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
         .with_f64("mass_kg", imass)
         .with_str("part", ipart)
         .with_str("metric", imetric)
+        .with_str("model", imodel)
+        .with_str("corner", icorner)
         .with_f64("improvement", ival)
         .build()?;
     let stats = all.group_stats(&keys, "value")?;
@@ -340,6 +417,8 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
             t.f64s("mass_kg")?[i].to_bits(),
             t.strs("part")?[i].clone(),
             t.strs("metric")?[i].clone(),
+            t.strs("model")?[i].clone(),
+            t.strs("corner")?[i].clone(),
         ))
     };
     let mut ilookup: BTreeMap<Key, (f64, f64, i64)> = BTreeMap::new();
@@ -385,6 +464,8 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
             k.2,
             k.3.clone(),
             k.4.clone(),
+            k.5.clone(),
+            k.6.clone(),
         );
         let imp = ilookup.get(&k).copied();
         let (mn, mx) = extremes.get(&k).copied().unwrap_or((f64::NAN, f64::NAN));
@@ -401,6 +482,8 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
         });
         out.unit.push(units.get(&k.4).cloned().unwrap_or_default());
         out.metric.push(k.4);
+        out.model.push(k.5);
+        out.corner.push(k.6);
         out.mean.push(mean);
         out.lo.push(ci.0);
         out.hi.push(ci.1);
@@ -417,7 +500,6 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
         out.imp_lo.push(imp_ci.and_then(|c| c.0));
         out.imp_hi.push(imp_ci.and_then(|c| c.1));
     }
-    let rows = out.controller.len();
     Ok(Table::builder()
         .with_str("controller", out.controller)
         .with_str("law", out.law)
@@ -436,7 +518,8 @@ pub(crate) fn summarise(p: &Params, inputs: &Inputs) -> Result<Table, NodeError>
         .with_opt_f64("improvement_ci95_low", out.imp_lo)
         .with_opt_f64("improvement_ci95_high", out.imp_hi)
         .with_str("comfort", out.comfort)
-        .with_str("model", vec!["quarter_car".to_string(); rows])
+        .with_str("model", out.model)
+        .with_str("corner", out.corner)
         .with_str("unit", out.unit)
         .build()?)
 }
@@ -460,12 +543,64 @@ struct Out {
     imp_lo: Vec<Option<f64>>,
     imp_hi: Vec<Option<f64>>,
     comfort: Vec<String>,
+    model: Vec<String>,
+    corner: Vec<String>,
     unit: Vec<String>,
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One seed's weighted RMS on each corner of a car.
+    fn car_table(seed: i64, aw: [f64; 2]) -> Table {
+        Table::builder()
+            .with_f64("mass_kg", vec![2018.0; 2])
+            .with_str("course", vec!["r".to_string(); 2])
+            .with_i64("seed", vec![seed; 2])
+            .with_str("part", vec!["whole".to_string(); 2])
+            .with_str("metric", vec!["sprung_accel_weighted_rms".to_string(); 2])
+            .with_f64("value", aw.to_vec())
+            .with_str("model", vec!["full_car".to_string(); 2])
+            .with_str("corner", vec!["LF".to_string(), "RR".to_string()])
+            .with_str("unit", vec!["m/s²".to_string(); 2])
+            .build()
+            .unwrap()
+    }
+
+    /// On a car each corner is its own group, paired with the baseline's
+    /// same corner on the same seed: a law 10 % better at the front left
+    /// and 50 % worse at the rear right is not averaged into one number.
+    #[test]
+    fn a_car_pairs_corner_with_corner() {
+        let items = vec![
+            ("run@base@a".to_string(), car_table(0, [1.0, 2.0])),
+            ("run@base@b".to_string(), car_table(1, [2.0, 4.0])),
+            ("run@law@a".to_string(), car_table(0, [0.9, 3.0])),
+            ("run@law@b".to_string(), car_table(1, [1.8, 6.0])),
+        ];
+        let p = Params {
+            entries: vec![
+                ("base".into(), "passive".into()),
+                ("law".into(), "sh_add".into()),
+            ],
+            baseline: "base".into(),
+        };
+        let t = summarise(&p, &Inputs::new(&items)).unwrap();
+        let (ctl, corner) = (t.strs("controller").unwrap(), t.strs("corner").unwrap());
+        let imp = t.opt_f64s("improvement_pct").unwrap();
+        let at = |c: &str, k: &str| {
+            (0..t.num_rows())
+                .find(|&i| ctl[i] == c && corner[i] == k)
+                .unwrap()
+        };
+        assert_eq!(t.num_rows(), 4);
+        let (lf, rr) = (at("law", "LF"), at("law", "RR"));
+        assert!((imp[lf].unwrap() - 10.0).abs() < 1e-9, "{:?}", imp[lf]);
+        assert!((imp[rr].unwrap() + 50.0).abs() < 1e-9, "{:?}", imp[rr]);
+        assert_eq!(t.strs("model").unwrap()[lf], "full_car");
+        assert_eq!(t.opt_f64s("baseline").unwrap()[rr], Some(3.0));
+    }
 
     fn run_table(seed: i64, aw: f64, count: f64) -> Table {
         Table::builder()
@@ -481,6 +616,8 @@ mod tests {
                 ],
             )
             .with_f64("value", vec![aw, count])
+            .with_str("model", vec!["quarter_car".to_string(); 2])
+            .with_str("corner", vec![QUARTER_CORNER.to_string(); 2])
             .with_str("unit", vec!["m/s²".to_string(), "count".to_string()])
             .build()
             .unwrap()

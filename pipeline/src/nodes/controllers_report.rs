@@ -13,6 +13,7 @@ use crate::plot::{Figure, PALETTE, Panel, Series, Style};
 use crate::stage::{FieldError, Inputs, Kind, NodeError, Output, Progress, Side};
 use crate::table::Table;
 use serde::{Deserialize, Serialize};
+use stages::scenario::QUARTER_CORNER;
 use std::fmt::Write;
 
 /// The stage.
@@ -83,13 +84,13 @@ impl Stage for ControllersReport {
         let rows = Rows::of(t)?;
         let mut out = Output::default();
         let mut index: (Vec<String>, Vec<String>, Vec<i64>) = (vec![], vec![], vec![]);
-        for (course, mass) in rows.cases() {
-            let svg = trade_off(&p, &rows, &course, mass);
-            let name = format!("trade_off_{course}_{mass}kg.svg");
+        for case in rows.cases() {
+            let svg = trade_off(&p, &rows, &case);
+            let name = format!("trade_off_{}.svg", case.file());
             index.0.push(name.clone());
             index
                 .1
-                .push(format!("comfort against road holding, {course}, {mass} kg"));
+                .push(format!("comfort against road holding, {}", case.label()));
             index.2.push(svg.len() as i64);
             out.sides.push((name, Side::Text(svg)));
         }
@@ -142,6 +143,7 @@ struct Row {
     imp: Option<(f64, f64, f64)>,
     comfort: String,
     unit: String,
+    corner: String,
 }
 
 struct Rows(Vec<Row>);
@@ -171,6 +173,7 @@ impl Rows {
             t.opt_f64s("improvement_ci95_high")?,
         );
         let (comfort, unit) = (t.strs("comfort")?, t.strs("unit")?);
+        let corner = t.strs("corner")?;
         Ok(Rows(
             (0..t.num_rows())
                 .map(|i| Row {
@@ -188,17 +191,23 @@ impl Rows {
                         .map(|x| (x, ilo[i].unwrap_or(f64::NAN), ihi[i].unwrap_or(f64::NAN))),
                     comfort: comfort[i].clone(),
                     unit: unit[i].clone(),
+                    corner: corner[i].clone(),
                 })
                 .collect(),
         ))
     }
 
-    /// (course, mass) pairs, in first-seen order.
-    fn cases(&self) -> Vec<(String, f64)> {
-        let mut out: Vec<(String, f64)> = vec![];
+    /// (course, mass, corner) cases, in first-seen order.
+    fn cases(&self) -> Vec<Case> {
+        let mut out: Vec<Case> = vec![];
         for r in &self.0 {
-            if !out.iter().any(|(c, m)| *c == r.course && *m == r.mass) {
-                out.push((r.course.clone(), r.mass));
+            let case = Case {
+                course: r.course.clone(),
+                mass: r.mass,
+                corner: r.corner.clone(),
+            };
+            if !out.contains(&case) {
+                out.push(case);
             }
         }
         out
@@ -215,21 +224,51 @@ impl Rows {
         out
     }
 
-    fn get(&self, ctl: &str, course: &str, mass: f64, part: &str, metric: &str) -> Option<&Row> {
+    fn get(&self, ctl: &str, case: &Case, part: &str, metric: &str) -> Option<&Row> {
         self.0.iter().find(|r| {
             r.controller == ctl
-                && r.course == course
-                && r.mass == mass
+                && r.course == case.course
+                && r.mass == case.mass
+                && r.corner == case.corner
                 && r.part == part
                 && r.metric == metric
         })
     }
 }
 
+/// What one table and one figure show: a course at a mass, on one corner
+/// of a car (a quarter car's one corner is not named).
+#[derive(Debug, Clone, PartialEq)]
+struct Case {
+    course: String,
+    mass: f64,
+    corner: String,
+}
+
+impl Case {
+    /// `course, mass kg`, then `, corner` on a car.
+    fn label(&self) -> String {
+        let mut s = format!("{}, {} kg", self.course, self.mass);
+        if self.corner != QUARTER_CORNER {
+            let _ = write!(s, ", {}", self.corner);
+        }
+        s
+    }
+
+    /// `course_masskg`, then `_corner` on a car.
+    fn file(&self) -> String {
+        let mut s = format!("{}_{}kg", self.course, self.mass);
+        if self.corner != QUARTER_CORNER {
+            let _ = write!(s, "_{}", self.corner);
+        }
+        s
+    }
+}
+
 /// The trade-off figure of one (course, mass): x the dynamic tire load
 /// ratio, y the weighted RMS body acceleration, whole course.
-fn trade_off(p: &Params, rows: &Rows, course: &str, mass: f64) -> String {
-    let at = |c: &str, m: &str| rows.get(c, course, mass, "whole", m);
+fn trade_off(p: &Params, rows: &Rows, case: &Case) -> String {
+    let at = |c: &str, m: &str| rows.get(c, case, "whole", m);
     let mut series = vec![];
     let mut curve: Vec<(f64, f64, f64)> = p
         .passive
@@ -287,8 +326,9 @@ fn trade_off(p: &Params, rows: &Rows, course: &str, mass: f64) -> String {
     }
     Figure {
         title: format!(
-            "{}: comfort against road holding, {course}, {mass} kg",
-            p.experiment
+            "{}: comfort against road holding, {}",
+            p.experiment,
+            case.label()
         ),
         xlabel: "dynamic tire load ratio rms(F_dyn)/F_static (1)".into(),
         panels: vec![Panel {
@@ -331,8 +371,8 @@ fn body(rows: &Rows) -> String {
         s,
         "Whole course after the settling time. Each cell: the mean over seeds [95 % interval], then the paired improvement over the baseline in % [95 % interval] (positive: better than the baseline; for `switches` and `power` higher is only different). Comfort band: ISO 2631-1 Annex C, indicative (vertical axis only).\n"
     );
-    for (course, mass) in rows.cases() {
-        let _ = writeln!(s, "## {course}, {mass} kg\n");
+    for case in rows.cases() {
+        let _ = writeln!(s, "## {}\n", case.label());
         let mut head = "| controller | law | n |".to_string();
         let mut rule = "|---|---|---|".to_string();
         for (m, h) in SHOWN {
@@ -349,12 +389,12 @@ fn body(rows: &Rows) -> String {
         rule.push_str("---|");
         let _ = writeln!(s, "{head}\n{rule}");
         for (name, law) in rows.controllers() {
-            let Some(first) = rows.get(&name, &course, mass, "whole", SHOWN[0].0) else {
+            let Some(first) = rows.get(&name, &case, "whole", SHOWN[0].0) else {
                 continue;
             };
             let _ = write!(s, "| {name} | {law} | {} |", first.n);
             for (m, _) in SHOWN {
-                match rows.get(&name, &course, mass, "whole", m) {
+                match rows.get(&name, &case, "whole", m) {
                     Some(r) => {
                         let _ = write!(s, " {} [{}, {}]", g(r.mean), g(r.lo), g(r.hi));
                         if let Some((i, lo, hi)) = r.imp {
@@ -381,8 +421,8 @@ fn headline(rows: &Rows) -> String {
     let cases = rows.cases();
     let mut s = String::from("| controller | law |");
     let mut rule = String::from("|---|---|");
-    for (c, m) in &cases {
-        let _ = write!(s, " {c}, {m} kg: a_w / DLC improvement (%) |");
+    for case in &cases {
+        let _ = write!(s, " {}: a_w / DLC improvement (%) |", case.label());
         rule.push_str("---|");
     }
     let _ = writeln!(s, "\n{rule}");
@@ -392,9 +432,9 @@ fn headline(rows: &Rows) -> String {
     };
     for (name, law) in rows.controllers() {
         let _ = write!(s, "| {name} | {law} |");
-        for (c, m) in &cases {
-            let aw = rows.get(&name, c, *m, "whole", "sprung_accel_weighted_rms");
-            let dlc = rows.get(&name, c, *m, "whole", "dynamic_tire_load_ratio");
+        for case in &cases {
+            let aw = rows.get(&name, case, "whole", "sprung_accel_weighted_rms");
+            let dlc = rows.get(&name, case, "whole", "dynamic_tire_load_ratio");
             let _ = write!(s, " {} / {} |", cell(aw), cell(dlc));
         }
         s.push('\n');

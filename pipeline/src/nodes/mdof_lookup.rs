@@ -123,9 +123,12 @@ impl Stage for MdofLookup {
             let pair = summarise(&twin, inputs)?;
             t.append(&preview_rows(&pair)?)?;
         }
+        // The half car's runs are of the whole car (their metrics name the
+        // axle): the summary's corner column says nothing here.
         let cols = t
             .into_columns()
             .into_iter()
+            .filter(|c| c.name != "corner")
             .map(|c| {
                 if c.name == "model" {
                     Column::new("model", ColumnData::Str(vec!["half_car".into(); c.len()]))

@@ -625,7 +625,7 @@ mod tests {
             ),
             (
                 "report",
-                "3d5cfacc94f9ce0f9696b112890098d20b0202a82bed3d3557003361be6b0aa1",
+                "5fa4d6f0e717fc9e4c877eab9c001e52cdc3a287cf1d9008071a6c0cd54c25fc",
             ),
         ];
         let got: Vec<(String, String)> = pinned
