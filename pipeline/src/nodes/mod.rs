@@ -385,8 +385,8 @@ mod tests {
         let d = dag(&format!(
             "name: t\nsweep:\n  fields:\n    vehicle.tire_stiffness_n_per_m: [150000, 170000]\n{CONTROLLERS}{ESTIMATION}"
         ));
-        // The controllers' laws run on the linear quarter car only (a
-        // vehicle model or the pneumatic spring beside them is refused).
+        // The half car's own stages, and the pneumatic spring's (the
+        // controllers' laws beside the pneumatic spring are refused).
         let h = dag(
             "name: t\nvehicle_model: {kind: half_car, lookup: {record_seeds: [0]}}\npneumatic: {ga: {}}\n",
         );
