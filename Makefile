@@ -153,6 +153,13 @@ check-rebuild:
 check-timing: build
 	$(CARGO) test $(CARGO_FLAGS) --test tests -- --ignored impossible_inputs_are_refused_in_under_a_second
 
+## The memory check kept out of the default suite: a 95 MB measured profile
+## driven by 10 runs is held once and the run stays under 500 MB (~30 s,
+## ~200 MB of temporary files).
+.PHONY: check-memory
+check-memory: build
+	$(CARGO) test $(CARGO_FLAGS) --test tests -- --ignored a_95_mb_profile_is_held_once
+
 ## Records the golden values of every study (tests/golden/values/, from
 ## tests/golden/experiments/) after a deliberate change of a stage's output
 ## (bump its VERSION first); prints each node whose stage version or values

@@ -677,3 +677,148 @@ fn a_cached_run_on_a_read_only_data_folder_succeeds() {
     );
     assert!(err.contains("manifest.json could not be updated"), "{err}");
 }
+
+/// A measured profile of `n` points at `dx` m, a 2 cm sine of 5 m
+/// wavelength, as CSV.
+fn sine_profile_csv(n: usize, dx: f64) -> String {
+    let mut s = String::with_capacity(n * 24);
+    for i in 0..n {
+        let x = i as f64 * dx;
+        let z = 0.02 * (std::f64::consts::TAU * x / 5.0).sin();
+        s.push_str(&format!("{x:.4},{z:.6}\n"));
+    }
+    s
+}
+
+/// An experiment driving the measured profile `file` with two laws over
+/// two seeds (a random lead-in segment before the event).
+fn measured_experiment(name: &str, file: &str, duration_s: f64) -> String {
+    format!(
+        "name: {name}\ntargets: [controllers]\ncourses:\n  m:\n    - {{s0: 16.0e-6, speed_kmh: 72, duration_s: 2}}\n    - {{event: measured, file: {file}, speed_kmh: 72, lead_in_s: 0.5, duration_s: {duration_s}}}\n\
+         sweep: {{mass_kg: [504.5], course: [m], seed: [0, 1]}}\noutputs: {{rrd_seeds: []}}\n\
+         controllers:\n  baseline: passive\n  metrics: {{settle_s: 0}}\n  laws:\n    - {{name: passive, law: passive, cs_ns_per_m: 3000}}\n    - {{name: sky, law: skyhook_on_off}}\n"
+    )
+}
+
+/// A measured profile is an input, not a parameter: the file is read into
+/// one content-addressed `profile` node, which every run driving it reads;
+/// no node's parameters hold its points (the manifest stays small), the
+/// same bytes under another name keep every key (nothing reruns), and
+/// other bytes make new keys.
+#[test]
+fn a_measured_profile_is_one_content_addressed_node() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = sine_profile_csv(20_000, 0.01);
+    std::fs::write(dir.path().join("road.csv"), &csv).unwrap();
+    std::fs::write(dir.path().join("copy.csv"), &csv).unwrap();
+    let exp = dir.path().join("m.yaml");
+    std::fs::write(&exp, measured_experiment("m", "road.csv", 12.0)).unwrap();
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let lake = dir.path().join("data/lake");
+    let profiles: Vec<_> = std::fs::read_dir(lake.join("profile"))
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "parquet"))
+        .collect();
+    assert_eq!(profiles.len(), 1, "one profile node");
+    let (t, _, _) = Lake::read_path(&profiles[0].path()).unwrap();
+    assert_eq!(t.num_rows(), 20_000);
+    let manifest =
+        std::fs::read_to_string(dir.path().join("data/experiments/m/manifest.json")).unwrap();
+    assert!(
+        manifest.len() < 200_000 && !manifest.contains("distance_m\":["),
+        "the points are in no node's parameters ({} bytes)",
+        manifest.len()
+    );
+    let v: Value = serde_json::from_str(&manifest).unwrap();
+    let nodes = v["nodes"].as_object().unwrap();
+    let runs: Vec<_> = nodes
+        .iter()
+        .filter(|(l, _)| l.starts_with("control_run/"))
+        .collect();
+    assert_eq!(runs.len(), 4);
+    // The same bytes under another name: the same keys, no run to redo
+    // (only the report, which quotes the experiment file, changes).
+    let to_run = |stage: &str| -> String {
+        let o = run_in(dir.path(), &["plan", exp.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout).into_owned();
+        let line = out
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{stage} ")))
+            .unwrap_or_else(|| panic!("no {stage} line in {out}"));
+        line.split_whitespace().nth(3).unwrap().to_string()
+    };
+    std::fs::write(&exp, measured_experiment("m", "copy.csv", 12.0)).unwrap();
+    for stage in ["profile", "road", "control_run", "controllers"] {
+        assert_eq!(to_run(stage), "0", "{stage}");
+    }
+    // Other bytes: a new profile node, and the runs that drive it rerun.
+    std::fs::write(
+        dir.path().join("copy.csv"),
+        sine_profile_csv(20_000, 0.0101),
+    )
+    .unwrap();
+    assert_eq!(to_run("profile"), "1");
+    assert_eq!(to_run("control_run"), "4");
+}
+
+/// The largest child's peak resident memory so far \[bytes\].
+fn children_peak_rss() -> u64 {
+    // SAFETY: getrusage writes the struct it is given, nothing else.
+    let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+    let rc = unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut ru) };
+    assert_eq!(rc, 0);
+    ru.ru_maxrss as u64 * 1024
+}
+
+/// A 95 MB measured profile driven by 10 runs (5 laws × 2 seeds): the
+/// lake holds it once (one `profile` node; the run tables do not grow with
+/// it), and the run's peak resident memory stays under 500 MB
+/// (`getrusage` of the child; the points are not in 10 nodes' parameters,
+/// nor decoded by every node at once).
+#[test]
+#[ignore = "writes and reads a 95 MB file; run with `make check-memory`"]
+fn a_95_mb_profile_is_held_once() {
+    let dir = tempfile::tempdir().unwrap();
+    // 1 mm spacing: 5 km of road, 250 s at 72 km/h, ~19 bytes a line.
+    let csv = sine_profile_csv(5_000_000, 0.001);
+    let bytes = csv.len();
+    assert!(bytes >= 90_000_000, "{bytes}");
+    std::fs::write(dir.path().join("long.csv"), &csv).unwrap();
+    drop(csv);
+    let exp = dir.path().join("big.yaml");
+    std::fs::write(
+        &exp,
+        "name: big\ntargets: [controllers]\ncourses:\n  m:\n    - {event: measured, file: long.csv, speed_kmh: 72, lead_in_s: 0.5, duration_s: 251}\n\
+         sweep: {mass_kg: [504.5], course: [m], seed: [0, 1]}\noutputs: {rrd_seeds: []}\n\
+         controllers:\n  baseline: passive\n  metrics: {settle_s: 0}\n  laws:\n    - {name: passive, law: passive, cs_ns_per_m: 3000}\n    - {name: sky, law: skyhook_on_off}\n    - {name: ground, law: groundhook_on_off}\n    - {name: add, law: add}\n    - {name: sh_add, law: sh_add, crossover_hz: 1.5}\n",
+    )
+    .unwrap();
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let peak = children_peak_rss();
+    let lake = dir.path().join("data/lake");
+    let size_of = |stage: &str| -> (usize, u64) {
+        let files: Vec<_> = std::fs::read_dir(lake.join(stage))
+            .unwrap()
+            .flatten()
+            .filter(|e| e.path().extension().is_some_and(|x| x == "parquet"))
+            .collect();
+        let total = files.iter().map(|f| f.metadata().unwrap().len()).sum();
+        (files.len(), total)
+    };
+    let (n_profile, _) = size_of("profile");
+    let (n_runs, run_bytes) = size_of("control_run");
+    assert_eq!((n_profile, n_runs), (1, 10));
+    assert!(
+        run_bytes < 10 * 1_000_000,
+        "the run tables hold no copy of the profile: {run_bytes} bytes"
+    );
+    eprintln!(
+        "{bytes} byte profile, 10 runs: peak resident memory {:.0} MB",
+        peak as f64 / 1e6
+    );
+    assert!(peak < 500_000_000, "peak resident memory {peak} bytes");
+}

@@ -314,7 +314,12 @@ fn reduced_events_run_has_shock_metrics() {
     .unwrap();
     let after = keys();
     for (label, k) in &before {
-        let moved = after[label] != *k;
+        // The file's node is named by its content: other bytes, another node.
+        let Some(now) = after.get(label) else {
+            assert!(label.starts_with("profile/"), "{label} is gone");
+            continue;
+        };
+        let moved = now != k;
         let measured = label.contains("meas_s0")
             || ["controllers", "controllers_report", "events_report", "html"]
                 .contains(&label.as_str());

@@ -50,6 +50,10 @@ pub trait Stage {
     /// `docs/outputs.md` and checked against what a run writes like
     /// [`Stage::COLUMNS`]. None by default.
     const SIDE_TABLES: &'static [SideTable] = &[];
+    /// Top-level parameter fields the key leaves out: where a source node
+    /// finds its content (the `profile` stage's `file`), when the content
+    /// itself is in the key as its hash. None by default.
+    const KEY_EXCLUDES: &'static [&'static str] = &[];
     /// Typed parameters: what the key hashes and the run reads.
     type Params: Serialize + DeserializeOwned;
     /// Adds the stage's nodes (module doc).
@@ -380,6 +384,23 @@ impl DagBuilder {
         let variant = variant.into();
         let params = serde_json::to_value(params)
             .unwrap_or_else(|e| panic!("params of {} do not serialise: {e}", S::NAME));
+        // A node whose parameters name a data file reads the file's node
+        // (`experiment::events::DataFile`): its content enters the key
+        // once, as that node's key, and the file is read once.
+        let mut inputs = inputs;
+        for f in data_files(&params) {
+            let v = f.variant();
+            let Some(i) = self.find("profile", &v) else {
+                panic!(
+                    "{} names data file {v}, which the profile stage did not add",
+                    S::NAME
+                );
+            };
+            let role = format!("data@{v}");
+            if !inputs.iter().any(|(r, _)| *r == role) {
+                inputs.push((role, i));
+            }
+        }
         for (role, i) in &inputs {
             let from = self.nodes[*i].stage;
             assert!(
@@ -393,11 +414,21 @@ impl DagBuilder {
             .iter()
             .map(|(r, i)| (r.clone(), self.nodes[*i].key.clone()))
             .collect();
+        let keyed = match (&params, S::KEY_EXCLUDES) {
+            (_, []) => None,
+            (serde_json::Value::Object(m), ex) => Some(serde_json::Value::Object(
+                m.iter()
+                    .filter(|(k, _)| !ex.contains(&k.as_str()))
+                    .map(|(k, v)| (k.clone(), v.clone()))
+                    .collect(),
+            )),
+            _ => None,
+        };
         let key = NodeKey {
             salt: &self.salt,
             stage: S::NAME,
             version: S::VERSION,
-            params: &params,
+            params: keyed.as_ref().unwrap_or(&params),
             inputs: &input_keys,
         }
         .hash();
@@ -551,4 +582,27 @@ impl DagBuilder {
         self.views.push(view);
         map
     }
+}
+
+/// Every `data_file` object in a parameter tree, in tree order.
+fn data_files(v: &serde_json::Value) -> Vec<crate::experiment::events::DataFile> {
+    let mut out = vec![];
+    let mut stack = vec![v];
+    while let Some(v) = stack.pop() {
+        match v {
+            serde_json::Value::Object(m) => {
+                if let Some(f) = m
+                    .get("data_file")
+                    .and_then(|f| serde_json::from_value(f.clone()).ok())
+                    && !out.contains(&f)
+                {
+                    out.push(f);
+                }
+                stack.extend(m.values().rev());
+            }
+            serde_json::Value::Array(a) => stack.extend(a.iter().rev()),
+            _ => {}
+        }
+    }
+    out
 }

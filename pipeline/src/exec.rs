@@ -38,7 +38,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::collections::{BTreeMap, BinaryHeap};
 use std::path::{Path, PathBuf};
-use std::sync::{Condvar, Mutex};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 /// The commit this binary was built from (empty when unknown).
@@ -192,25 +192,27 @@ impl Default for InputCache {
 
 #[derive(Default)]
 struct InputCacheInner {
-    tables: BTreeMap<String, (Table, usize, u64)>,
+    tables: BTreeMap<String, (Arc<Table>, usize, u64)>,
     bytes: usize,
     clock: u64,
 }
 
 impl InputCache {
-    fn get(&self, key: &str) -> Option<Table> {
+    fn get(&self, key: &str) -> Option<Arc<Table>> {
         let mut c = self.inner.lock().ok()?;
         c.clock += 1;
         let now = c.clock;
         c.tables.get_mut(key).map(|(t, _, used)| {
             *used = now;
-            t.clone()
+            Arc::clone(t)
         })
     }
 
-    fn put(&self, key: &str, table: &Table) {
+    /// Keeps `table` (shared, not copied) unless it alone would take more
+    /// than half the budget.
+    fn put(&self, key: &str, table: &Arc<Table>) {
         let size = table.num_rows() * table.columns().len() * 8;
-        if size > self.budget / 4 {
+        if size > self.budget / 2 {
             return;
         }
         let Ok(mut c) = self.inner.lock() else {
@@ -231,7 +233,10 @@ impl InputCache {
         }
         c.clock += 1;
         let now = c.clock;
-        if let Some((_, b, _)) = c.tables.insert(key.to_string(), (table.clone(), size, now)) {
+        if let Some((_, b, _)) = c
+            .tables
+            .insert(key.to_string(), (Arc::clone(table), size, now))
+        {
             c.bytes -= b;
         }
         c.bytes += size;
@@ -1047,7 +1052,7 @@ fn run_node(
     let wall0 = Instant::now();
     obs.node_started(&n.label);
     let result = (|| {
-        let mut inputs: Vec<(String, Table)> = Vec::with_capacity(n.inputs.len());
+        let mut inputs: Vec<(String, Arc<Table>)> = Vec::with_capacity(n.inputs.len());
         for (role, j) in &n.inputs {
             let m = &dag.nodes[*j];
             if let Some(t) = ws.inputs.get(&m.key) {
@@ -1064,18 +1069,20 @@ fn run_node(
                 }
                 Err(e) => return Err(e.into()),
             };
+            let t = Arc::new(t);
             ws.inputs.put(&m.key, &t);
             inputs.push((role.clone(), t));
         }
         let sides = input_sides(ws, dag, n)?;
         let progress = |f: f64, msg: &str| obs.node_progress(&n.label, f, msg);
-        let out = (n.stage.run)(&n.params, &Inputs::with_sides(&inputs, &sides), &progress)
-            .map_err(|e: NodeError| {
+        let out = (n.stage.run)(&n.params, &Inputs::shared(&inputs, &sides), &progress).map_err(
+            |e: NodeError| {
                 ExecError::Failed(vec![Failure {
                     label: n.label.clone(),
                     error: e.to_string(),
                 }])
-            })?;
+            },
+        )?;
         let prov = Provenance {
             experiment: exp.name.clone(),
             stage: n.stage.name.to_string(),
@@ -1371,15 +1378,18 @@ mod tests {
     use super::*;
 
     /// The input cache hands back what it was given, keeps within its
-    /// budget by dropping the least recently read table first, and keeps
-    /// no table larger than a quarter of it.
+    /// budget by dropping the least recently read table first, keeps no
+    /// table larger than half of it, and hands out the table it holds
+    /// (shared, not a copy).
     #[test]
     fn input_cache_keeps_the_recently_read_within_its_budget() {
         let table = |v: f64| {
-            Table::builder()
-                .with_f64("x", vec![v; 100])
-                .build()
-                .unwrap()
+            Arc::new(
+                Table::builder()
+                    .with_f64("x", vec![v; 100])
+                    .build()
+                    .unwrap(),
+            )
         };
         let cache = InputCache {
             inner: Mutex::default(),
@@ -1394,12 +1404,17 @@ mod tests {
         for (k, v) in [("a", 1.0), ("c", 3.0), ("d", 4.0), ("e", 5.0)] {
             assert_eq!(cache.get(k), Some(table(v)), "{k}");
         }
-        let big = Table::builder()
-            .with_f64("x", vec![0.0; 200])
-            .build()
-            .unwrap();
+        let (one, two) = (cache.get("a").unwrap(), cache.get("a").unwrap());
+        assert!(Arc::ptr_eq(&one, &two), "one table, shared");
+        let big = table(0.0);
+        let big = Arc::new(
+            Table::builder()
+                .with_f64("x", vec![big.f64s("x").unwrap()[0]; 201])
+                .build()
+                .unwrap(),
+        );
         cache.put("big", &big);
-        assert_eq!(cache.get("big"), None, "over a quarter of the budget");
+        assert_eq!(cache.get("big"), None, "over half of the budget");
         assert!(cache.inner.lock().unwrap().bytes <= 4 * 800);
     }
 

@@ -9,7 +9,7 @@
 //! | `salt` | [`SCHEME`] plus the locked versions of the numeric crates ([`NUMERIC_CRATES`]): a new hashing scheme, or an upgrade of a crate whose arithmetic reaches the outputs, changes every key |
 //! | `stage` | two stages never share outputs |
 //! | `version` | the stage's own version constant: bump it when its code changes results |
-//! | `params` | the stage's typed `Params` in canonical JSON ([`canonical`]) |
+//! | `params` | the stage's typed `Params` in canonical JSON ([`canonical`]), less the top-level fields of its `Stage::KEY_EXCLUDES` (a source node's path, when its content hash is a parameter) |
 //! | `inputs` | the keys of the nodes it reads, by role, sorted by role |
 //!
 //! Deliberately left out: paths, modification times, the experiment name,

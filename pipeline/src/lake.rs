@@ -673,13 +673,21 @@ fn decode(
         .with_batch_size(READ_BATCH_ROWS)
         .build()
         .map_err(|e| corrupt(path, format!("cannot start decoding ({e})")))?;
-    let mut batches = Vec::new();
+    // Batch by batch into a table sized from the footer: the decoded
+    // batches are not all held beside the table (a long table would be
+    // in memory twice).
+    let mut table = empty;
+    table.reserve_rows(footer_rows);
     for batch in reader {
-        batches
-            .push(batch.map_err(|e| corrupt(path, format!("a row group does not decode ({e})")))?);
+        let batch =
+            batch.map_err(|e| corrupt(path, format!("a row group does not decode ({e})")))?;
+        let part = Table::from_record_batches(&schema, std::slice::from_ref(&batch))
+            .map_err(|e| corrupt(path, format!("its data is not a susplab table ({e})")))?;
+        drop(batch);
+        table
+            .append(&part)
+            .map_err(|e| corrupt(path, format!("its data is not a susplab table ({e})")))?;
     }
-    let table = Table::from_record_batches(&schema, &batches)
-        .map_err(|e| corrupt(path, format!("its data is not a susplab table ({e})")))?;
     if table.num_rows() != footer_rows {
         return Err(corrupt(
             path,

@@ -150,18 +150,32 @@ pub struct InputSide {
 /// position. Side outputs of the inputs are there only for a stage that
 /// asks for them.
 pub struct Inputs<'a> {
-    items: &'a [(String, Table)],
+    items: Vec<(&'a str, &'a Table)>,
     sides: &'a [InputSide],
 }
 
 impl<'a> Inputs<'a> {
     /// Wraps `(role, table)` pairs.
     pub fn new(items: &'a [(String, Table)]) -> Self {
-        Self { items, sides: &[] }
+        Self {
+            items: items.iter().map(|(r, t)| (r.as_str(), t)).collect(),
+            sides: &[],
+        }
+    }
+    /// Wraps `(role, table)` pairs of tables shared with the engine's
+    /// input cache, and the side outputs read with them.
+    pub fn shared(items: &'a [(String, std::sync::Arc<Table>)], sides: &'a [InputSide]) -> Self {
+        Self {
+            items: items.iter().map(|(r, t)| (r.as_str(), &**t)).collect(),
+            sides,
+        }
     }
     /// Wraps `(role, table)` pairs and the side outputs read with them.
     pub fn with_sides(items: &'a [(String, Table)], sides: &'a [InputSide]) -> Self {
-        Self { items, sides }
+        Self {
+            items: items.iter().map(|(r, t)| (r.as_str(), t)).collect(),
+            sides,
+        }
     }
     /// The side outputs of the input `role` (a full role, tag included),
     /// as `(name, content)` in name order.
@@ -182,14 +196,14 @@ impl<'a> Inputs<'a> {
     }
     /// The roles of every input, in wiring order.
     pub fn roles(&self) -> Vec<&'a str> {
-        self.items.iter().map(|(r, _)| r.as_str()).collect()
+        self.items.iter().map(|(r, _)| *r).collect()
     }
     /// The input of `role` (untagged).
     pub fn one(&self, role: &str) -> Result<&'a Table, NodeError> {
         self.items
             .iter()
-            .find(|(r, _)| r == role)
-            .map(|(_, t)| t)
+            .find(|(r, _)| *r == role)
+            .map(|(_, t)| *t)
             .ok_or_else(|| NodeError::MissingInput(role.to_string()))
     }
     /// The input of `role` tagged `tag` (`role@tag`).
@@ -204,7 +218,7 @@ impl<'a> Inputs<'a> {
             .filter_map(|(r, t)| {
                 r.split_once('@')
                     .filter(|(base, _)| *base == role)
-                    .map(|(_, tag)| (tag, t))
+                    .map(|(_, tag)| (tag, *t))
             })
             .collect()
     }

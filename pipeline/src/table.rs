@@ -247,6 +247,17 @@ impl ColumnData {
         }
     }
 
+    /// Room for `n` more values.
+    fn reserve_exact(&mut self, n: usize) {
+        match self {
+            ColumnData::F64(a) => a.reserve_exact(n),
+            ColumnData::OptF64(a) => a.reserve_exact(n),
+            ColumnData::I64(a) => a.reserve_exact(n),
+            ColumnData::Bool(a) => a.reserve_exact(n),
+            ColumnData::Str(a) => a.reserve_exact(n),
+        }
+    }
+
     /// Appends the values of `other`, which must be of the same kind.
     fn extend_from(&mut self, other: &ColumnData) -> bool {
         match (self, other) {
@@ -522,6 +533,13 @@ impl Table {
         }
     }
 
+    /// Room for `n` more rows in every column.
+    pub fn reserve_rows(&mut self, n: usize) {
+        for c in &mut self.columns {
+            c.data.reserve_exact(n);
+        }
+    }
+
     /// Appends the rows of `other`, which must have the same column names and
     /// types in the same order. Appending to a table without columns copies
     /// `other`.
@@ -658,7 +676,11 @@ impl Table {
         let mut table = Table::new();
         for field in schema.fields() {
             let ty = column_type_of_field(field)?;
-            table.push(Column::new(field.name().clone(), ColumnData::empty(ty)))?;
+            let mut data = ColumnData::empty(ty);
+            // Sized once: a long table is not grown by doubling, which would
+            // hold up to twice its values beside the batches.
+            data.reserve_exact(batches.iter().map(RecordBatch::num_rows).sum());
+            table.push(Column::new(field.name().clone(), data))?;
         }
         for batch in batches {
             let part = Table::from_record_batch(batch)?;

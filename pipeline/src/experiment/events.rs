@@ -97,18 +97,47 @@ pub enum TrackKind {
 /// Lead-in before the shape when `lead_in_s` is not given \[s\].
 pub const DEFAULT_LEAD_IN_S: f64 = 0.5;
 
-/// A measured profile read at load time: the points of its track, the
-/// content hash of the file, and its plausibility warnings.
+/// A measured profile read at load time: its outline (for the load-time
+/// checks), the file it came from, its content hash, and its
+/// plausibility warnings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadedProfile {
-    /// Distances \[m\].
-    pub distance_m: Vec<f64>,
-    /// Elevations of the chosen track \[m\].
-    pub elevation_m: Vec<f64>,
-    /// blake3 of the file's bytes, hex.
-    pub blake3: String,
+    /// The chosen track's first and last point ([`outline`]: the length
+    /// the load-time checks read; the points are the `profile` node's).
+    pub outline: std::sync::Arc<MeasuredProfile>,
+    /// The file, resolved inside the experiment's folder.
+    pub path: std::path::PathBuf,
+    /// What the nodes that drive it name: the file's hash and the track.
+    pub data: DataFile,
     /// The warnings, each naming its line.
     pub warnings: Vec<String>,
+}
+
+/// A data file as node parameters name it: the blake3 hash of its bytes
+/// (hex) and the part of it used (a measured profile's track). Never its
+/// path: a moved or renamed file with the same bytes keeps every key. The
+/// engine gives a node whose parameters hold a `data_file` the file's own
+/// node as an input (`crate::dag::DagBuilder::add`, the `profile` stage),
+/// so the file is read once and its content is in the key once.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DataFile {
+    /// blake3 of the file's bytes, hex.
+    pub blake3: String,
+    /// The elevation column used.
+    pub track: TrackKind,
+}
+
+impl DataFile {
+    /// The variant of its `profile` node, and (as `data@<variant>`) the
+    /// input role of the nodes that read it.
+    pub fn variant(&self) -> String {
+        let t = match self.track {
+            TrackKind::Left => "left",
+            TrackKind::Right => "right",
+        };
+        format!("{}_{t}", &self.blake3[..self.blake3.len().min(16)])
+    }
 }
 
 /// One event as a node parameter: its shape and lead-in (speed and
@@ -175,20 +204,18 @@ pub enum ShapeP {
         /// Taper at each end \[s\].
         taper_s: f64,
     },
-    /// Measured profile.
+    /// Measured profile: the file and track it is read from (its points
+    /// are the `profile` node's table).
     Measured {
-        /// blake3 of the file's bytes.
-        blake3: String,
-        /// Distances \[m\].
-        distance_m: Vec<f64>,
-        /// Elevations of the chosen track \[m\].
-        elevation_m: Vec<f64>,
+        /// The file's hash and track.
+        data_file: DataFile,
     },
 }
 
 impl ShapeP {
-    /// The domain shape (validated by its constructor).
-    pub fn shape(&self) -> Result<Shape, ModelError> {
+    /// The domain shape (validated by its constructor); `measured` gives a
+    /// measured shape's points, read from its file's node (moved in).
+    pub fn shape(&self, measured: Option<MeasuredProfile>) -> Result<Shape, ModelError> {
         Ok(match self {
             ShapeP::Bump { height_m, length_m } => Shape::Bump(Bump::new(*height_m, *length_m)?),
             ShapeP::Pothole {
@@ -231,19 +258,14 @@ impl ShapeP {
                     *taper_s,
                 )?)
             }
-            ShapeP::Measured {
-                distance_m,
-                elevation_m,
-                ..
-            } => {
-                let p = MeasuredProfile::new(distance_m.clone(), elevation_m.clone(), None)
-                    .map_err(|e| ModelError {
-                        quantity: "measured profile",
-                        symbol: "file",
-                        value: e.line().unwrap_or(0) as f64,
-                        unit: "",
-                        allowed: e.to_string(),
-                    })?;
+            ShapeP::Measured { data_file } => {
+                let p = measured.ok_or_else(|| ModelError {
+                    quantity: "measured profile",
+                    symbol: "file",
+                    value: 0.0,
+                    unit: "",
+                    allowed: format!("the points of data file {}", data_file.variant()),
+                })?;
                 Shape::Measured(MeasuredShape::new(p, Track::Left)?)
             }
         })
@@ -254,8 +276,14 @@ impl EventP {
     /// The event segment at `speed_kmh` \[km/h\] lasting `duration_s` \[s\]
     /// in all: the run-out is what the lead-in and the shape leave (an
     /// error naming `duration_s` when they leave less than nothing).
-    pub fn segment(&self, speed_kmh: f64, duration_s: f64) -> Result<EventSegment, ModelError> {
-        let shape = self.shape.shape()?;
+    /// `measured`: a measured shape's points ([`ShapeP::shape`]).
+    pub fn segment(
+        &self,
+        speed_kmh: f64,
+        duration_s: f64,
+        measured: Option<MeasuredProfile>,
+    ) -> Result<EventSegment, ModelError> {
+        let shape = self.shape.shape(measured)?;
         let probe = EventSegment::new(shape, speed_kmh, self.lead_in_s, 0.0)?;
         let needed = probe.duration();
         if duration_s.is_nan() || duration_s < needed {
@@ -270,7 +298,7 @@ impl EventP {
             });
         }
         EventSegment::new(
-            probe.shape().clone(),
+            probe.into_shape(),
             speed_kmh,
             self.lead_in_s,
             duration_s - needed,
@@ -438,9 +466,7 @@ pub fn event_p(s: &SegmentSpec) -> Result<Option<EventP>, Problem> {
                 )
             })?;
             ShapeP::Measured {
-                blake3: p.blake3.clone(),
-                distance_m: p.distance_m.clone(),
-                elevation_m: p.elevation_m.clone(),
+                data_file: p.data.clone(),
             }
         }
     };
@@ -502,9 +528,13 @@ pub fn check(s: &SegmentSpec, dt_s: f64) -> Result<(), Problem> {
         }
         _ => {}
     }
-    e.segment(s.speed_kmh, s.duration_s)
-        .map(|_| ())
-        .map_err(|x| (field_of_symbol(kind, x.symbol), x.to_string()))
+    e.segment(
+        s.speed_kmh,
+        s.duration_s,
+        s.profile.as_ref().map(|p| (*p.outline).clone()),
+    )
+    .map(|_| ())
+    .map_err(|x| (field_of_symbol(kind, x.symbol), x.to_string()))
 }
 
 /// Largest data file an experiment may name \[bytes\] (256 MiB): a measured
@@ -584,7 +614,8 @@ pub fn load_profile(s: &SegmentSpec, base: &Path) -> Result<Option<LoadedProfile
             path.display()
         )
     })?;
-    let text = String::from_utf8(bytes.clone()).map_err(|e| {
+    let blake3 = blake3::hash(&bytes).to_hex().to_string();
+    let text = String::from_utf8(bytes).map_err(|e| {
         format!(
             "profile file {}: not UTF-8 text ({e}); write it as comma-separated text",
             path.display()
@@ -592,6 +623,7 @@ pub fn load_profile(s: &SegmentSpec, base: &Path) -> Result<Option<LoadedProfile
     })?;
     let p = MeasuredProfile::parse_csv(&text)
         .map_err(|e| format!("profile file {}: {e}", path.display()))?;
+    drop(text);
     // A profile shorter than a metre is no road measurement: most likely
     // its distances are in km (1000 times too short), refused here.
     let d = p.distance();
@@ -607,24 +639,52 @@ pub fn load_profile(s: &SegmentSpec, base: &Path) -> Result<Option<LoadedProfile
         TrackKind::Left => Track::Left,
         TrackKind::Right => Track::Right,
     };
-    let elevation = p.track(track).ok_or_else(|| {
-        format!(
-            "profile file {} has one elevation column: remove `track: right` or add a third column",
-            path.display()
-        )
-    })?;
+    let track_kind = s.track.unwrap_or(TrackKind::Left);
     let warnings = p
         .warnings()
         .iter()
         .filter(|w| w.track == track)
         .map(|w| format!("profile file {}: {w}", path.display()))
         .collect();
+    let one = p.into_track(track).ok_or_else(|| {
+        format!(
+            "profile file {} has one elevation column: remove `track: right` or add a third column",
+            path.display()
+        )
+    })?;
     Ok(Some(LoadedProfile {
-        distance_m: p.distance().to_vec(),
-        elevation_m: elevation.to_vec(),
-        blake3: blake3::hash(&bytes).to_hex().to_string(),
+        outline: outline(&one),
+        data: DataFile {
+            blake3,
+            track: track_kind,
+        },
+        path,
         warnings,
     }))
+}
+
+/// The first and last point of `p`: a profile of the same length, which
+/// is all the load-time check of an event segment's duration reads (the
+/// shape lasts `L/V`); the points themselves are the `profile` node's.
+fn outline(p: &MeasuredProfile) -> std::sync::Arc<MeasuredProfile> {
+    let (d, z) = (p.distance(), p.track(Track::Left).unwrap_or_default());
+    let ends = |v: &[f64]| vec![v[0], v[v.len() - 1]];
+    std::sync::Arc::new(
+        MeasuredProfile::new(ends(d), ends(z), None)
+            .unwrap_or_else(|_| unreachable!("two points of a checked profile")),
+    )
+}
+
+/// Track `track` of `p` as a one-track profile (the left column of what
+/// a measured shape drives), its columns moved.
+pub fn one_track(p: MeasuredProfile, track: TrackKind) -> Result<MeasuredProfile, String> {
+    let t = match track {
+        TrackKind::Left => Track::Left,
+        TrackKind::Right => Track::Right,
+    };
+    p.into_track(t).ok_or_else(|| {
+        "one elevation column: remove `track: right` or add a third column".to_string()
+    })
 }
 
 /// A random segment of the thesis' convention (no event fields).

@@ -100,7 +100,7 @@ impl Stage for ControlRecord {
         let Some((_, first)) = p.runs.first() else {
             return Err(NodeError::Other("control_record: no controller".into()));
         };
-        let (prof, _) = super::events::course_profile(inputs.one("road")?, &first.segments)?;
+        let (prof, _) = super::events::course_profile(inputs, &first.segments)?;
         let dt = prof.dt;
         let step = ((1.0 / (p.rate_hz * dt)).round() as usize).max(1);
         let idx: Vec<usize> = (0..prof.steps()).step_by(step).collect();

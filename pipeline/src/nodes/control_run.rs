@@ -419,7 +419,7 @@ impl Stage for ControlRun {
         crate::dag::Work::simulated(p.segments.iter().map(|s| s.duration_s).sum())
     }
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
-        let (prof, spans) = super::events::course_profile(inputs.one("road")?, &p.segments)?;
+        let (prof, spans) = super::events::course_profile(inputs, &p.segments)?;
         let (model, corners) = simulate(&p, &prof, inputs)?;
         let parts = settled_parts(evaluation::parts(&prof), prof.dt, p.metrics.settle_s);
         let (mut part, mut metric, mut value, mut unit) = (vec![], vec![], vec![], vec![]);

@@ -153,7 +153,7 @@ pub fn simulate(
     progress: Progress,
 ) -> Result<(stages::road::Profile, PairRun), NodeError> {
     let v = p.vehicle.vehicle()?;
-    let (prof, _) = super::events::course_profile(inputs.one("road")?, &p.segments)?;
+    let (prof, _) = super::events::course_profile(inputs, &p.segments)?;
     let semi = semi_active(p, inputs)?;
     let run =
         evaluation::simulate_pair(&v, p.passive.suspension()?, &semi, &prof, &mut |f, what| {
@@ -195,7 +195,7 @@ impl Stage for Evaluate {
     fn run(p: Params, inputs: &Inputs, progress: Progress) -> Result<Output, NodeError> {
         // The metrics are observed as the pair runs (no histories kept).
         let v = p.vehicle.vehicle()?;
-        let (prof, _) = super::events::course_profile(inputs.one("road")?, &p.segments)?;
+        let (prof, _) = super::events::course_profile(inputs, &p.segments)?;
         let semi = semi_active(&p, inputs)?;
         let parts = evaluation::parts(&prof);
         let nseg = parts.len() - 1;

@@ -16,11 +16,13 @@
 
 use super::common::SegmentP;
 use super::common::profile_from_table;
-use crate::stage::NodeError;
-use crate::table::Table;
+use crate::experiment::events::{DataFile, ShapeP};
+use crate::stage::{Inputs, NodeError};
 use stages::closed_loop::LawHistory;
 use stages::evaluation;
-use stages::events::{ComposedCourse, EventSegment, Part, Span, add_events, compose};
+use stages::events::{
+    ComposedCourse, EventSegment, MeasuredProfile, Part, Span, add_events, compose,
+};
 use stages::iso8608::{IsoSpectrum, RandomSegment, RoadSpectrum};
 use stages::road::{Band, Profile, Segment};
 use stages::shock::{
@@ -33,21 +35,42 @@ pub fn has_events(segs: &[SegmentP]) -> bool {
     segs.iter().any(|s| s.event.is_some())
 }
 
-/// Each segment's event (`None` for a random one), validated.
-fn events_of(segs: &[SegmentP]) -> Result<Vec<Option<EventSegment>>, NodeError> {
+/// Each segment's event (`None` for a random one), validated; a measured
+/// one's points from its data file's node among `inputs`
+/// ([`measured_points`]).
+fn events_of(segs: &[SegmentP], inputs: &Inputs) -> Result<Vec<Option<EventSegment>>, NodeError> {
     segs.iter()
         .map(|s| match &s.event {
-            Some(e) => Ok(Some(e.segment(s.speed_kmh, s.duration_s)?)),
+            Some(e) => {
+                let points = match &e.shape {
+                    ShapeP::Measured { data_file } => Some(measured_points(inputs, data_file)?),
+                    _ => None,
+                };
+                Ok(Some(e.segment(s.speed_kmh, s.duration_s, points)?))
+            }
             None => Ok(None),
         })
         .collect()
 }
 
+/// The points of `data_file`, from the table of its `profile` node: the
+/// input `data@<variant>` the engine gives every node whose parameters
+/// name the file (`crate::dag::DagBuilder::add`).
+pub fn measured_points(
+    inputs: &Inputs,
+    data_file: &DataFile,
+) -> Result<MeasuredProfile, NodeError> {
+    let t = inputs.one(&format!("data@{}", data_file.variant()))?;
+    let (d, z) = (t.f64s("distance_m")?, t.f64s("elevation_m")?);
+    MeasuredProfile::new(d.to_vec(), z.to_vec(), None)
+        .map_err(|e| NodeError::Other(format!("profile table {}: {e}", data_file.variant())))
+}
+
 /// The course's parts, random segments in their convention (thesis form
 /// over the temporal `band`).
-fn parts_of(segs: &[SegmentP], band: Band) -> Result<Vec<Part>, NodeError> {
+fn parts_of(segs: &[SegmentP], band: Band, inputs: &Inputs) -> Result<Vec<Part>, NodeError> {
     segs.iter()
-        .zip(events_of(segs)?)
+        .zip(events_of(segs, inputs)?)
         .map(|(s, e)| {
             Ok(match (e, s.iso) {
                 (Some(e), _) => Part::Event(e),
@@ -72,8 +95,9 @@ pub fn road_profile(
     dt: f64,
     band: Band,
     seed: u64,
+    inputs: &Inputs,
 ) -> Result<Profile, NodeError> {
-    let c = compose(&parts_of(segs, band)?, dt, seed)?;
+    let c = compose(&parts_of(segs, band, inputs)?, dt, seed)?;
     let mut prof = c.profile;
     let h = &mut prof.harmonics;
     if h.phases.is_empty() {
@@ -83,11 +107,15 @@ pub fn road_profile(
     Ok(prof)
 }
 
-/// The course a run drives: the profile of its `road` table, with the
-/// events of `segs` laid on it, and each part's span. For a random course
-/// this is [`profile_from_table`] unchanged (spans without events).
-pub fn course_profile(road: &Table, segs: &[SegmentP]) -> Result<(Profile, Vec<Span>), NodeError> {
-    let prof = profile_from_table(road)?;
+/// The course a run drives: the profile of its `road` input's table, with
+/// the events of `segs` laid on it (a measured one's points from its data
+/// file's input), and each part's span. For a random course this is
+/// [`profile_from_table`] unchanged (spans without events).
+pub fn course_profile(
+    inputs: &Inputs,
+    segs: &[SegmentP],
+) -> Result<(Profile, Vec<Span>), NodeError> {
+    let prof = profile_from_table(inputs.one("road")?)?;
     if !has_events(segs) {
         let st = &prof.segment_starts;
         let spans = st
@@ -100,7 +128,7 @@ pub fn course_profile(road: &Table, segs: &[SegmentP]) -> Result<(Profile, Vec<S
             .collect();
         return Ok((prof, spans));
     }
-    let events = events_of(segs)?;
+    let events = events_of(segs, inputs)?;
     let refs: Vec<Option<&EventSegment>> = events.iter().map(Option::as_ref).collect();
     let ComposedCourse { profile, spans } = add_events(prof, &refs).map_err(|e| {
         NodeError::Other(format!(

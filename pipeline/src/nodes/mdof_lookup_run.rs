@@ -144,7 +144,7 @@ pub fn simulate_run(
     inputs: &Inputs,
 ) -> Result<(HalfCar, Profile, LookupRun), NodeError> {
     let car = half_car(&p.problem)?;
-    let (prof, _) = super::events::course_profile(inputs.one("road")?, &p.segments)?;
+    let (prof, _) = super::events::course_profile(inputs, &p.segments)?;
     let front = Track::from_profile(&prof);
     let speeds: Vec<f64> = p.segments.iter().map(|s| s.speed_kmh / 3.6).collect();
     let rear = front.delayed(&speeds, car.wheelbase())?;

@@ -3,7 +3,8 @@
 //!
 //! | stage | kind | nodes | inputs | output |
 //! |-------|------|-------|--------|--------|
-//! | `road` | compute | course × seed | — | spectral lines of the road |
+//! | `profile` | compute | measured profile file × track | — (the file, keyed by its content) | distances and elevations of the track |
+//! | `road` | compute | course × seed | profile (courses with a measured event) | spectral lines of the road |
 //! | `grid` | compute | mass | — | dense `(ks, cs)` grid with raw objectives |
 //! | `extremes` | compute | mass | grid | Table 3-1 |
 //! | `pareto` | compute | mass | — | NSGA-II archive of non-dominated designs |
@@ -91,6 +92,7 @@ pub mod pneumatic_report;
 pub mod pneumatic_run;
 pub mod pneumatic_schedule;
 pub mod pneumatic_transitions;
+pub mod profile;
 pub mod record;
 pub mod report;
 pub mod road;
@@ -108,7 +110,8 @@ use crate::experiment::Experiment;
 use crate::stage::{FieldError, Kind};
 
 /// Every stage, in expansion order (a stage after the stages it reads).
-pub static STAGES: [StageEntry; 44] = [
+pub static STAGES: [StageEntry; 45] = [
+    entry::<profile::Profile>(),
     entry::<road::Road>(),
     entry::<grid::Grid>(),
     entry::<extremes::Extremes>(),
@@ -396,6 +399,18 @@ mod tests {
             "name: t\ncourses: {{b: [{{event: bump, height_m: 0.05, length_m: 2, speed_kmh: 30, duration_s: 3}}]}}\nsweep: {{course: [b]}}\n{CONTROLLERS}"
         ));
         let f = dag("name: t\nvehicle_model: {kind: full_car}\n");
+        // `profile` expands only over a measured profile's file.
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("p.csv"), "0,0\n10,0.01\n20,0\n").unwrap();
+        let path = dir.path().join("m.yaml");
+        let m = build(
+            &Experiment::parse(
+                "name: m\ncourses: {m: [{event: measured, file: p.csv, speed_kmh: 36, duration_s: 3}]}\nsweep: {course: [m]}\n",
+                &path,
+            )
+            .unwrap(),
+        )
+        .unwrap();
         for (i, s) in STAGES.iter().enumerate() {
             assert!(
                 STAGES[..i].iter().all(|o| o.name != s.name),
@@ -408,6 +423,7 @@ mod tests {
                     .chain(&h.nodes)
                     .chain(&e.nodes)
                     .chain(&f.nodes)
+                    .chain(&m.nodes)
                     .any(|n| n.stage.name == s.name),
                 "{} expands nothing",
                 s.name

@@ -81,7 +81,7 @@ impl Stage for Road {
         // thesis-only course the thesis' own (bit-identical where both
         // apply, stages::iso8608).
         let prof = if super::events::has_events(&p.course) {
-            super::events::road_profile(&p.course, dt, band, p.seed)?
+            super::events::road_profile(&p.course, dt, band, p.seed, _inputs)?
         } else if p.course.iter().any(|s| s.iso.is_some()) {
             let c = course(&p.course)?;
             let segs = p

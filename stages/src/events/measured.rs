@@ -199,7 +199,9 @@ pub struct MeasuredProfile {
     distance: Vec<f64>,
     left: Vec<f64>,
     right: Option<Vec<f64>>,
-    lines: Vec<usize>,
+    /// The source line of each point, when parsed from text (`None`:
+    /// point `i` is line `i + 1`, as [`Self::new`] counts).
+    lines: Option<Vec<usize>>,
 }
 
 /// Checks one point against the format's rules.
@@ -248,12 +250,9 @@ impl MeasuredProfile {
             }
         }
         for i in 0..distance.len() {
-            let mut v = vec![distance[i], left[i]];
-            if let Some(r) = &right {
-                v.push(r[i]);
-            }
+            let v = [distance[i], left[i], right.as_ref().map_or(0.0, |r| r[i])];
             let prev = (i > 0).then(|| (distance[i - 1], i));
-            check_point(i + 1, &v, prev)?;
+            check_point(i + 1, &v[..2 + usize::from(right.is_some())], prev)?;
         }
         if distance.len() < 2 {
             return Err(ProfileError::TooFewPoints {
@@ -261,21 +260,47 @@ impl MeasuredProfile {
                 found: distance.len(),
             });
         }
-        let lines = (1..=distance.len()).collect();
         Ok(Self {
             distance,
             left,
             right,
-            lines,
+            lines: None,
         })
+    }
+
+    /// The profile of one track (`track` as its left one), its columns
+    /// moved, not copied; `None` for a missing right track.
+    pub fn into_track(self, track: Track) -> Option<Self> {
+        let left = match track {
+            Track::Left => self.left,
+            Track::Right => self.right?,
+        };
+        Some(Self {
+            distance: self.distance,
+            left,
+            right: None,
+            lines: self.lines,
+        })
+    }
+
+    /// The columns `(distance, left, right)`, moved out.
+    pub fn into_columns(self) -> (Vec<f64>, Vec<f64>, Option<Vec<f64>>) {
+        (self.distance, self.left, self.right)
     }
 
     /// Parses the CSV text format (module doc). Returns the first error
     /// met, in line order.
     pub fn parse_csv(text: &str) -> Result<Self, ProfileError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let (mut distance, mut left, mut right) = (vec![], vec![], vec![]);
-        let mut lines = vec![];
+        // One pass to size the columns: a long profile is not grown by
+        // doubling (which would hold up to twice its points).
+        let rows = text.bytes().filter(|&b| b == b'\n').count() + 1;
+        let (mut distance, mut left, mut right) = (
+            Vec::with_capacity(rows),
+            Vec::with_capacity(rows),
+            Vec::new(),
+        );
+        let mut lines = Vec::with_capacity(rows);
         // (columns, line) of the first data or header line
         let mut layout: Option<(usize, usize)> = None;
         let mut seen_content = false;
@@ -331,6 +356,9 @@ impl MeasuredProfile {
             distance.push(values[0]);
             left.push(values[1]);
             if let Some(&r) = values.get(2) {
+                if right.capacity() == 0 {
+                    right.reserve_exact(rows);
+                }
                 right.push(r);
             }
             lines.push(line);
@@ -346,7 +374,7 @@ impl MeasuredProfile {
             distance,
             left,
             right,
-            lines,
+            lines: Some(lines),
         })
     }
 
@@ -380,9 +408,9 @@ impl MeasuredProfile {
             Track::Right => self.right.as_deref(),
         }
     }
-    /// Source line of each point.
-    pub fn lines(&self) -> &[usize] {
-        &self.lines
+    /// Source line of point `i` (from 1).
+    pub fn line(&self, i: usize) -> usize {
+        self.lines.as_ref().map_or(i + 1, |l| l[i])
     }
     /// Length from the first to the last point \[m\].
     pub fn length(&self) -> f64 {
@@ -421,7 +449,7 @@ impl MeasuredProfile {
             let rms = (ss / n).sqrt();
             if rms > MM_RMS_LIMIT || peak > MM_PEAK_LIMIT {
                 out.push(ProfileWarning {
-                    line: self.lines[at],
+                    line: self.line(at),
                     track,
                     rms,
                     peak,
@@ -739,7 +767,7 @@ mod tests {
         assert_eq!(p.distance(), &[0.0, 0.25, 0.6]);
         assert_eq!(p.track(Track::Left).unwrap(), &[0.001, -0.003, 0.004]);
         assert_eq!(p.track(Track::Right).unwrap(), &[0.002, 0.0, 0.001]);
-        assert_eq!(p.lines(), &[4, 5, 6]);
+        assert_eq!((p.line(0), p.line(1), p.line(2)), (4, 5, 6));
         let two = MeasuredProfile::parse_csv("0,0\n1,0.01").unwrap();
         assert!(two.track(Track::Right).is_none());
         assert!(two.warnings().is_empty());

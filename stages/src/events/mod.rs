@@ -89,6 +89,10 @@ impl EventSegment {
     pub fn shape(&self) -> &Shape {
         &self.shape
     }
+    /// The shape, moved out (a measured one is not copied).
+    pub fn into_shape(self) -> Shape {
+        self.shape
+    }
     /// Speed \[m/s\].
     pub fn speed(&self) -> f64 {
         self.speed
