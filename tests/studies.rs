@@ -480,3 +480,80 @@ fn robust_designs_validate_and_run() {
     }
     assert!(t.i64s("n_cars").unwrap().iter().all(|&n| n == 200));
 }
+
+/// `controller.window_s` and `controller.deadband_s` reach every road
+/// estimator, the spectral ones (`rms_corrected`, `psd_fit`) at their
+/// sensor's rate as well as the count rule: a changed window moves the
+/// key of every estimation run and no other run's, and the run with it
+/// decides otherwise (another detection delay), where it was once used by
+/// the count rule alone.
+#[test]
+fn the_controller_window_reaches_every_road_estimator() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = |window: &str| {
+        format!(
+            "name: w\n{window}ga: {{population: 16, generations: 4, hv_samples: 2000}}\ngrid: {{n: 9}}\nobjectives: {{nodes: 400}}\n\
+             courses:\n  ab:\n    - {{s0: 4.0e-6, speed_kmh: 100, duration_s: 25}}\n    - {{s0: 256.0e-6, speed_kmh: 100, duration_s: 25}}\n\
+             sweep: {{mass_kg: [504.5], course: [ab], seed: [0]}}\noutputs: {{rrd_seeds: []}}\ntargets: [estimation_summary]\n\
+             estimation:\n  speeds_kmh: [100]\n  loops: [closed]\n  sensors: [{{name: ideal}}]\n  estimators:\n    - {{name: counts, kind: count_rule}}\n    - {{name: rms, kind: rms_corrected}}\n    - {{name: psd, kind: psd_fit}}\n"
+        )
+    };
+    let plan = |name: &str, body: String| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, body).unwrap();
+        let o = run_in(dir.path(), &["plan", "--json", p.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let plan: Value = serde_json::from_slice(&o.stdout).unwrap();
+        let keys: std::collections::BTreeMap<String, Value> = plan["nodes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| (n["label"].as_str().unwrap().to_string(), n["key"].clone()))
+            .collect();
+        (p, keys)
+    };
+    let (thesis, before) = plan("thesis.yaml", text(""));
+    let (short, after) = plan("short.yaml", text("controller: {window_s: 5.0}\n"));
+    let runs: Vec<&String> = before
+        .keys()
+        .filter(|l| l.starts_with("estimation_run/"))
+        .collect();
+    assert_eq!(runs.len(), 3, "{runs:?}");
+    for (label, k) in &before {
+        let moved = after.get(label) != Some(k);
+        if label.starts_with("estimation_run/") {
+            assert!(moved, "{label} kept its key");
+        } else if ![
+            "estimation_summary",
+            "estimation_report",
+            "warnings",
+            "html",
+        ]
+        .contains(&label.as_str())
+        {
+            // The design stages and the roads do not read the window.
+            assert!(!moved, "{label} moved");
+        }
+    }
+    let delay = |exp: &Path, name: &str| -> Vec<f64> {
+        let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let (t, _, _) = Lake::read_path(&dir.path().join(format!(
+            "data/experiments/w/estimation_run/{name}_ideal_closed_100kmh_504.5kg_ab_s0.parquet"
+        )))
+        .unwrap();
+        let (m, v) = (t.strs("metric").unwrap(), t.opt_f64s("value").unwrap());
+        (0..t.num_rows())
+            .filter(|&i| m[i].starts_with("detection_delay"))
+            .map(|i| v[i].unwrap_or(f64::NAN))
+            .collect()
+    };
+    for name in ["rms", "psd"] {
+        let (a, b) = (delay(&thesis, name), delay(&short, name));
+        assert!(!a.is_empty());
+        assert!(
+            a.iter().zip(&b).any(|(x, y)| x.to_bits() != y.to_bits()),
+            "{name}: the same detection delays with a 5 s window: {a:?}"
+        );
+    }
+}

@@ -321,14 +321,18 @@ pub const FIELDS: &[Field] = &[
     f(
         "controller.window_s",
         "s",
-        "moving window of the last samples (10.02 s: 1002 samples at 100 Hz); with the spectral road estimators (rms_corrected, psd_fit), which decide over their own fixed 10 s window and 5 s period, only the thesis timing is accepted",
+        "moving window of the last samples (10.02 s: 1002 samples at 100 Hz); also the window of the spectral road estimators (rms_corrected, psd_fit) at their sensor's rate",
     ),
     f(
         "controller.count_fraction",
         "fraction",
         "share of the window above a threshold that says 'rougher' (335/1002 ≈ 1/3: P(|u| > σ) for Gaussian u)",
     ),
-    f("controller.deadband_s", "s", "time between decisions (5 s)"),
+    f(
+        "controller.deadband_s",
+        "s",
+        "time between decisions (5 s); also the spectral road estimators' decision period",
+    ),
     f(
         "controller.window",
         "samples",

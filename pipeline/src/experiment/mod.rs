@@ -9,7 +9,6 @@
 //! expand as a cartesian product (sprung mass × course × road seed); see
 //! [`crate::dag`] for the expansion.
 
-use estimation::EstimatorKind;
 use serde::{Deserialize, Serialize};
 use stages::controller::LookupSettings;
 use stages::ga::Nsga2Config;
@@ -1471,39 +1470,6 @@ impl Experiment {
         e.validate(self.simulation.dt_s)?;
         if e.is_empty() {
             return Ok(());
-        }
-        // The spectral estimators decide over their own fixed window and
-        // decision period (the thesis' 10 s and 5 s); a changed controller
-        // timing would reach the count rule alone, so it is refused rather
-        // than silently ignored by them.
-        let (l, d) = (self.controller.lookup(), LookupSettings::default());
-        let spectral = e.estimators.iter().find_map(|x| match x.kind {
-            EstimatorKind::RmsCorrected => Some((x.name.as_str(), "rms_corrected")),
-            EstimatorKind::PsdFit => Some((x.name.as_str(), "psd_fit")),
-            EstimatorKind::CountRule => None,
-        });
-        if let Some((name, kind)) = spectral
-            && (l.window != d.window
-                || l.deadband != d.deadband
-                || l.sample_rate_hz != d.sample_rate_hz)
-        {
-            let field = if l.window != d.window {
-                "controller.window_s"
-            } else if l.deadband != d.deadband {
-                "controller.deadband_s"
-            } else {
-                "controller.sample_rate_hz"
-            };
-            return Err((
-                field.into(),
-                format!(
-                    "estimator {name:?} ({kind}) decides over its own fixed window and decision period (10 s and 5 s at 100 Hz), \
-                     so a changed controller window, dead band or rate would reach the count rule alone: \
-                     keep the thesis' timing ({} samples, {} samples, {} Hz) with the spectral estimators, \
-                     or run them in an experiment of their own",
-                    d.window, d.deadband, d.sample_rate_hz
-                ),
-            ));
         }
         let v = &self.vehicle;
         for (i, &m) in self.estimation_masses().iter().enumerate() {

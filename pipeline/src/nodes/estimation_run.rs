@@ -73,6 +73,32 @@ pub struct EstimatorP {
     pub min_dwell_s: f64,
     /// Whether the estimator is told the noise variance.
     pub known_noise: bool,
+    /// The spectral estimators' window and decision period \[s\], the
+    /// experiment's `controller.window_s` and `controller.deadband_s`
+    /// (`rms_corrected`, `psd_fit`); absent at the thesis' 10.02 s and 5 s,
+    /// which they take by default, so those runs keep their keys.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub timing: Option<Timing>,
+}
+
+/// A spectral estimator's window and decision period \[s\].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Timing {
+    /// Window \[s\].
+    pub window_s: f64,
+    /// Decision period \[s\].
+    pub period_s: f64,
+}
+
+impl Timing {
+    /// The controller's timing, in seconds.
+    fn of(l: &LookupSettings) -> Self {
+        Self {
+            window_s: l.window as f64 / l.sample_rate_hz,
+            period_s: l.deadband as f64 / l.sample_rate_hz,
+        }
+    }
 }
 
 impl EstimatorP {
@@ -95,12 +121,19 @@ impl EstimatorP {
             },
             min_dwell_s: e.min_dwell_s,
             known_noise: e.known_noise && e.kind != EstimatorKind::CountRule,
+            timing: {
+                let t = Timing::of(&exp.controller.lookup());
+                (e.kind != EstimatorKind::CountRule && t != Timing::of(&LookupSettings::default()))
+                    .then_some(t)
+            },
         }
     }
 
     /// The estimator for a sensor of rate `fs` \[Hz\] and error variance
     /// `noise_variance` \[m²/s⁴\], over the objectives' `band`. Windows
-    /// and decision periods are the thesis' 10.02 s and 5 s at `fs`.
+    /// and decision periods are [`EstimatorP::timing`] (default the
+    /// thesis' 10.02 s and 5 s) at `fs`; `psd_fit`'s Welch segment keeps
+    /// its share of the window.
     pub fn build(
         &self,
         thresholds: Option<stages::controller::Thresholds>,
@@ -114,6 +147,12 @@ impl EstimatorP {
             0.0
         };
         let scale = |n: usize| ((n as f64) * fs / 100.0).round().max(2.0) as usize;
+        // A changed timing at the sensor's rate (samples of `fs`).
+        let at = |s: f64| (s * fs).round().max(2.0) as usize;
+        let (window, period) = match self.timing {
+            Some(t) => (Some(at(t.window_s)), Some(at(t.period_s))),
+            None => (None, None),
+        };
         let inner: Box<dyn RoadEstimator> = match self.kind {
             EstimatorKind::CountRule => {
                 let l = self
@@ -127,8 +166,8 @@ impl EstimatorP {
                 let d = RmsCorrectedSettings::default();
                 Box::new(RmsCorrected::new(RmsCorrectedSettings {
                     sample_rate_hz: fs,
-                    window: scale(d.window),
-                    decision_period: scale(d.decision_period),
+                    window: window.unwrap_or_else(|| scale(d.window)),
+                    decision_period: period.unwrap_or_else(|| scale(d.decision_period)),
                     noise_variance: nv,
                     band,
                     ..d
@@ -138,9 +177,14 @@ impl EstimatorP {
                 let d = PsdFitSettings::default();
                 Box::new(PsdFit::new(PsdFitSettings {
                     sample_rate_hz: fs,
-                    window: scale(d.window),
-                    segment: scale(d.segment),
-                    decision_period: scale(d.decision_period),
+                    window: window.unwrap_or_else(|| scale(d.window)),
+                    segment: match window {
+                        Some(w) => {
+                            ((w * d.segment) as f64 / d.window as f64).round().max(2.0) as usize
+                        }
+                        None => scale(d.segment),
+                    },
+                    decision_period: period.unwrap_or_else(|| scale(d.decision_period)),
                     noise_variance: nv,
                     ..d
                 })?)
@@ -457,6 +501,24 @@ impl Stage for EstimationRun {
     fn expand(exp: &Experiment, dag: &mut DagBuilder) -> Result<(), FieldError> {
         for r in runs(exp) {
             let p = params_of(exp, &r);
+            // A spectral estimator at the controller's changed timing: built
+            // here once per run's rate, so an impossible window is refused at
+            // plan, naming the field.
+            if p.estimator.timing.is_some() {
+                let band = stages::road::Band::new(p.band_hz[0], p.band_hz[1])
+                    .map_err(|e| FieldError::new("objectives.band_hz", e))?;
+                p.estimator
+                    .build(None, p.sensor.sample_rate_hz, 0.0, band)
+                    .map_err(|e| {
+                        FieldError::new(
+                            "controller.window_s",
+                            format!(
+                                "estimator {:?} ({:?}) at the controller's window and dead band: {e}",
+                                r.estimator.name, r.estimator.kind
+                            ),
+                        )
+                    })?;
+            }
             let road = road_node(exp, dag, &r.course, r.speed_kmh, r.seed)?;
             let mut inputs = vec![
                 ("road".to_string(), road),
