@@ -320,8 +320,6 @@ pub fn synthesize_pair(
     coherence: Coherence,
     track_width: f64,
 ) -> Result<TrackPair, ModelError> {
-    coherence.validate()?;
-    positive("track width", "track_width", track_width, "m")?;
     let left = synthesize(course, dt, band, seed)?;
     pair_from_profile(&left, &segment_speeds(course), seed, coherence, track_width)
 }
