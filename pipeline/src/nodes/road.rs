@@ -4,7 +4,8 @@
 //! profile itself is rebuilt from these lines by whoever needs it
 //! ([`super::common::profile_from_table`]), which costs one inverse FFT. A course with
 //! event segments stores the harmonics of its random parts; the events are
-//! laid on by the runs (`super::events`).
+//! laid on by the runs (`super::events`). A course with a measured event
+//! reads that file's `profile` node (the engine adds the input).
 
 use super::common::{SegmentP, course, segments_of};
 use crate::dag::{DagBuilder, Stage};
@@ -73,7 +74,7 @@ impl Stage for Road {
         Ok(())
     }
 
-    fn run(p: Params, _inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
+    fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
         let dt = p.dt_s;
         let band = Band::new(p.band_hz[0], p.band_hz[1])?;
         // A course with an event is composed (`super::events`); one with an
@@ -81,7 +82,7 @@ impl Stage for Road {
         // thesis-only course the thesis' own (bit-identical where both
         // apply, stages::iso8608).
         let prof = if super::events::has_events(&p.course) {
-            super::events::road_profile(&p.course, dt, band, p.seed, _inputs)?
+            super::events::road_profile(&p.course, dt, band, p.seed, inputs)?
         } else if p.course.iter().any(|s| s.iso.is_some()) {
             let c = course(&p.course)?;
             let segs = p
