@@ -121,6 +121,19 @@ pub fn law_metrics(
 ) -> Vec<[f64; 12]> {
     let car = QuarterCar::new(*vehicle, start);
     let wk = wk_weighted_stationary(&car, profile, &h.sprung_accel);
+    law_metrics_weighted(vehicle, h, &wk, parts, opts)
+}
+
+/// [`law_metrics`] with the run's Wk-weighted sprung acceleration `wk`
+/// given (for a caller that needs it too: the shock metrics), so the
+/// filter runs once.
+pub fn law_metrics_weighted(
+    vehicle: &Vehicle,
+    h: &LawHistory,
+    wk: &[f64],
+    parts: &[Part],
+    opts: &MetricOptions,
+) -> Vec<[f64; 12]> {
     let dt = h.dt;
     parts
         .iter()

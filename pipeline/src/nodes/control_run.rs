@@ -18,7 +18,7 @@ use crate::table::Table;
 use serde::{Deserialize, Serialize};
 use stages::closed_loop::LawHistory;
 use stages::comfort::wk_weighted_stationary;
-use stages::comparison::{LAW_METRICS, MetricOptions, law_metrics, settled_parts};
+use stages::comparison::{LAW_METRICS, MetricOptions, law_metrics_weighted, settled_parts};
 use stages::controller::LookupSettings;
 use stages::evaluation;
 use stages::hardware::Hardware;
@@ -426,12 +426,12 @@ impl Stage for ControlRun {
         let mut corner = vec![];
         for cr in &corners {
             let (v, h) = (&cr.vehicle, &cr.history);
-            let values = law_metrics(v, cr.start, &prof, h, &parts, &p.metrics);
             // The Wk filter starts stationary on the corner's quarter car
             // over the front track's lines: on a car an initial condition
             // only, which the settling time leaves out.
             let a_w =
                 wk_weighted_stationary(&QuarterCar::new(*v, cr.start), &prof, &h.sprung_accel);
+            let values = law_metrics_weighted(v, h, &a_w, &parts, &p.metrics);
             let mut shock = super::events::shock_rows(v, &a_w, h, &parts, &spans)?.into_iter();
             let mut row = |pt: &str, name: &str, x: f64, u: &str| {
                 part.push(pt.to_string());
