@@ -554,3 +554,128 @@ fn recorded_bias_at_command_changes_is_first_order_in_dt() {
     }
     assert!(biased >= 5, "only {biased} biased cases");
 }
+
+/// The corner of [`invariant_points_hold_on_a_digressive_damper`]: a soft
+/// and a hard digressive setting (rebound about three times compression,
+/// knee 0.1 m/s), a continuously variable valve between them, and bump and
+/// rebound stops at ±0.1 m, out of reach of the 5 mm road.
+pub(crate) fn digressive_corner() -> crate::corner::CornerElements {
+    use crate::corner::damper::{DamperMap, Setting, TwoSlope, Variable};
+    use crate::corner::stops::{StopSpring, Stops};
+    let two = |low: f64, high: f64| TwoSlope {
+        low_ns_per_m: low,
+        high_ns_per_m: high,
+        knee_m_per_s: 0.1,
+    };
+    let stop = StopSpring::Polynomial {
+        k1_n_per_m: 2e5,
+        k2_n_per_m2: 0.0,
+        k3_n_per_m3: 5e8,
+    };
+    crate::corner::CornerElements {
+        damper: Some(DamperMap {
+            settings: vec![
+                Setting::Digressive {
+                    rebound: two(1200.0, 500.0),
+                    compression: two(400.0, 250.0),
+                },
+                Setting::Digressive {
+                    rebound: two(9000.0, 2500.0),
+                    compression: two(3000.0, 1000.0),
+                },
+            ],
+            variable: Variable::Continuous,
+            reference_velocity_m_per_s: 0.3,
+        }),
+        stops: Some(Stops {
+            travel_m: [-0.1, 0.1],
+            bump: stop.clone(),
+            rebound: stop,
+            damping_ns_per_m: 0.0,
+        }),
+        tyre: crate::corner::Tyre::Bilateral,
+        max_substep_s: crate::corner::plant::DEFAULT_MAX_SUBSTEP_S,
+    }
+}
+
+/// The invariant points on a nonlinear corner: every law, on both damper
+/// ranges, under ideal and realistic hardware, on the thesis car with the
+/// digressive damper map and the stops of [`digressive_corner`]
+/// ([`crate::corner::plant::NonlinearQuarterPlant`], every step
+/// integrated by RK4). The damper's force is nonlinear and asymmetric,
+/// but it acts between the two bodies and the tyre stays linear and in
+/// contact, so both points hold within 1 % (module doc). The signal is
+/// taken as the mean of its left and right limits at each sample, the
+/// right limit from the plant's own equations with the command applied
+/// from that sample (the record and the limits' mean where nothing jumps).
+#[test]
+fn invariant_points_hold_on_a_digressive_damper() {
+    use crate::closed_loop::run_any;
+    use crate::corner::plant::NonlinearQuarterPlant;
+    use crate::laws::Law;
+    use crate::plant::Plant;
+    let v = vehicle();
+    let corner = digressive_corner();
+    let mut jobs = vec![];
+    for damper in [[1500.0, 4500.0], [300.0, 4500.0]] {
+        for spec in all_laws(damper) {
+            for hw in hardware() {
+                for point in [Point::Wheel, Point::Total] {
+                    jobs.push((spec, damper, hw, point));
+                }
+            }
+        }
+    }
+    assert_eq!(jobs.len(), 2 * ANY_LAWS * 2 * 2);
+    let rows: Vec<String> = jobs
+        .par_iter()
+        .map(|(spec, damper, hw, point)| {
+            let (ms, mus, kt) = (v.ms(), v.mus(), v.kt());
+            let (w, expected) = match point {
+                Point::Wheel => ((kt / mus).sqrt(), kt / ms * Z),
+                Point::Total => ((kt / (ms + mus)).sqrt(), (ms + mus) / ms * Z),
+            };
+            let p = sine(w / TAU, SECONDS, DT);
+            let mut law = spec.build(&v, Some(&lookup_parts(&v))).unwrap();
+            let mut plant = NonlinearQuarterPlant::new(v, &law.designs(), DT, &corner)
+                .unwrap()
+                .integrating(2);
+            let probe = plant.clone();
+            let (mut left, mut right, mut y_max) = (vec![], vec![], f64::MIN);
+            run_any(&mut plant, &p, &mut law, &hw.1, |n, s| {
+                let g = &s.signals;
+                let o = &g.outputs;
+                let xus = o.tire_deflection + p.elevation[n];
+                let x = [o.suspension_deflection + xus, g.body_vel, xus, g.wheel_vel];
+                let after = probe.signals(&x, p.elevation[n], &s.applied);
+                let (l, r) = match point {
+                    Point::Wheel => (o.sprung_accel, after.outputs.sprung_accel),
+                    Point::Total => (o.suspension_deflection, o.suspension_deflection),
+                };
+                left.push(l);
+                right.push(r);
+                y_max = y_max.max(o.tire_deflection);
+            })
+            .unwrap();
+            assert!(
+                y_max < static_tire_load(&v) / kt,
+                "{}: the tyre lifts",
+                spec.law_name()
+            );
+            let (n0, n) = window(w, p.steps(), DT);
+            let t = |i: usize| i as f64 * DT;
+            let mid = fundamental((n0..n0 + n).map(|i| (t(i), 0.5 * (left[i] + right[i]))), w);
+            let e = Case::err(mid, expected);
+            let what = format!("{} {damper:?} {} {point:?}", spec.law_name(), hw.0);
+            assert!(
+                e.abs() < TOL,
+                "{what}: measured {mid:.6e}, expected {expected:.6e} ({:+.3} %)",
+                100.0 * e
+            );
+            format!("{what} | {:+.4} %", 100.0 * e)
+        })
+        .collect();
+    for r in rows {
+        println!("{r}");
+    }
+}

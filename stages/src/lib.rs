@@ -24,6 +24,7 @@ pub mod closed_loop;
 pub mod comfort;
 pub mod comparison;
 pub mod controller;
+pub mod corner;
 pub mod design;
 pub mod error;
 pub mod estimators;

@@ -1,0 +1,123 @@
+//! The nonlinear corner: what a real suspension corner adds to the
+//! thesis' linear one, chosen per experiment ([`CornerElements`]).
+//!
+//! - a damper's force–velocity characteristic per setting, with its own
+//!   rebound and compression branch ([`damper`]);
+//! - bump and rebound stops past a free travel ([`stops`]);
+//! - a tyre that leaves the road ([`Tyre::Unilateral`]): the tyre force
+//!   is `F_t = max(0, F_static + k_t·(z_r − z_us))` \[N\], `F_static` the
+//!   static wheel load (`(m_s + m_us)·g` on the quarter car,
+//!   [`crate::shock::static_tire_load`]); while it would be negative the
+//!   wheel is airborne and the tyre exerts nothing. The thesis' tyre is
+//!   [`Tyre::Bilateral`] (`F_t = F_static + k_t·(z_r − z_us)`, which goes
+//!   into tension when the wheel lifts).
+//!
+//! [`CornerElements::default`] is the thesis' corner (linear damper, no
+//! stops, bilateral tyre); with it, or with elements that stay linear
+//! over a step, the plant steps the linear car's exact discretisation, so
+//! results do not move ([`plant::NonlinearQuarterPlant`]). The integrator
+//! of the nonlinear steps is in [`plant`].
+
+pub mod curve;
+pub mod damper;
+pub mod plant;
+pub mod stops;
+
+use serde::{Deserialize, Serialize};
+
+/// The tyre's contact with the road (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Tyre {
+    /// The thesis' tyre: a linear spring in tension and compression.
+    #[default]
+    Bilateral,
+    /// A tyre that pushes only: the wheel leaves the road.
+    Unilateral,
+}
+
+fn default_substep() -> f64 {
+    plant::DEFAULT_MAX_SUBSTEP_S
+}
+
+fn is_default_substep(v: &f64) -> bool {
+    *v == plant::DEFAULT_MAX_SUBSTEP_S
+}
+
+/// A corner's elements (module doc). Every field is optional; the default
+/// is the thesis' linear corner.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CornerElements {
+    /// The damper's characteristics per setting (the law's own linear
+    /// damper if absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damper: Option<damper::DamperMap>,
+    /// Bump and rebound stops (none if absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stops: Option<stops::Stops>,
+    /// The tyre's contact.
+    #[serde(default)]
+    pub tyre: Tyre,
+    /// Longest sub-step of the nonlinear integrator \[s\].
+    #[serde(
+        default = "default_substep",
+        skip_serializing_if = "is_default_substep"
+    )]
+    pub max_substep_s: f64,
+}
+
+impl Default for CornerElements {
+    fn default() -> Self {
+        Self {
+            damper: None,
+            stops: None,
+            tyre: Tyre::Bilateral,
+            max_substep_s: plant::DEFAULT_MAX_SUBSTEP_S,
+        }
+    }
+}
+
+impl CornerElements {
+    /// Whether the corner is the thesis' linear one.
+    pub fn is_linear(&self) -> bool {
+        self.damper.is_none() && self.stops.is_none() && self.tyre == Tyre::Bilateral
+    }
+
+    /// Validates every element, naming the first bad field relative to the
+    /// corner (`damper.settings[1].force_n[3]`, `stops.travel_m`).
+    pub fn validate(&self) -> Result<(), CornerError> {
+        if let Some(d) = &self.damper {
+            damper::DamperModel::new(d).map_err(|e| e.under("damper"))?;
+        }
+        if let Some(s) = &self.stops {
+            stops::StopModel::new(s).map_err(|e| e.under("stops"))?;
+        }
+        let h = self.max_substep_s;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(CornerError {
+                field: "max_substep_s".into(),
+                message: format!("{h} s: the integrator's longest sub-step must be > 0"),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A corner element refused, naming its field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field}: {message}")]
+pub struct CornerError {
+    /// The field, relative to the element that was validated.
+    pub field: String,
+    /// What is wrong and how to fix it.
+    pub message: String,
+}
+
+impl CornerError {
+    /// The same error with its field under `parent`.
+    pub fn under(mut self, parent: &str) -> Self {
+        self.field = format!("{parent}.{}", self.field);
+        self
+    }
+}
