@@ -547,3 +547,65 @@ fn compare_pairs_two_variants_of_a_controllers_sweep() {
         );
     }
 }
+
+/// `controllers.corner` with linear elements runs the thesis' corner
+/// value for value: a damper map of two lines equal to the laws' `c_min`
+/// and `c_max` (1500 and 4500 N·s/m), with stops far out of reach and the
+/// bilateral tyre, gives every run table of the corner-free variant, bit
+/// for bit (decoded values), for a passive, an on-off, a continuous and
+/// the clipped-LQR law; stops within reach and the unilateral tyre give
+/// other values.
+#[test]
+fn a_damper_map_of_the_laws_own_lines_changes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let lines = "{damper: {settings: [{form: linear, c_ns_per_m: 1500}, {form: linear, c_ns_per_m: 4500}]}, stops: {travel_m: [-0.5, 0.5], bump: {form: polynomial, k1_n_per_m: 1.0e5}, rebound: {form: polynomial, k1_n_per_m: 1.0e5}}}";
+    let near = "{stops: {travel_m: [-0.01, 0.01], bump: {form: polynomial, k1_n_per_m: 1.0e5}, rebound: {form: polynomial, k1_n_per_m: 1.0e5}}, tyre: unilateral}";
+    let exp = write_quick_variant(dir.path(), "corner.yaml", |t| {
+        t.replace("name: quick", "name: corner")
+            .replace(
+                "seed: [0, 1]",
+                &format!("seed: [0, 1]\n  names: [none, lines, near]\n  fields:\n    controllers.corner: [null, {lines}, {near}]"),
+            )
+            + "targets: [controllers]\ncontrollers:\n  baseline: base\n  damper_ns_per_m: [1500, 4500]\n  metrics: {settle_s: 2}\n  laws:\n    - {name: base, law: passive, cs_ns_per_m: 3000}\n    - {name: sky, law: skyhook_on_off}\n    - {name: skyc, law: skyhook_continuous, c_sky_ns_per_m: 4000}\n    - {name: lqr, law: clipped_lqr, lqr: {q_accel: 1, q_tire: 1.0e5, q_stroke: 0, r: 1.0e-6}}\n"
+    });
+    let o = run_in(dir.path(), &["-q", "run", exp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Each run's (part, metric, value bits) rows, those a corner adds
+    // (`control_run::CORNER_METRICS`) aside.
+    let rows = |v: &str| {
+        let folder = dir
+            .path()
+            .join("data/experiments/corner")
+            .join(v)
+            .join("control_run");
+        files_below(&folder, "parquet")
+            .into_iter()
+            .map(|f| {
+                let (t, _, _) = Lake::read_path(&f).unwrap();
+                let (p, m, x) = (
+                    t.strs("part").unwrap(),
+                    t.strs("metric").unwrap(),
+                    t.f64s("value").unwrap(),
+                );
+                let kept: Vec<(String, String, u64)> = (0..t.num_rows())
+                    .filter(|&i| {
+                        !["time_airborne_s", "stop_contact_s", "stop_force_peak_n"]
+                            .contains(&m[i].as_str())
+                    })
+                    .map(|i| (p[i].clone(), m[i].clone(), x[i].to_bits()))
+                    .collect();
+                (f.file_name().unwrap().to_string_lossy().into_owned(), kept)
+            })
+            .collect::<std::collections::BTreeMap<_, _>>()
+    };
+    let (none, lines, near) = (rows("none"), rows("lines"), rows("near"));
+    assert_eq!(none.len(), 4 * 2, "{:?}", none.keys());
+    assert!(none == lines, "a map of the laws' own lines moved a value");
+    for (name, r) in &none {
+        assert_ne!(
+            near.get(name),
+            Some(r),
+            "{name}: the stops within reach changed nothing"
+        );
+    }
+}

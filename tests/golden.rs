@@ -733,6 +733,7 @@ golden!(
     half_car,
     full_car,
     full_car_laws,
+    real_damper,
     estimation,
     robust,
     events,

@@ -601,8 +601,8 @@ pub(crate) fn digressive_corner() -> crate::corner::CornerElements {
 /// The invariant points on a nonlinear corner: every law, on both damper
 /// ranges, under ideal and realistic hardware, on the thesis car with the
 /// digressive damper map and the stops of [`digressive_corner`]
-/// ([`crate::corner::plant::NonlinearQuarterPlant`], every step
-/// integrated by RK4). The damper's force is nonlinear and asymmetric,
+/// ([`crate::corner::plant::NonlinearQuarterPlant`], every step by its
+/// default integrator, the exponential midpoint step in two sub-steps). The damper's force is nonlinear and asymmetric,
 /// but it acts between the two bodies and the tyre stays linear and in
 /// contact, so both points hold within 1 % (module doc). The signal is
 /// taken as the mean of its left and right limits at each sample, the
@@ -637,9 +637,7 @@ fn invariant_points_hold_on_a_digressive_damper() {
             };
             let p = sine(w / TAU, SECONDS, DT);
             let mut law = spec.build(&v, Some(&lookup_parts(&v))).unwrap();
-            let mut plant = NonlinearQuarterPlant::new(v, &law.designs(), DT, &corner)
-                .unwrap()
-                .integrating(2);
+            let mut plant = NonlinearQuarterPlant::new(v, &law.designs(), DT, &corner).unwrap();
             let probe = plant.clone();
             let (mut left, mut right, mut y_max) = (vec![], vec![], f64::MIN);
             run_any(&mut plant, &p, &mut law, &hw.1, |n, s| {

@@ -35,6 +35,8 @@
 //! model and which laws ran.
 
 use crate::closed_loop::{Sample, held_coefficient, run_any};
+use crate::corner::CornerElements;
+use crate::corner::plant::NonlinearQuarterPlant;
 use crate::error::ModelError;
 use crate::hardware::Hardware;
 use crate::laws::{AnyLaw, Law, LawSpec, LookupParts};
@@ -229,6 +231,9 @@ pub struct Scenario {
     pub classify: Classify,
     /// Sensors, control rate and damper.
     pub hardware: Hardware,
+    /// The corner's damper map, stops and tyre ([`CornerElements`]; the
+    /// default is the thesis' linear corner).
+    pub corner: CornerElements,
     /// The road.
     pub road: Roads,
 }
@@ -294,6 +299,19 @@ impl Scenario {
             .into());
         }
         let r = &self.road;
+        if !self.corner.is_linear() && !matches!(self.model, Model::Quarter(_)) {
+            return Err(ModelError {
+                quantity: "nonlinear corner (damper map, stops, unilateral tyre)",
+                symbol: "corner",
+                value: f64::NAN,
+                unit: "",
+                allowed: format!(
+                    "the quarter car only for now; the {} runs the thesis' linear corner",
+                    self.model.name()
+                ),
+            }
+            .into());
+        }
         let spec = match (&self.control, &self.model) {
             (Control::Law(spec), _) => Some(spec),
             (Control::RearLqr(_), Model::Quarter(_) | Model::Pneumatic(_)) => {
@@ -308,10 +326,14 @@ impl Scenario {
                 let spec = spec.unwrap_or_else(|| unreachable!("refused above"));
                 let mut law = spec.build(v, self.parts(0))?;
                 let (name, designs) = (law.name(), law.designs());
-                let mut plant = QuarterCarPlant::new(*v, &designs, p.dt)?;
-                run_any(&mut plant, &p, &mut law, &self.hardware, |n, s| {
-                    observe(n, std::slice::from_ref(s))
-                })?;
+                let observe = |n, s: &Sample| observe(n, std::slice::from_ref(s));
+                if self.corner.is_linear() {
+                    let mut plant = QuarterCarPlant::new(*v, &designs, p.dt)?;
+                    run_any(&mut plant, &p, &mut law, &self.hardware, observe)?;
+                } else {
+                    let mut plant = NonlinearQuarterPlant::new(*v, &designs, p.dt, &self.corner)?;
+                    run_any(&mut plant, &p, &mut law, &self.hardware, observe)?;
+                }
                 Ok(Ran::one("quarter_car", name, designs, p.steps()))
             }
             Model::Pneumatic(car) => {
@@ -492,6 +514,7 @@ pub(crate) mod tests {
             lookup,
             classify,
             hardware,
+            corner: CornerElements::default(),
             road: Road {
                 course: course(seconds),
                 dt: 1e-3,

@@ -223,6 +223,10 @@ pub struct ControllersSpec {
     pub hardware: HardwareSpec,
     /// The laws.
     pub laws: Vec<ControllerEntry>,
+    /// The nonlinear corner the laws run on (`experiment::corner`; the
+    /// thesis' linear corner if absent).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub corner: Option<super::corner::CornerSpec>,
 }
 
 /// A field error: `(dotted path, message)`.

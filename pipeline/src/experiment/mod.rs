@@ -20,6 +20,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 pub mod controllers;
+pub mod corner;
 pub mod estimation;
 pub mod events;
 pub mod robust;
@@ -878,6 +879,7 @@ impl Experiment {
             }
         })?;
         exp.load_profiles(path)
+            .and_then(|()| exp.read_corner_files(path))
             .and_then(|()| exp.resolve_segments())
             .and_then(|()| exp.controller.resolve())
             .and_then(|()| exp.validate())
@@ -898,6 +900,16 @@ impl Experiment {
             }
         }
         Ok(())
+    }
+
+    /// Reads the damper-map CSVs of `controllers.corner`, relative to the
+    /// folder of the experiment file `path`.
+    fn read_corner_files(&mut self, path: &Path) -> Result<(), (String, String)> {
+        let base = path.parent().unwrap_or(Path::new(""));
+        match &mut self.controllers.corner {
+            Some(c) => c.read_files(base),
+            None => Ok(()),
+        }
     }
 
     /// Resolves the course segments (ISO 8608 form to a class roughness;
@@ -989,6 +1001,18 @@ impl Experiment {
                         ),
                     ));
                 }
+            }
+        }
+        if let Some(corner) = &c.corner {
+            corner.validate(c.metrics.rattle_space_m)?;
+            if let Some(vm) = &self.vehicle_model {
+                return Err((
+                    "controllers.corner".into(),
+                    format!(
+                        "the nonlinear corner (damper map, stops, unilateral tyre) runs on the quarter car only yet, and the laws here run on the {}: remove controllers.corner, or run it in an experiment without vehicle_model",
+                        vm.kind.name()
+                    ),
+                ));
             }
         }
         // On a car (`vehicle_model`) the laws run per corner, each built for

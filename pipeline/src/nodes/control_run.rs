@@ -20,6 +20,8 @@ use stages::closed_loop::LawHistory;
 use stages::comfort::wk_weighted_stationary;
 use stages::comparison::{LAW_METRICS, MetricOptions, law_metrics_weighted, settled_parts};
 use stages::controller::LookupSettings;
+use stages::corner::CornerElements;
+use stages::corner::plant::CornerWatch;
 use stages::evaluation;
 use stages::hardware::Hardware;
 use stages::laws::{LawSpec, LookupParts};
@@ -58,6 +60,10 @@ pub struct Params {
     /// quarter car, so its keys do not carry it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub car: Option<CarP>,
+    /// The nonlinear corner (`controllers.corner`); absent on the thesis'
+    /// linear corner, so its keys do not carry it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub corner: Option<CornerElements>,
 }
 
 /// A car of `vehicle_model` as the laws see it: the whole vehicle at the
@@ -135,6 +141,7 @@ pub fn metric_list() -> Vec<(&'static str, &'static str)> {
         .iter()
         .chain(&stages::shock::PART_SHOCK_METRICS)
         .chain(std::iter::once(&stages::shock::SETTLING_METRIC))
+        .chain(&CORNER_METRICS)
         .copied()
         .collect()
 }
@@ -185,6 +192,56 @@ pub fn lookup_rows(
     out
 }
 
+/// The nonlinear corner's metrics ([`CORNER_METRICS`]) of history `h`
+/// per part: time airborne (samples the unilateral tyre carried no load,
+/// times the step; 0 on the bilateral tyre, whose lift-off is
+/// `lift_off_samples`) \[s\], time on a stop \[s\] and the largest stop
+/// force \[N\] (`stages::corner::plant::CornerWatch`).
+pub fn corner_rows(
+    w: &CornerWatch,
+    h: &LawHistory,
+    parts: &[evaluation::Part],
+) -> Vec<(String, &'static str, f64, &'static str)> {
+    let mut out = vec![];
+    for pt in parts {
+        let end = pt.end.min(h.tire_deflection.len());
+        let r = pt.start.min(end)..end;
+        let air = r
+            .clone()
+            .filter(|&i| w.airborne(h.tire_deflection[i]))
+            .count();
+        let touch = r
+            .clone()
+            .filter(|&i| w.touching(h.suspension_deflection[i]))
+            .count();
+        let peak = r
+            .map(|i| {
+                w.stop_force(h.suspension_deflection[i], h.stroke_vel[i])
+                    .abs()
+            })
+            .fold(0.0, f64::max);
+        for (name, x) in [
+            ("time_airborne_s", air as f64 * h.dt),
+            ("stop_contact_s", touch as f64 * h.dt),
+            ("stop_force_peak_n", peak),
+        ] {
+            let unit = CORNER_METRICS
+                .iter()
+                .find(|m| m.0 == name)
+                .map_or("", |m| m.1);
+            out.push((pt.name.clone(), name, x, unit));
+        }
+    }
+    out
+}
+
+/// The metrics a run on a nonlinear corner adds per part ([`corner_rows`]).
+pub const CORNER_METRICS: [(&str, &str); 3] = [
+    ("time_airborne_s", "s"),
+    ("stop_contact_s", "s"),
+    ("stop_force_peak_n", "N"),
+];
+
 /// The variant of controller `name` on mass `m`, course `c`, seed `s`.
 pub fn variant(name: &str, m: f64, course: &str, seed: u64) -> String {
     format!("{name}_{}", super::evaluate::variant(m, course, seed))
@@ -225,6 +282,7 @@ pub fn scenario(p: &Params, prof: &Profile, inputs: &Inputs) -> Result<Scenario,
         lookup,
         classify: Classify::PerCorner,
         hardware: p.hardware,
+        corner: p.corner.clone().unwrap_or_default(),
         road: Roads::Given(GivenRoad {
             profile: prof.clone(),
             speeds: p.segments.iter().map(|s| s.speed_kmh / 3.6).collect(),
@@ -285,6 +343,11 @@ pub fn params_of(
         seed: s,
         mass_kg: m,
         car: CarP::of(exp)?,
+        corner: exp
+            .controllers
+            .corner
+            .as_ref()
+            .map(|c| c.elements(exp.controllers.metrics.rattle_space_m)),
     })
 }
 
@@ -440,18 +503,34 @@ impl Stage for ControlRun {
                 unit.push(u.to_string());
                 corner.push(cr.name.to_string());
             };
+            let watch = match &p.corner {
+                Some(el) => Some(CornerWatch::new(v, el)?),
+                None => None,
+            };
+            // The unilateral tyre never pulls: its least load is 0.
+            let floor = watch.as_ref().is_some_and(CornerWatch::unilateral);
             let mut pending = shock.next();
             for (pt, vals) in parts.iter().zip(&values) {
                 for ((name, u), x) in LAW_METRICS.iter().zip(vals) {
                     row(&pt.name, name, *x, u);
                 }
                 while let Some((sp, name, x, u)) = pending.take_if(|r| r.0 == pt.name) {
+                    let x = if floor && name == "min_tire_load" {
+                        x.max(0.0)
+                    } else {
+                        x
+                    };
                     row(&sp, name, x, u);
                     pending = shock.next();
                 }
             }
             if p.law.needs_lookup() {
                 for (pt, name, x, u) in lookup_rows(&prof, &p.segments, &h.design) {
+                    row(&pt, name, x, u);
+                }
+            }
+            if let Some(w) = &watch {
+                for (pt, name, x, u) in corner_rows(w, h, &parts) {
                     row(&pt, name, x, u);
                 }
             }

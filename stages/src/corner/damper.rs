@@ -134,17 +134,22 @@ pub struct DamperMap {
     pub reference_velocity_m_per_s: f64,
 }
 
-/// One setting, ready to evaluate.
+/// One setting, or a design's blend of two, ready to evaluate: `F(v)`.
 #[derive(Debug, Clone)]
-enum Shape {
+pub enum Shape {
+    /// `c·v`.
     Line(f64),
+    /// Rebound and compression two-slope branches.
     Two(TwoSlope, TwoSlope),
+    /// A monotone table.
     Table(Curve),
+    /// `(1 − λ)·a + λ·b`.
+    Blend(Box<Shape>, Box<Shape>, f64),
 }
 
 impl Shape {
     #[inline]
-    fn at(&self, v: f64) -> f64 {
+    pub fn at(&self, v: f64) -> f64 {
         match self {
             Shape::Line(c) => c * v,
             Shape::Two(r, c) => {
@@ -158,6 +163,7 @@ impl Shape {
                 let f = t.at(v);
                 if v >= 0.0 { f.max(0.0) } else { f.min(0.0) }
             }
+            Shape::Blend(a, b, l) => (1.0 - l) * a.at(v) + l * b.at(v),
         }
     }
 
@@ -171,6 +177,7 @@ impl Shape {
                 same.then_some(r.low_ns_per_m)
             }
             Shape::Table(t) => t.proportional(),
+            Shape::Blend(..) => None,
         }
     }
 
@@ -180,6 +187,7 @@ impl Shape {
             Shape::Line(_) => vec![],
             Shape::Two(r, c) => vec![r.knee_m_per_s, -c.knee_m_per_s],
             Shape::Table(t) => t.xs().to_vec(),
+            Shape::Blend(a, b, _) => [a.breaks(), b.breaks()].concat(),
         }
     }
 }
@@ -260,7 +268,7 @@ impl DamperModel {
                     return Err(err(
                         format!("settings[{}]", k - 1),
                         format!(
-                            "setting {} is harder than the stiffer setting {k} at {v} m/s \
+                            "setting {} is harder than the stiffer setting {k} at {v:.3} m/s \
                              ({soft:.1} N against {hard:.1} N): list the settings softest first, \
                              each at least as hard as the one before it at every velocity",
                             k - 1
@@ -325,6 +333,32 @@ impl DamperModel {
                 k: if lambda > 0.5 { k + 1 } else { k },
                 lambda: 0.0,
             },
+        }
+    }
+
+    /// The characteristic of delivery `d` as one shape: a setting, or the
+    /// blend of two, collapsed to one two-slope or linear shape where both
+    /// are of that form with the same knees (the same `F(v)`, one
+    /// evaluation).
+    pub fn shape(&self, d: Delivery) -> Shape {
+        let Delivery::Blend { k, lambda } = d;
+        if lambda == 0.0 {
+            return self.shapes[k].clone();
+        }
+        let mix = |a: f64, b: f64| (1.0 - lambda) * a + lambda * b;
+        let two = |a: &TwoSlope, b: &TwoSlope| TwoSlope {
+            low_ns_per_m: mix(a.low_ns_per_m, b.low_ns_per_m),
+            high_ns_per_m: mix(a.high_ns_per_m, b.high_ns_per_m),
+            knee_m_per_s: a.knee_m_per_s,
+        };
+        match (&self.shapes[k], &self.shapes[k + 1]) {
+            (Shape::Line(a), Shape::Line(b)) => Shape::Line(mix(*a, *b)),
+            (Shape::Two(ar, ac), Shape::Two(br, bc))
+                if ar.knee_m_per_s == br.knee_m_per_s && ac.knee_m_per_s == bc.knee_m_per_s =>
+            {
+                Shape::Two(two(ar, br), two(ac, bc))
+            }
+            (a, b) => Shape::Blend(Box::new(a.clone()), Box::new(b.clone()), lambda),
         }
     }
 

@@ -2,6 +2,7 @@
 //! linear car (bit for bit where it applies, and as the limit of the
 //! integrator), a stop's own table, conservation of energy, free fall.
 
+use super::Integrator;
 use super::*;
 use crate::closed_loop::{LawHistory, plant_any_history};
 use crate::corner::damper::{DamperMap, Setting, Variable};
@@ -131,13 +132,12 @@ fn distance(a: &[f64; 4], b: &[f64; 4]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The integrator converges to the exact solution of the linear car as
-/// its sub-step shrinks, at fourth order: on a linear corner forced
-/// through RK4, halving the sub-step divides the error after 5 s of road
+/// RK4 converges to the exact solution of the linear car as its sub-step
+/// shrinks, at fourth order: on a linear corner forced through RK4, halving the sub-step divides the error after 5 s of road
 /// against the exact discretisation by 16 ± 4, for a design and for a
 /// requested coefficient.
 #[test]
-fn the_integrator_is_fourth_order_against_the_exact_linear_car() {
+fn rk4_is_fourth_order_against_the_exact_linear_car() {
     let v = car();
     let p = road(5.0, 11);
     let d = [Suspension::new(26400.0, 1500.0).unwrap()];
@@ -148,7 +148,7 @@ fn the_integrator_is_fourth_order_against_the_exact_linear_car() {
     for m in [1, 2, 4] {
         let mut nl = NonlinearQuarterPlant::new(v, &d, DT, &CornerElements::default())
             .unwrap()
-            .integrating(m);
+            .integrating(Integrator::Rk4, m);
         errs.push(distance(
             &end_state(&mut nl, &p, x0, Command::Design(0)),
             &reference,
@@ -160,9 +160,65 @@ fn the_integrator_is_fourth_order_against_the_exact_linear_car() {
     }
 }
 
+/// The exponential midpoint step adds only what the design's linear car
+/// leaves out: on a linear corner it is the exact discretisation, bit for
+/// bit, whatever its sub-step count.
+#[test]
+fn the_exponential_step_is_exact_on_a_linear_corner() {
+    let v = car();
+    let p = road(5.0, 11);
+    let d = [Suspension::new(26400.0, 1500.0).unwrap()];
+    let mut exact = QuarterCarPlant::new(v, &d, DT).unwrap();
+    let reference = end_state(&mut exact, &p, [0.0; 4], Command::Design(0));
+    let mut nl = NonlinearQuarterPlant::new(v, &d, DT, &CornerElements::default())
+        .unwrap()
+        .integrating(Integrator::ExponentialMidpoint, 1);
+    assert_eq!(
+        end_state(&mut nl, &p, [0.0; 4], Command::Design(0)),
+        reference
+    );
+    assert!(nl.integrated_steps() > 0);
+}
+
+/// The exponential midpoint step against a second method: on the
+/// digressive damper of the invariant-point test (stops out of reach, the
+/// tyre bilateral: the forces smooth but for the knees), over 5 s of a
+/// rough road, the error against RK4 at 1/64 of the step falls with every
+/// halving of the sub-step, at an observed order of 2 ± 0.5 over four
+/// halvings.
+#[test]
+fn the_exponential_step_is_second_order_against_rk4() {
+    let v = car();
+    let corner = crate::invariant_points::digressive_corner();
+    let mut p = road(5.0, 2);
+    for z in &mut p.elevation {
+        *z *= 2.0;
+    }
+    let d = [Suspension::new(26400.0, 3000.0).unwrap()];
+    let run = |method: Integrator, m: usize| {
+        let mut nl = NonlinearQuarterPlant::new(v, &d, DT, &corner)
+            .unwrap()
+            .integrating(method, m);
+        end_state(&mut nl, &p, [0.0; 4], Command::Design(0))
+    };
+    let reference = run(Integrator::Rk4, 64);
+    let errs: Vec<f64> = [1, 2, 4, 8, 16]
+        .iter()
+        .map(|&m| distance(&run(Integrator::ExponentialMidpoint, m), &reference))
+        .collect();
+    println!("{errs:?}");
+    for w in errs.windows(2) {
+        assert!(w[0] / w[1] > 2.0, "{errs:?}");
+    }
+    let order = (errs[0] / errs[4]).log2() / 4.0;
+    assert!((1.5..2.5).contains(&order), "order {order}: {errs:?}");
+}
+
 /// On a nonlinear corner (digressive damper, stops reached, tyre leaving
-/// the road) the integrator converges too: against a run at 1/64 of the
-/// step, the error falls at least threefold per halving of the sub-step.
+/// the road) both integrators converge: against RK4 at 1/256 of the step,
+/// the error falls more than fourfold with every quartering of the
+/// sub-step (at least first order where the forces have a kink: a stop's
+/// first contact, a lift-off, a knee).
 #[test]
 fn nonlinear_steps_converge_as_the_sub_step_shrinks() {
     let v = car();
@@ -174,22 +230,23 @@ fn nonlinear_steps_converge_as_the_sub_step_shrinks() {
         *z *= 4.0;
     }
     let d = [Suspension::new(26400.0, 3000.0).unwrap()];
-    let run = |m: usize| {
+    let run = |method: Integrator, m: usize| {
         let mut nl = NonlinearQuarterPlant::new(v, &d, DT, &corner)
             .unwrap()
-            .integrating(m);
+            .integrating(method, m);
         end_state(&mut nl, &p, [0.0; 4], Command::Design(0))
     };
-    let reference = run(256);
-    let errs: Vec<f64> = [1, 2, 4, 8, 16]
-        .iter()
-        .map(|&m| distance(&run(m), &reference))
-        .collect();
-    println!("{errs:?}");
-    for w in errs.windows(2) {
-        assert!(w[0] / w[1] > 1.3, "{errs:?}");
+    let reference = run(Integrator::Rk4, 256);
+    for method in [Integrator::ExponentialMidpoint, Integrator::Rk4] {
+        let errs: Vec<f64> = [1, 4, 16]
+            .iter()
+            .map(|&m| distance(&run(method, m), &reference))
+            .collect();
+        println!("{method:?} {errs:?}");
+        for w in errs.windows(2) {
+            assert!(w[0] / w[1] > 4.0, "{method:?} {errs:?}");
+        }
     }
-    assert!(errs[0] / errs[4] > 16.0, "{errs:?}");
     let mut nl = NonlinearQuarterPlant::new(v, &d, DT, &corner).unwrap();
     end_state(&mut nl, &p, [0.0; 4], Command::Design(0));
     assert!(nl.integrated_steps() > 0);
@@ -292,10 +349,10 @@ fn energy_is_conserved_through_both_stops() {
             + 0.5 * v.kt() * x[2] * x[2]
             + stops.energy(s)
     };
-    let drift = |m: usize| {
+    let drift = |method: Integrator, m: usize| {
         let mut plant = NonlinearQuarterPlant::new(v, &design, DT, &corner)
             .unwrap()
-            .integrating(m);
+            .integrating(method, m);
         let mut x = [0.12, 0.0, 0.0, 0.0];
         let e0 = energy(&x);
         let (mut worst, mut hit) = (0.0_f64, [false; 2]);
@@ -309,26 +366,44 @@ fn energy_is_conserved_through_both_stops() {
         assert_eq!(hit, [true, true], "the bounce must reach both stops");
         worst
     };
-    let (d1, d4) = (drift(1), drift(4));
+    let (d1, d4) = (drift(Integrator::Rk4, 1), drift(Integrator::Rk4, 4));
     assert!(d4 < 1e-4, "{d1} {d4}");
     assert!(d1 / d4 > 10.0, "{d1} {d4}");
+    let e = Integrator::ExponentialMidpoint;
+    let (d1, d4) = (drift(e, 1), drift(e, 4));
+    println!("exponential midpoint: {d1} {d4}");
+    assert!(d4 < 1e-3, "{d1} {d4}");
+    assert!(d1 / d4 > 6.0, "{d1} {d4}");
 }
 
 /// A car dropped from 0.1 m above its ride height falls freely until the
 /// tyre meets the road: at every airborne sample
 /// `m_s·z̈_s + m_us·z̈_us = −(m_s + m_us)·g` (to 1e-9 relative) and the
-/// centre of mass follows `z_cm(0) − g t²/2` (to 1e-9 m; RK4 is exact for
-/// a constant acceleration), while the wheel alone does not fall at `g`
-/// (its spring pushes it down faster at first). Then the wheel lands.
+/// centre of mass follows `z_cm(0) − g t²/2`: to 1e-9 m by RK4 (exact for
+/// a constant acceleration), to 1e-6 m by the default exponential step
+/// (which holds the tyre's correction at each sub-step's midpoint); the
+/// wheel alone does not fall at `g` (its spring pushes it down faster at
+/// first). Then the wheel lands.
 #[test]
 fn a_dropped_car_falls_freely_until_it_lands() {
+    for (method, tol) in [
+        (Integrator::Rk4, 1e-9),
+        (Integrator::ExponentialMidpoint, 1e-6),
+    ] {
+        drop_test(method, tol);
+    }
+}
+
+fn drop_test(method: Integrator, tol: f64) {
     let v = car();
     let corner = CornerElements {
         tyre: Tyre::Unilateral,
         ..CornerElements::default()
     };
     let design = [Suspension::new(26400.0, 1500.0).unwrap()];
-    let mut plant = NonlinearQuarterPlant::new(v, &design, DT, &corner).unwrap();
+    let mut plant = NonlinearQuarterPlant::new(v, &design, DT, &corner)
+        .unwrap()
+        .integrating(method, 2);
     let watch = CornerWatch::new(&v, &corner).unwrap();
     let (ms, mus, g) = (v.ms(), v.mus(), STANDARD_GRAVITY);
     let mut x = [0.1, 0.0, 0.1, 0.0];
@@ -339,13 +414,14 @@ fn a_dropped_car_falls_freely_until_it_lands() {
     let (mut airborne, mut landed) = (0, false);
     for n in 0..2000 {
         let s = plant.signals(&x, 0.0, &u);
-        if watch.airborne(&s) && !landed {
+        if watch.airborne(s.outputs.tire_deflection) && !landed {
             airborne += 1;
             let total = ms * s.outputs.sprung_accel + mus * s.outputs.unsprung_accel;
             assert!((total / (-(ms + mus) * g) - 1.0).abs() < 1e-9, "{total}");
             let t = n as f64 * DT;
             let zcm = (ms * x[0] + mus * x[2]) / (ms + mus);
-            assert!((zcm - (zcm0 - 0.5 * g * t * t)).abs() < 1e-9, "at {t} s");
+            let e = (zcm - (zcm0 - 0.5 * g * t * t)).abs();
+            assert!(e < tol, "{method:?} at {t} s: {e}");
         } else {
             landed = true;
         }
@@ -399,8 +475,8 @@ fn a_sharp_pothole_lifts_the_wheel_a_ramped_one_does_not() {
         for n in 0..r.len() - 1 {
             plant.step(&mut x, r[n], r[n + 1], &u);
             let s = plant.signals(&x, r[n + 1], &u);
-            assert!(watch.tyre_load(&s) >= 0.0);
-            if watch.airborne(&s) {
+            assert!(watch.tyre_load(s.outputs.tire_deflection) >= 0.0);
+            if watch.airborne(s.outputs.tire_deflection) {
                 t += DT;
             }
         }

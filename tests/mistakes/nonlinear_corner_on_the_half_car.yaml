@@ -1,0 +1,12 @@
+# kind: error
+# expect: runs on the quarter car only yet
+name: m
+targets: [controllers]
+vehicle_model:
+  kind: half_car
+controllers:
+  baseline: passive
+  laws:
+    - {name: passive, law: passive, cs_ns_per_m: 3000}
+  corner:
+    tyre: unilateral
