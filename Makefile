@@ -81,6 +81,16 @@ full-car-laws: build
 	$(SUSPLAB) run experiments/full_car_laws.yaml
 	@cat data/experiments/full_car_laws/controllers_headline.md
 
+## Every law on three corners, same roads and seeds (experiments/real_damper.yaml):
+## the thesis' linear one, stops with a tyre that leaves the road, and those
+## with an asymmetric digressive damper; prints the real damper's headline
+## and the laws' ranking on each corner (docs/studies/real_damper.py).
+.PHONY: real-damper
+real-damper: build
+	$(SUSPLAB) run experiments/real_damper.yaml
+	@cat data/experiments/real_damper/real_damper/controllers_headline.md
+	@python3 docs/studies/real_damper.py || echo "(the ranking needs python3 with polars: pip install polars)"
+
 ## NSGA-II against scrambled Sobol' over 10 seeds, half and full car.
 vehicles-compare: build
 	$(SUSPLAB) run experiments/half_car_compare.yaml

@@ -407,7 +407,12 @@ fn scenario_counts() {
     };
     assert_eq!(
         plants,
-        set(&["CarPlant", "PneumaticPlant", "QuarterCarPlant"]),
+        set(&[
+            "CarPlant",
+            "NonlinearQuarterPlant",
+            "PneumaticPlant",
+            "QuarterCarPlant"
+        ]),
         "plants"
     );
     assert_eq!(corner_models, set(&["FullCar", "HalfCar"]), "car models");

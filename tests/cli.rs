@@ -260,9 +260,7 @@ fn documented_make_targets_exist() {
         .flat_map(|t| t.split_whitespace())
         .collect();
     let mut docs = vec![repo().join("README.md"), repo().join("ARCHITECTURE.md")];
-    for e in std::fs::read_dir(repo().join("docs")).unwrap() {
-        docs.push(e.unwrap().path());
-    }
+    docs.extend(files_below(&repo().join("docs"), "md"));
     let mut missing = Vec::new();
     for doc in &docs {
         let text = std::fs::read_to_string(doc).unwrap();

@@ -734,6 +734,7 @@ golden!(
     full_car,
     full_car_laws,
     real_damper,
+    full_car_corner,
     estimation,
     robust,
     events,

@@ -1006,3 +1006,75 @@ fn total_work_has_a_limit_the_file_can_raise() {
         "{out}"
     );
 }
+
+/// A damper setting from a CSV of measured points is an input like a
+/// measured profile: read at load from the experiment's folder, its points
+/// in the runs' keys. The same points under another file name keep every
+/// key; other points move the runs' keys (and no road's); a file outside
+/// the folder, or one that is not two numbers a line, is refused naming
+/// the setting's `file` field.
+#[test]
+fn a_damper_map_csv_is_content_addressed() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let pts = "velocity_m_per_s,force_n\n-1,-1500\n-0.1,-300\n0.1,900\n1,3000\n";
+    std::fs::write(d.join("a.csv"), pts).unwrap();
+    std::fs::write(d.join("b.csv"), pts).unwrap();
+    std::fs::write(d.join("c.csv"), pts.replace("900", "950")).unwrap();
+    std::fs::write(d.join("bad.csv"), "v,f\n-1,-1500\n0.5;900\n").unwrap();
+    let exp = |csv: &str| {
+        let p = d.join(format!("e_{}.yaml", csv.replace(['/', '.'], "_")));
+        std::fs::write(
+            &p,
+            format!(
+                "name: csvt\ncourses:\n  short:\n    - {{s0: 64.0e-6, speed_kmh: 72, duration_s: 5}}\nsweep:\n  course: [short]\n  seed: [0, 1, 2]\ntargets: [controllers]\ncontrollers:\n  baseline: base\n  corner:\n    damper:\n      settings:\n        - {{form: csv, file: {csv}}}\n  laws:\n    - {{name: base, law: passive, cs_ns_per_m: 3000}}\n"
+            ),
+        )
+        .unwrap();
+        p
+    };
+    let keys = |csv: &str| {
+        let o = run_in(d, &["plan", "--json", exp(csv).to_str().unwrap()]);
+        assert!(o.status.success(), "{csv}: {}", stderr(&o));
+        let plan: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        plan["nodes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|n| {
+                (
+                    n["label"].as_str().unwrap().to_string(),
+                    n["key"].as_str().unwrap().to_string(),
+                )
+            })
+            .collect::<std::collections::BTreeMap<_, _>>()
+    };
+    let (mut a, mut b, c) = (keys("a.csv"), keys("b.csv"), keys("c.csv"));
+    // The report shows the experiment file's text, which names the file.
+    a.remove("html");
+    b.remove("html");
+    assert_eq!(a, b, "the same points under another name");
+    let runs: Vec<&String> = a.keys().filter(|l| l.starts_with("control_run/")).collect();
+    assert_eq!(runs.len(), 9, "3 masses × 3 seeds: {runs:?}");
+    for (label, key) in &a {
+        let moved = c[label] != *key;
+        if label.starts_with("road/") {
+            assert!(!moved, "{label}: other points moved a road");
+        }
+        if label.starts_with("control_run/") || label.starts_with("control_record/") {
+            assert!(moved, "{label}: other points kept a run's key");
+        }
+    }
+    for (csv, expect) in [
+        ("../outside.csv", "cannot read the data file"),
+        ("bad.csv", "line 3"),
+    ] {
+        let o = run_in(d, &["plan", exp(csv).to_str().unwrap()]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{csv}: {e}");
+        assert!(
+            e.contains("controllers.corner.damper.settings[0].file") && e.contains(expect),
+            "{csv}: {e}"
+        );
+    }
+}

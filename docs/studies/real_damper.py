@@ -25,6 +25,7 @@ METRICS = {
     "sprung_accel_weighted_rms": "a_w [m/s²]",
     "dynamic_tire_load_rms": "dynamic tyre load RMS [N]",
 }
+EVENTS = ["time_airborne_s", "stop_contact_s", "lift_off_samples", "rattle_exceedance_samples"]
 # Two-sided 95 % Student t quantiles by degrees of freedom.
 T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365,
        8: 2.306, 9: 2.262, 10: 2.228, 15: 2.131, 20: 2.086, 30: 2.042}
@@ -40,7 +41,7 @@ def runs(variant):
         name = os.path.basename(f)[: -len(".parquet")]
         law = name.rsplit("_", 3)[0]
         t = pl.read_parquet(f).filter(
-            (pl.col("part") == "whole") & pl.col("metric").is_in(list(METRICS))
+            (pl.col("part") == "whole") & pl.col("metric").is_in(list(METRICS) + EVENTS)
         )
         rows.append(t.with_columns(pl.lit(law).alias("law")))
     if not rows:
@@ -61,8 +62,34 @@ def per_seed(t, law, course, metric):
     return dict(zip(x["seed"].to_list(), x["value"].to_list()))
 
 
+def events(tables):
+    """How many runs leave the road or meet a stop on each corner."""
+    print("\n### Runs that leave the road or meet a stop (whole course, after settling)\n")
+    print("| corner | runs | airborne > 0 | on a stop > 0 | bilateral tyre in tension (lift_off_samples > 0) | stroke past ±rattle space |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for v in VARIANTS:
+        t = tables[v]
+        n = t.filter(pl.col("metric") == "lift_off_samples").height
+        count = lambda m: t.filter((pl.col("metric") == m) & (pl.col("value") > 0)).height
+        air = count("time_airborne_s") if v != "linear" else "n/a"
+        stop = count("stop_contact_s") if v != "linear" else "n/a"
+        print(f"| {v} | {n} | {air} | {stop} | {count('lift_off_samples')} | {count('rattle_exceedance_samples')} |")
+    for v in VARIANTS[1:]:
+        t = tables[v]
+        print(f"\n{v}, by law: runs airborne / on a stop (of 24: 3 courses × 8 seeds)\n")
+        laws = sorted(t["law"].unique().to_list())
+        row = []
+        for law in laws:
+            x = t.filter(pl.col("law") == law)
+            a = x.filter((pl.col("metric") == "time_airborne_s") & (pl.col("value") > 0)).height
+            s_ = x.filter((pl.col("metric") == "stop_contact_s") & (pl.col("value") > 0)).height
+            row.append(f"{law} {a}/{s_}")
+        print(", ".join(row))
+
+
 def main():
     tables = {v: runs(v) for v in VARIANTS}
+    events(tables)
     laws = sorted(tables["linear"]["law"].unique().to_list())
     courses = sorted(tables["linear"]["course"].unique().to_list())
     for metric, label in METRICS.items():

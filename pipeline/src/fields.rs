@@ -499,6 +499,62 @@ pub const FIELDS: &[Field] = &[
         "body_accel, wheel_accel, stroke: {noise_rms, bias}; velocity: ideal | filtered; leak_hz; stroke_rate_cutoff_hz; seed",
     ),
     f(
+        "controllers.corner",
+        "section",
+        "the nonlinear corner the laws run on, at every corner of the quarter, half or full car (default: the thesis' linear corner): damper, stops, tyre",
+    ),
+    f(
+        "controllers.corner.damper",
+        "section",
+        "the damper's characteristic per setting (default: each law's own linear damper)",
+    ),
+    f(
+        "controllers.corner.damper.settings",
+        "list",
+        "softest first: {form: linear, c_ns_per_m} | {form: digressive, rebound, compression: {low_ns_per_m, high_ns_per_m, knee_m_per_s}} | {form: table, velocity_m_per_s, force_n} | {form: csv, file}",
+    ),
+    f(
+        "controllers.corner.damper.variable",
+        "name",
+        "continuous (any force between the softest and hardest curve) or discrete (the settings' curves only) (continuous)",
+    ),
+    f(
+        "controllers.corner.damper.reference_velocity_m_per_s",
+        "m/s",
+        "stroke-velocity amplitude of the equivalent linear coefficient that matches a design's cs to a curve (0.3)",
+    ),
+    f(
+        "controllers.corner.stops",
+        "section",
+        "bump and rebound stops (default: none)",
+    ),
+    f(
+        "controllers.corner.stops.travel_m",
+        "m",
+        "[bump, rebound] stroke from the static ride position where the stops are met, bump negative (default: ±controllers.metrics.rattle_space_m)",
+    ),
+    f(
+        "controllers.corner.stops.bump",
+        "section",
+        "{form: polynomial, k1_n_per_m, k2_n_per_m2, k3_n_per_m3} or {form: table, deflection_m, force_n}",
+    ),
+    f("controllers.corner.stops.rebound", "section", "as bump"),
+    f(
+        "controllers.corner.stops.damping_ns_per_m",
+        "N·s/m",
+        "damping while a stop is engaged (0)",
+    ),
+    f(
+        "controllers.corner.tyre",
+        "name",
+        "bilateral (the thesis': pulls in tension) or unilateral (leaves the road) (bilateral)",
+    ),
+    f(
+        "controllers.corner.max_substep_s",
+        "s",
+        "longest sub-step of the nonlinear integrator (0.0005)",
+    ),
+    f(
         "controllers.laws",
         "list",
         "the entries: {name, law, parameters}; law one of passive, lookup_table, skyhook_on_off, skyhook_continuous, groundhook_on_off, hybrid, add, sh_add, clipped_lqr, lookup_skyhook",

@@ -310,6 +310,23 @@ mod tests {
             have.push(format!("vehicle_model.lookup.rear_lqr{p}"));
         }
         have.push("sweep.seed.start".into());
+        // The nonlinear corner, absent by default.
+        for p in [
+            "",
+            ".damper",
+            ".damper.settings",
+            ".damper.variable",
+            ".damper.reference_velocity_m_per_s",
+            ".stops",
+            ".stops.travel_m",
+            ".stops.bump",
+            ".stops.rebound",
+            ".stops.damping_ns_per_m",
+            ".tyre",
+            ".max_substep_s",
+        ] {
+            have.push(format!("controllers.corner{p}"));
+        }
         // Acknowledged warnings: none by default.
         for p in ["acknowledge", "acknowledge[].field", "acknowledge[].reason"] {
             have.push(p.into());

@@ -13,7 +13,7 @@
 //! | `damper_switching_rate` | changes of `c` above the threshold per second | 1/s |
 //! | `dissipated_power` | `Σ F ż_def T / (N T)`, the damper's mean power | W |
 //! | `stiffness_switches` | changes of `ks` | count |
-//! | `lift_off_samples` | samples with `kt·y > (ms + mus) g` | count |
+//! | `lift_off_samples` | samples the bilateral tyre spent in tension, `kt·y > (ms + mus) g` (on the unilateral tyre of `crate::corner`, the samples airborne) | count |
 //! | `rattle_exceedance_samples` | samples with `|z_def| >` the rattle space | count |
 //!
 //! Formulas of the last six: [`crate::metrics`]. Every metric skips the

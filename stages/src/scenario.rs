@@ -299,16 +299,13 @@ impl Scenario {
             .into());
         }
         let r = &self.road;
-        if !self.corner.is_linear() && !matches!(self.model, Model::Quarter(_)) {
+        if !self.corner.is_linear() && matches!(self.model, Model::Pneumatic(_)) {
             return Err(ModelError {
                 quantity: "nonlinear corner (damper map, stops, unilateral tyre)",
                 symbol: "corner",
                 value: f64::NAN,
                 unit: "",
-                allowed: format!(
-                    "the quarter car only for now; the {} runs the thesis' linear corner",
-                    self.model.name()
-                ),
+                allowed: "the linear, half and full car: the pneumatic spring's plant holds no damper map, stops or unilateral tyre yet".into(),
             }
             .into());
         }
@@ -440,6 +437,9 @@ impl Scenario {
         L: CornerLaws<C>,
     {
         let mut plant: CarPlant<M, N, NS, C> = plant_for(car, laws, self.road.dt())?;
+        if !self.corner.is_linear() {
+            plant = plant.with_corner(&self.corner)?;
+        }
         // The corner views need the plant's geometry only, not its
         // discretisations: a copy serves them while the loop owns the plant.
         let view = plant.clone();
@@ -614,5 +614,138 @@ pub(crate) mod tests {
             assert!(!want.is_empty());
             assert!(want == got, "{}: the given road ran otherwise", ran.model);
         }
+    }
+}
+
+#[cfg(test)]
+mod corner_tests {
+    use super::tests::scenario;
+    use super::*;
+    use crate::corner::damper::{DamperMap, Setting, Variable};
+    use crate::corner::stops::{StopSpring, Stops};
+    use crate::laws::testkit::{realistic_hardware, thesis_vehicle};
+
+    fn bits(s: &Scenario) -> Vec<u64> {
+        let mut out = vec![];
+        s.run(|_, q| {
+            for c in q {
+                let o = &c.signals.outputs;
+                out.extend([o.sprung_accel, o.tire_deflection, c.damping].map(f64::to_bits));
+            }
+        })
+        .unwrap();
+        out
+    }
+
+    fn spring(k: f64) -> StopSpring {
+        StopSpring::Polynomial {
+            k1_n_per_m: k,
+            k2_n_per_m2: 0.0,
+            k3_n_per_m3: 0.0,
+        }
+    }
+
+    /// On every model the nonlinear corner with linear elements (a damper
+    /// map of two lines equal to the laws' range, stops far out of reach,
+    /// the bilateral tyre) runs the linear car bit for bit, for an on-off,
+    /// a continuous and a passive law under realistic hardware; with the
+    /// stops within reach and the unilateral tyre the half and full car
+    /// run otherwise. The pneumatic car refuses a nonlinear corner, naming
+    /// it.
+    #[test]
+    fn linear_elements_leave_every_model_as_it_was() {
+        let v = thesis_vehicle();
+        let suv = FullCar::suv();
+        let lines = CornerElements {
+            damper: Some(DamperMap {
+                settings: vec![
+                    Setting::Linear { c_ns_per_m: 1500.0 },
+                    Setting::Linear { c_ns_per_m: 4500.0 },
+                ],
+                variable: Variable::Continuous,
+                reference_velocity_m_per_s: 0.3,
+            }),
+            stops: Some(Stops {
+                travel_m: [-0.5, 0.5],
+                bump: spring(1e5),
+                rebound: spring(1e5),
+                damping_ns_per_m: 0.0,
+            }),
+            ..CornerElements::default()
+        };
+        let near = CornerElements {
+            stops: Some(Stops {
+                travel_m: [-0.005, 0.005],
+                bump: spring(1e5),
+                rebound: spring(1e5),
+                damping_ns_per_m: 0.0,
+            }),
+            tyre: crate::corner::Tyre::Unilateral,
+            ..CornerElements::default()
+        };
+        let laws = [
+            LawSpec::ShAdd {
+                ks: 26400.0,
+                damper: [1500.0, 4500.0],
+                crossover_hz: 1.5,
+            },
+            LawSpec::SkyhookContinuous {
+                ks: 26400.0,
+                damper: [1500.0, 4500.0],
+                c_sky: 4000.0,
+            },
+            LawSpec::Passive {
+                ks: 26400.0,
+                cs: 3000.0,
+            },
+        ];
+        for model in [
+            Model::Quarter(v),
+            Model::Half(suv.symmetric_half()),
+            Model::Full(suv, Coherence::Exponential { rho: 2.0 }),
+        ] {
+            for law in laws {
+                let base = scenario(
+                    model.clone(),
+                    Control::Law(law),
+                    Classify::PerCorner,
+                    realistic_hardware(),
+                    6.0,
+                );
+                let want = bits(&base);
+                let with = Scenario {
+                    corner: lines.clone(),
+                    ..base.clone()
+                };
+                assert!(bits(&with) == want, "{} {}", model.name(), law.law_name());
+                let moved = Scenario {
+                    corner: near.clone(),
+                    ..base.clone()
+                };
+                assert!(
+                    bits(&moved) != want,
+                    "{} {}: nothing moved",
+                    model.name(),
+                    law.law_name()
+                );
+            }
+        }
+        let pneumatic = scenario(
+            Model::Pneumatic(crate::pneumatic::plant::testkit::thesis_car(
+                v,
+                crate::pneumatic::plant::testkit::thesis_flow(),
+            )),
+            Control::Law(laws[2]),
+            Classify::PerCorner,
+            Hardware::IDEAL,
+            2.0,
+        );
+        let e = Scenario {
+            corner: near,
+            ..pneumatic
+        }
+        .run(|_, _| {})
+        .unwrap_err();
+        assert!(e.to_string().contains("pneumatic"), "{e}");
     }
 }

@@ -1,7 +1,8 @@
 //! `controllers.corner`: the nonlinear corner the controllers' laws run
 //! on (`stages::corner`): a damper map per setting, bump and rebound
-//! stops, a unilateral tyre. Absent, the laws run on the thesis' linear
-//! corner and nothing in the run or its keys changes.
+//! stops, a unilateral tyre, the same at every corner of the quarter, half
+//! or full car (`vehicle_model`). Absent, the laws run on the thesis'
+//! linear corner and nothing in the run or its keys changes.
 //!
 //! ```yaml
 //! controllers:

@@ -1005,15 +1005,6 @@ impl Experiment {
         }
         if let Some(corner) = &c.corner {
             corner.validate(c.metrics.rattle_space_m)?;
-            if let Some(vm) = &self.vehicle_model {
-                return Err((
-                    "controllers.corner".into(),
-                    format!(
-                        "the nonlinear corner (damper map, stops, unilateral tyre) runs on the quarter car only yet, and the laws here run on the {}: remove controllers.corner, or run it in an experiment without vehicle_model",
-                        vm.kind.name()
-                    ),
-                ));
-            }
         }
         // On a car (`vehicle_model`) the laws run per corner, each built for
         // its corner's quarter car; what that path cannot carry is refused

@@ -131,7 +131,7 @@ impl CornerWatch {
     }
 }
 
-fn refused(e: super::CornerError) -> ModelError {
+pub(crate) fn refused(e: super::CornerError) -> ModelError {
     ModelError {
         quantity: "corner element",
         symbol: "corner",
@@ -144,7 +144,7 @@ fn refused(e: super::CornerError) -> ModelError {
 /// The damper's law over one step: a characteristic plus a force, a
 /// requested coefficient the map delivers as it can, or a line.
 #[derive(Debug, Clone, Copy)]
-enum Resolved<'a> {
+pub(crate) enum Resolved<'a> {
     Shape(&'a Shape, f64),
     Request(&'a DamperModel, f64),
     Line(f64, f64),
@@ -152,7 +152,7 @@ enum Resolved<'a> {
 
 impl Resolved<'_> {
     #[inline(always)]
-    fn at(&self, v: f64) -> f64 {
+    pub(crate) fn at(&self, v: f64) -> f64 {
         match *self {
             Resolved::Shape(s, f) => s.at(v) + f,
             Resolved::Request(m, c) => m.nearest(c * v, v),

@@ -56,6 +56,10 @@ use super::fullcar::FullCar;
 use super::halfcar::HalfCar;
 use super::mdof::Mdof;
 use super::track::Track;
+use crate::corner::damper::{DamperModel, Shape};
+use crate::corner::plant::{Resolved, refused};
+use crate::corner::stops::StopModel;
+use crate::corner::{CornerElements, Tyre};
 use crate::error::{ModelError, within};
 use crate::plant::{Command, Plant, QuarterSignals};
 use crate::sim::{MAX_DT, Outputs};
@@ -180,6 +184,10 @@ struct Mode<const N: usize, const NS: usize, const C: usize> {
     gf: [[f64; NS]; C],
     /// `q''` per newton of damper force at each corner, `−G_i / m`.
     accel_f: [[f64; N]; C],
+    /// Force-input column per corner for a force up on its wheel, and
+    /// `q''` per newton there (the nonlinear corner's tyre correction).
+    gt: [[f64; NS]; C],
+    accel_w: [[f64; N]; C],
     /// `K`, `C` by rows, `B` by rows, the masses.
     k: [[f64; N]; N],
     c: [[f64; N]; N],
@@ -216,6 +224,29 @@ pub struct CarPlant<M, const N: usize, const NS: usize, const C: usize> {
     designs: [Vec<Suspension>; C],
     modes: Vec<OnceCell<Box<Mode<N, NS, C>>>>,
     summation: Summation,
+    /// The nonlinear corners, if any ([`CarPlant::with_corner`]).
+    nl: Option<Box<Nonlinear<N, NS, C>>>,
+}
+
+/// One corner's nonlinear elements on a car ([`CarPlant::with_corner`]).
+#[derive(Debug, Clone)]
+struct CornerNl {
+    damper: Option<DamperModel>,
+    /// Each design's characteristic (a nonlinear map only).
+    shapes: Vec<Shape>,
+    stops: Option<StopModel>,
+    f_static: f64,
+    kt: f64,
+}
+
+/// A car's nonlinear corners and the modes at the integrator's sub-step.
+#[derive(Debug, Clone)]
+struct Nonlinear<const N: usize, const NS: usize, const C: usize> {
+    corners: Vec<CornerNl>,
+    unilateral: bool,
+    linear_damper: bool,
+    substeps: usize,
+    sub_modes: Vec<OnceCell<Box<Mode<N, NS, C>>>>,
 }
 
 /// The half car's plant: 4 coordinates, 2 corners.
@@ -268,6 +299,7 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
             designs,
             modes: (0..count).map(|_| OnceCell::new()).collect(),
             summation: Summation::Forces,
+            nl: None,
         })
     }
 
@@ -317,16 +349,29 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
     }
 
     fn build(&self, s: &[Suspension; C]) -> Mode<N, NS, C> {
+        self.build_at(s, self.dt)
+    }
+
+    /// Mode `s` discretised at step `dt` \[s\].
+    fn build_at(&self, s: &[Suspension; C], dt: f64) -> Mode<N, NS, C> {
         let model = self.car.model_with(s);
-        let disc = model.discretise(self.dt);
+        let disc = model.discretise(dt);
         let cols = disc.columns();
         let col = |j: usize| -> [f64; NS] { std::array::from_fn(|i| cols[j * NS + i]) };
         // `0.0 − v`, not `−v`: a zero entry stays +0.0.
         let neg = self.rows.map(|g| g.map(|v| 0.0 - v));
         let gf = neg.map(|g| {
-            let f = model.force_column(self.dt, &g);
+            let f = model.force_column(dt, &g);
             std::array::from_fn(|i| f[i])
         });
+        let unit = self
+            .wheel
+            .map(|w| std::array::from_fn::<f64, N, _>(|i| if i == w { 1.0 } else { 0.0 }));
+        let gt = unit.map(|g| {
+            let f = model.force_column(dt, &g);
+            std::array::from_fn(|i| f[i])
+        });
+        let accel_w = unit.map(|g| std::array::from_fn(|i| g[i] / model.mass()[i]));
         let accel_f = neg.map(|g| std::array::from_fn(|i| g[i] / model.mass()[i]));
         let cols = super::mdof::acceleration_columns(&model);
         let acc_col = |j: usize| -> [f64; N] { std::array::from_fn(|i| cols[j][i]) };
@@ -336,6 +381,8 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
             g2: std::array::from_fn(|j| col(NS + C + j)),
             gf,
             accel_f,
+            gt,
+            accel_w,
             k: std::array::from_fn(|i| std::array::from_fn(|j| model.stiffness()[(i, j)])),
             c: std::array::from_fn(|i| std::array::from_fn(|j| model.damping()[(i, j)])),
             b: std::array::from_fn(|i| std::array::from_fn(|j| model.input_matrix()[(i, j)])),
@@ -471,6 +518,256 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
     }
 }
 
+/// The nonlinear corner on a car: the elements of [`crate::corner`] at
+/// every corner, each corner's tyre with its own static load (its quarter
+/// car's `(m_s + m_us)·g`, [`CornerModel::corner_vehicle`]). The steps are
+/// the quarter car's ([`crate::corner::plant`]) written for `n`
+/// coordinates: where every element is linear over a step, the exact step
+/// of the mode; otherwise the exponential midpoint step in sub-steps, the
+/// forces the modes leave out (each corner's damper beyond its linear
+/// coefficient and its stops, between body point and wheel; the unilateral
+/// tyre's correction, on the wheel) held at each sub-step's predicted
+/// midpoint.
+impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarPlant<M, N, NS, C> {
+    /// The plant with the nonlinear `elements` at every corner (before its
+    /// first step): each design's damping becomes what the map delivers
+    /// for it (its equivalent coefficient for a nonlinear map).
+    pub fn with_corner(mut self, elements: &CornerElements) -> Result<Self, ModelError> {
+        elements.validate().map_err(refused)?;
+        let damper = match &elements.damper {
+            Some(m) => Some(DamperModel::new(m).map_err(|e| refused(e.under("damper")))?),
+            None => None,
+        };
+        let stops = match &elements.stops {
+            Some(st) => Some(StopModel::new(st).map_err(|e| refused(e.under("stops")))?),
+            None => None,
+        };
+        let mut corners = Vec::with_capacity(C);
+        for c in 0..C {
+            let v = self.car.corner_vehicle(c)?;
+            let shapes = match &damper {
+                Some(m) => self.designs[c]
+                    .iter()
+                    .map(|d| m.shape(m.delivery(d.cs())))
+                    .collect(),
+                None => vec![],
+            };
+            if let Some(m) = &damper {
+                for d in self.designs[c].iter_mut() {
+                    let cs = match m.linear_coefficient(d.cs()) {
+                        Some(k) => k,
+                        None => {
+                            let e = m.equivalent_coefficients();
+                            d.cs().clamp(e[0], e[e.len() - 1])
+                        }
+                    };
+                    *d = Suspension::new(d.ks(), cs)?;
+                }
+            }
+            corners.push(CornerNl {
+                damper: damper.clone(),
+                shapes,
+                stops: stops.clone(),
+                f_static: crate::shock::static_tire_load(&v),
+                kt: v.kt(),
+            });
+        }
+        self.modes = (0..self.modes.len()).map(|_| OnceCell::new()).collect();
+        let substeps = (self.dt / elements.max_substep_s).ceil().max(1.0) as usize;
+        self.nl = Some(Box::new(Nonlinear {
+            corners,
+            unilateral: elements.tyre == Tyre::Unilateral,
+            linear_damper: damper.as_ref().is_none_or(|m| m.lines().is_some()),
+            substeps,
+            sub_modes: (0..self.modes.len()).map(|_| OnceCell::new()).collect(),
+        }));
+        Ok(self)
+    }
+
+    fn sub_mode<'a>(&'a self, nl: &'a Nonlinear<N, NS, C>, u: &[Command; C]) -> &'a Mode<N, NS, C> {
+        let idx = self.mode_index(u);
+        nl.sub_modes[idx].get_or_init(|| {
+            let s: [Suspension; C] = std::array::from_fn(|c| self.designs[c][u[c].design()]);
+            Box::new(self.build_at(&s, self.dt / nl.substeps as f64))
+        })
+    }
+
+    /// The commands as the linear car takes them: a requested coefficient
+    /// as a linear map delivers it.
+    fn as_linear(nl: &Nonlinear<N, NS, C>, u: &[Command; C]) -> [Command; C] {
+        std::array::from_fn(|c| match (u[c], &nl.corners[c].damper) {
+            (Command::Damping { design, c: k }, Some(m)) => Command::Damping {
+                design,
+                c: m.linear_coefficient(k).unwrap_or(k),
+            },
+            (w, _) => w,
+        })
+    }
+
+    /// Whether every corner's stops are free and every tyre in compression.
+    fn in_region(&self, nl: &Nonlinear<N, NS, C>, x: &[f64; NS], r: &[f64; C]) -> bool {
+        (0..C).all(|c| {
+            let k = &nl.corners[c];
+            k.stops
+                .as_ref()
+                .is_none_or(|st| st.free(Self::dot(&self.rows[c], &x[..N])))
+                && (!nl.unilateral || k.f_static + k.kt * (r[c] - x[self.wheel[c]]) > 0.0)
+        })
+    }
+
+    /// Each corner's damper law over a step under `u`.
+    fn resolve<'a>(
+        nl: &'a Nonlinear<N, NS, C>,
+        m: &Mode<N, NS, C>,
+        u: &[Command; C],
+    ) -> [Resolved<'a>; C] {
+        std::array::from_fn(|c| {
+            let k = &nl.corners[c];
+            match (&k.damper, nl.linear_damper) {
+                (Some(map), false) => match u[c] {
+                    Command::Design(i) | Command::Spring { design: i, .. } => {
+                        Resolved::Shape(&k.shapes[i], 0.0)
+                    }
+                    Command::Damping { c: coeff, .. } => Resolved::Request(map, coeff),
+                    Command::Force { design, force } => Resolved::Shape(&k.shapes[design], force),
+                },
+                _ => match Self::as_linear(nl, u)[c] {
+                    Command::Damping { c: coeff, .. } => Resolved::Line(coeff, 0.0),
+                    Command::Force { force, .. } => Resolved::Line(m.cs[c], force),
+                    _ => Resolved::Line(m.cs[c], 0.0),
+                },
+            }
+        })
+    }
+
+    /// Per corner: the damper's force, the force between body point and
+    /// wheel that mode `m` leaves out (the damper's beyond `cs·v`, the
+    /// stops') and the tyre's correction on the wheel \[N\].
+    #[inline]
+    fn nl_forces(
+        &self,
+        nl: &Nonlinear<N, NS, C>,
+        m: &Mode<N, NS, C>,
+        d: &[Resolved<'_>; C],
+        x: &[f64; NS],
+        r: &[f64; C],
+    ) -> ([f64; C], [f64; C], [f64; C]) {
+        let mut damper = [0.0; C];
+        let mut between = [0.0; C];
+        let mut wheel = [0.0; C];
+        for c in 0..C {
+            let g = &self.rows[c];
+            let (s, v) = (Self::dot(g, &x[..N]), Self::dot(g, &x[N..]));
+            let k = &nl.corners[c];
+            damper[c] = d[c].at(v);
+            between[c] =
+                damper[c] - m.cs[c] * v + k.stops.as_ref().map_or(0.0, |st| st.force(s, v));
+            if nl.unilateral {
+                let lin = k.kt * (r[c] - x[self.wheel[c]]);
+                wheel[c] = (k.f_static + lin).max(0.0) - k.f_static - lin;
+            }
+        }
+        (damper, between, wheel)
+    }
+
+    /// Accelerations with the nonlinear corners' forces.
+    #[inline]
+    fn nl_accelerations(
+        m: &Mode<N, NS, C>,
+        x: &[f64; NS],
+        r: &[f64; C],
+        between: &[f64; C],
+        wheel: &[f64; C],
+    ) -> [f64; N] {
+        let f = Self::forces(m, x, r);
+        let mut a: [f64; N] = std::array::from_fn(|i| f[i] / m.mass[i]);
+        for c in 0..C {
+            for i in 0..N {
+                a[i] += m.accel_f[c][i] * between[c] + m.accel_w[c][i] * wheel[c];
+            }
+        }
+        a
+    }
+
+    /// One step by the exponential midpoint method (the impl's doc).
+    fn nl_step(
+        &self,
+        nl: &Nonlinear<N, NS, C>,
+        x: &mut [f64; NS],
+        r0: [f64; C],
+        r1: [f64; C],
+        u: &[Command; C],
+    ) {
+        let m = self.sub_mode(nl, u);
+        let d = Self::resolve(nl, m, u);
+        let steps = nl.substeps;
+        let h = self.dt / steps as f64;
+        let at = |t: f64| -> [f64; C] { std::array::from_fn(|c| r0[c] + (r1[c] - r0[c]) * t) };
+        for j in 0..steps {
+            let (ra, rm, rb) = (
+                at(j as f64 / steps as f64),
+                at((j as f64 + 0.5) / steps as f64),
+                at((j + 1) as f64 / steps as f64),
+            );
+            let (_, between, wheel) = self.nl_forces(nl, m, &d, x, &ra);
+            let acc = Self::nl_accelerations(m, x, &ra, &between, &wheel);
+            let mut xm = *x;
+            for i in 0..N {
+                xm[i] += 0.5 * h * x[N + i];
+                xm[N + i] += 0.5 * h * acc[i];
+            }
+            let (_, between, wheel) = self.nl_forces(nl, m, &d, &xm, &rm);
+            let mut next = [0.0; NS];
+            for (col, &xj) in m.phi.iter().zip(x.iter()) {
+                for (v, ci) in next.iter_mut().zip(col) {
+                    *v += ci * xj;
+                }
+            }
+            for c in 0..C {
+                let dr = rb[c] - ra[c];
+                for ((v, g1), g2) in next.iter_mut().zip(&m.g1[c]).zip(&m.g2[c]) {
+                    *v += g1 * ra[c] + g2 * dr;
+                }
+                for ((v, gf), gt) in next.iter_mut().zip(&m.gf[c]).zip(&m.gt[c]) {
+                    *v += gf * between[c] + gt * wheel[c];
+                }
+            }
+            *x = next;
+        }
+    }
+
+    /// The signals with the nonlinear corners' forces (the spring force
+    /// of a corner includes its stops').
+    fn nl_signals(
+        &self,
+        nl: &Nonlinear<N, NS, C>,
+        x: &[f64; NS],
+        r: [f64; C],
+        u: &[Command; C],
+    ) -> CarSignals<N, NS, C> {
+        let m = self.sub_mode(nl, u);
+        let d = Self::resolve(nl, m, u);
+        let (damper, between, wheel) = self.nl_forces(nl, m, &d, x, &r);
+        let acc = Self::nl_accelerations(m, x, &r, &between, &wheel);
+        let spring_force = std::array::from_fn(|c| {
+            let g = &self.rows[c];
+            let (s, v) = (Self::dot(g, &x[..N]), Self::dot(g, &x[N..]));
+            m.ks[c] * s
+                + nl.corners[c]
+                    .stops
+                    .as_ref()
+                    .map_or(0.0, |st| st.force(s, v))
+        });
+        CarSignals {
+            x: *x,
+            acc,
+            road: r,
+            damper_force: damper,
+            spring_force,
+        }
+    }
+}
+
 /// Why a car plant never sees [`Command::Spring`]: its modes are its
 /// designs' combinations, and the corner loop refuses a law that commands
 /// a stiffness between designs before the first step.
@@ -490,6 +787,36 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> Plan
 
     #[inline]
     fn signals(&self, x: &[f64; NS], r: [f64; C], u: &[Command; C]) -> CarSignals<N, NS, C> {
+        if let Some(nl) = &self.nl {
+            if !(nl.linear_damper && self.in_region(nl, x, &r)) {
+                return self.nl_signals(nl, x, r, u);
+            }
+            return self.linear_signals(x, r, &Self::as_linear(nl, u));
+        }
+        self.linear_signals(x, r, u)
+    }
+
+    #[inline]
+    fn step(&mut self, x: &mut [f64; NS], r0: [f64; C], r1: [f64; C], u: &[Command; C]) {
+        if let Some(nl) = &self.nl {
+            if nl.linear_damper && self.in_region(nl, x, &r0) {
+                let start = *x;
+                self.linear_step(x, r0, r1, &Self::as_linear(nl, u));
+                if self.in_region(nl, x, &r1) {
+                    return;
+                }
+                *x = start;
+            }
+            return self.nl_step(nl, x, r0, r1, u);
+        }
+        self.linear_step(x, r0, r1, u)
+    }
+}
+
+impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarPlant<M, N, NS, C> {
+    /// The linear car's signals (module doc).
+    #[inline]
+    fn linear_signals(&self, x: &[f64; NS], r: [f64; C], u: &[Command; C]) -> CarSignals<N, NS, C> {
         let m = self.mode(u);
         let acc = self.accelerations(m, x, &r, u);
         let (extra, _) = self.extra(m, x, u);
@@ -505,8 +832,9 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> Plan
         }
     }
 
+    /// The linear car's step (module doc).
     #[inline]
-    fn step(&mut self, x: &mut [f64; NS], r0: [f64; C], r1: [f64; C], u: &[Command; C]) {
+    fn linear_step(&self, x: &mut [f64; NS], r0: [f64; C], r1: [f64; C], u: &[Command; C]) {
         let m = self.mode(u);
         let (extra, any) = self.extra(m, x, u);
         // F̄ at the step's midpoint (module doc), before x moves.

@@ -476,6 +476,83 @@ mod tests {
         }
     }
 
+    /// The nonlinear corner on a car is the nonlinear quarter car's: on a
+    /// one-corner car with the digressive map of the invariant-point test,
+    /// stops at ±1 cm and the unilateral tyre, over a 12 s road three times
+    /// the test course's roughness (the stops met and the wheel airborne),
+    /// every law's sprung acceleration, stroke and tyre deflection agree
+    /// with [`crate::corner::plant::NonlinearQuarterPlant`]'s within 1e-7 of
+    /// their RMS at every sample (the same equations summed in another
+    /// order; a kink met a rounding error later or earlier), with the same
+    /// designs commanded.
+    #[test]
+    fn one_corner_car_with_a_nonlinear_corner_runs_as_the_quarter_car() {
+        use crate::closed_loop::plant_any_history;
+        use crate::corner::plant::{CornerWatch, NonlinearQuarterPlant};
+        use crate::laws::Law;
+        let v = thesis_vehicle();
+        let dt = 1e-3;
+        let mut p = synthesize(&course(12.0), dt, Band::THESIS, 21).unwrap();
+        for z in &mut p.elevation {
+            *z *= 3.0;
+        }
+        let track = Track::from_profile(&p);
+        let parts = lookup_parts(&v);
+        let mut corner = crate::invariant_points::digressive_corner();
+        corner.stops.as_mut().unwrap().travel_m = [-0.01, 0.01];
+        corner.tyre = crate::corner::Tyre::Unilateral;
+        let watch = CornerWatch::new(&v, &corner).unwrap();
+        let hw = Hardware::IDEAL;
+        for spec in all_laws([300.0, 4500.0]) {
+            let law = spec.build(&v, Some(&parts)).unwrap();
+            let name = any_name(&law);
+            let mut q = NonlinearQuarterPlant::new(v, &law.designs(), dt, &corner).unwrap();
+            let want = plant_any_history(&mut q, &p, &mut law.clone(), &hw).unwrap();
+            assert!(
+                want.tire_deflection.iter().any(|&y| watch.airborne(y)),
+                "{name}: never airborne"
+            );
+            assert!(
+                want.suspension_deflection
+                    .iter()
+                    .any(|&s| watch.touching(s)),
+                "{name}: never on a stop"
+            );
+            let mut laws = PerCorner([law]);
+            let mut plant: CarPlant<QuarterCorner, 2, 4, 1> =
+                plant_for(QuarterCorner(v), &laws, dt)
+                    .unwrap()
+                    .with_corner(&corner)
+                    .unwrap();
+            let (mut acc, mut stroke, mut tyre, mut design) = (vec![], vec![], vec![], vec![]);
+            run(&mut plant, [&track], &mut laws, &hw, |_, s, u| {
+                acc.push(s.acc[0]);
+                stroke.push(s.x[0] - s.x[1]);
+                tyre.push(s.x[1] - s.road[0]);
+                design.push(u[0].design() as u8);
+            })
+            .unwrap();
+            for (got, want, what) in [
+                (&acc, &want.sprung_accel, "sprung accel"),
+                (&stroke, &want.suspension_deflection, "stroke"),
+                (&tyre, &want.tire_deflection, "tyre deflection"),
+            ] {
+                assert_eq!(got.len(), want.len());
+                let scale = rms(want);
+                let worst = got
+                    .iter()
+                    .zip(want)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    worst <= 1e-7 * scale,
+                    "{name}: {what} {worst:e} vs {scale:e}"
+                );
+            }
+            assert_eq!(design, want.design, "{name}");
+        }
+    }
+
     /// The realistic sensors draw one noise stream per corner: corners 0
     /// and 1 of a car read different noise (seeds `seed`, `seed + 1`).
     #[test]
