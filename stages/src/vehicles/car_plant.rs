@@ -682,8 +682,8 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
         let f = Self::forces(m, x, r);
         let mut a: [f64; N] = std::array::from_fn(|i| f[i] / m.mass[i]);
         for c in 0..C {
-            for i in 0..N {
-                a[i] += m.accel_f[c][i] * between[c] + m.accel_w[c][i] * wheel[c];
+            for ((ai, f), w) in a.iter_mut().zip(&m.accel_f[c]).zip(&m.accel_w[c]) {
+                *ai += f * between[c] + w * wheel[c];
             }
         }
         a
