@@ -252,6 +252,48 @@ fn input_column(car: &QuarterCar, h: f64, b: [f64; 4]) -> [f64; 4] {
     std::array::from_fn(|i| e[(i, 4)])
 }
 
+/// The validated damper map and stops of `elements` (every element
+/// checked, the field named).
+pub(crate) fn models(
+    elements: &CornerElements,
+) -> Result<(Option<DamperModel>, Option<StopModel>), ModelError> {
+    elements.validate().map_err(refused)?;
+    let damper = match &elements.damper {
+        Some(m) => Some(DamperModel::new(m).map_err(|e| refused(e.under("damper")))?),
+        None => None,
+    };
+    let stops = match &elements.stops {
+        Some(s) => Some(StopModel::new(s).map_err(|e| refused(e.under("stops")))?),
+        None => None,
+    };
+    Ok((damper, stops))
+}
+
+/// The linear coefficient a design of damping `cs` \[N·s/m\] runs its
+/// linear car with: `cs` without a map; what a map of lines delivers for
+/// it; a nonlinear map's equivalent coefficient, `cs` clipped to the
+/// settings' range of equivalent coefficients.
+pub(crate) fn delivered_cs(damper: Option<&DamperModel>, cs: f64) -> f64 {
+    match damper {
+        None => cs,
+        Some(m) => m.linear_coefficient(cs).unwrap_or_else(|| {
+            let c = m.equivalent_coefficients();
+            cs.clamp(c[0], c[c.len() - 1])
+        }),
+    }
+}
+
+/// Each design's characteristic on a nonlinear `damper` (none without one).
+pub(crate) fn design_shapes(damper: Option<&DamperModel>, designs: &[Suspension]) -> Vec<Shape> {
+    match damper {
+        Some(m) => designs
+            .iter()
+            .map(|d| m.shape(m.delivery(d.cs())))
+            .collect(),
+        None => vec![],
+    }
+}
+
 impl NonlinearQuarterPlant {
     /// The plant of `vehicle` with the law's `designs`, step `dt` \[s\] and
     /// the corner's `elements`.
@@ -261,40 +303,16 @@ impl NonlinearQuarterPlant {
         dt: f64,
         elements: &CornerElements,
     ) -> Result<Self, ModelError> {
-        let damper = match &elements.damper {
-            Some(m) => Some(DamperModel::new(m).map_err(|e| refused(e.under("damper")))?),
-            None => None,
-        };
-        let stops = match &elements.stops {
-            Some(s) => Some(StopModel::new(s).map_err(|e| refused(e.under("stops")))?),
-            None => None,
-        };
-        elements.validate().map_err(refused)?;
-        let effective = |cs: f64| match &damper {
-            None => cs,
-            Some(m) => match m.linear_coefficient(cs) {
-                Some(c) => c,
-                None => {
-                    let c = m.equivalent_coefficients();
-                    cs.clamp(c[0], c[c.len() - 1])
-                }
-            },
-        };
+        let (damper, stops) = models(elements)?;
         let eff: Vec<Suspension> = designs
             .iter()
-            .map(|d| Suspension::new(d.ks(), effective(d.cs())))
+            .map(|d| Suspension::new(d.ks(), delivered_cs(damper.as_ref(), d.cs())))
             .collect::<Result<_, _>>()?;
         let linear = QuarterCarPlant::new(vehicle, &eff, dt)?;
         let substeps = (dt / elements.max_substep_s).ceil().max(1.0) as usize;
         let h = dt / substeps as f64;
         let columns = eff.iter().map(|&d| Columns::new(vehicle, d, h)).collect();
-        let shapes = match &damper {
-            Some(m) => designs
-                .iter()
-                .map(|d| m.shape(m.delivery(d.cs())))
-                .collect(),
-            None => vec![],
-        };
+        let shapes = design_shapes(damper.as_ref(), designs);
         let linear_damper = damper.as_ref().is_none_or(|m| m.lines().is_some());
         Ok(Self {
             vehicle,

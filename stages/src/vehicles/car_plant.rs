@@ -57,7 +57,7 @@ use super::halfcar::HalfCar;
 use super::mdof::Mdof;
 use super::track::Track;
 use crate::corner::damper::{DamperModel, Shape};
-use crate::corner::plant::{Resolved, refused};
+use crate::corner::plant::{Resolved, delivered_cs, design_shapes, models};
 use crate::corner::stops::StopModel;
 use crate::corner::{CornerElements, Tyre};
 use crate::error::{ModelError, within};
@@ -533,36 +533,13 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
     /// first step): each design's damping becomes what the map delivers
     /// for it (its equivalent coefficient for a nonlinear map).
     pub fn with_corner(mut self, elements: &CornerElements) -> Result<Self, ModelError> {
-        elements.validate().map_err(refused)?;
-        let damper = match &elements.damper {
-            Some(m) => Some(DamperModel::new(m).map_err(|e| refused(e.under("damper")))?),
-            None => None,
-        };
-        let stops = match &elements.stops {
-            Some(st) => Some(StopModel::new(st).map_err(|e| refused(e.under("stops")))?),
-            None => None,
-        };
+        let (damper, stops) = models(elements)?;
         let mut corners = Vec::with_capacity(C);
         for c in 0..C {
             let v = self.car.corner_vehicle(c)?;
-            let shapes = match &damper {
-                Some(m) => self.designs[c]
-                    .iter()
-                    .map(|d| m.shape(m.delivery(d.cs())))
-                    .collect(),
-                None => vec![],
-            };
-            if let Some(m) = &damper {
-                for d in self.designs[c].iter_mut() {
-                    let cs = match m.linear_coefficient(d.cs()) {
-                        Some(k) => k,
-                        None => {
-                            let e = m.equivalent_coefficients();
-                            d.cs().clamp(e[0], e[e.len() - 1])
-                        }
-                    };
-                    *d = Suspension::new(d.ks(), cs)?;
-                }
+            let shapes = design_shapes(damper.as_ref(), &self.designs[c]);
+            for d in self.designs[c].iter_mut() {
+                *d = Suspension::new(d.ks(), delivered_cs(damper.as_ref(), d.cs()))?;
             }
             corners.push(CornerNl {
                 damper: damper.clone(),
