@@ -545,6 +545,11 @@ pub const FIELDS: &[Field] = &[
         "damping while a stop is engaged (0)",
     ),
     f(
+        "controllers.corner.rear_stops",
+        "section",
+        "half and full car: the rear axle's stops, as stops (default: stops; refused on the quarter car)",
+    ),
+    f(
         "controllers.corner.tyre",
         "name",
         "bilateral (the thesis': pulls in tension) or unilateral (leaves the road) (bilateral)",

@@ -322,6 +322,7 @@ mod tests {
             ".stops.bump",
             ".stops.rebound",
             ".stops.damping_ns_per_m",
+            ".rear_stops",
             ".tyre",
             ".max_substep_s",
         ] {

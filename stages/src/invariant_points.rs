@@ -593,6 +593,7 @@ pub(crate) fn digressive_corner() -> crate::corner::CornerElements {
             rebound: stop,
             damping_ns_per_m: 0.0,
         }),
+        rear_stops: None,
         tyre: crate::corner::Tyre::Bilateral,
         max_substep_s: crate::corner::plant::DEFAULT_MAX_SUBSTEP_S,
     }

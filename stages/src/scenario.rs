@@ -101,6 +101,16 @@ impl Model {
         }
     }
 
+    /// Whether corner `c` runs behind another (a rear wheel of a car: it
+    /// takes [`CornerElements::rear_stops`]).
+    pub fn rear(&self, c: usize) -> bool {
+        match self {
+            Model::Quarter(_) | Model::Pneumatic(_) => false,
+            Model::Half(car) => CornerModel::<4, 2>::ahead(car)[c].is_some(),
+            Model::Full(car, _) => CornerModel::<7, 4>::ahead(car)[c].is_some(),
+        }
+    }
+
     /// The number of controlled corners (dampers).
     pub fn corners(&self) -> usize {
         match self {
@@ -747,5 +757,60 @@ mod corner_tests {
         .run(|_, _| {})
         .unwrap_err();
         assert!(e.to_string().contains("pneumatic"), "{e}");
+    }
+
+    /// The rear axle's stops on a car: `rear_stops` equal to `stops` runs
+    /// as `stops` alone, bit for bit; rear stops within reach move the run
+    /// of the half car with the front's far away. The quarter car refuses
+    /// `rear_stops`, naming them.
+    #[test]
+    fn the_rear_axle_takes_its_own_stops() {
+        let suv = FullCar::suv();
+        let stops = |t: f64| Stops {
+            travel_m: [-t, t],
+            bump: spring(2e5),
+            rebound: spring(2e5),
+            damping_ns_per_m: 0.0,
+        };
+        let base = scenario(
+            Model::Half(suv.symmetric_half()),
+            Control::Law(LawSpec::Passive {
+                ks: 26400.0,
+                cs: 3000.0,
+            }),
+            Classify::PerCorner,
+            Hardware::IDEAL,
+            6.0,
+        );
+        let with = |front: f64, rear: Option<f64>| Scenario {
+            corner: CornerElements {
+                stops: Some(stops(front)),
+                rear_stops: rear.map(stops),
+                ..CornerElements::default()
+            },
+            ..base.clone()
+        };
+        let far = bits(&with(0.5, None));
+        assert!(bits(&with(0.5, Some(0.5))) == far);
+        let near = bits(&with(0.5, Some(0.004)));
+        assert!(near != far, "the rear stops changed nothing");
+        let quarter = scenario(
+            Model::Quarter(thesis_vehicle()),
+            base.control,
+            Classify::PerCorner,
+            Hardware::IDEAL,
+            2.0,
+        );
+        let e = Scenario {
+            corner: CornerElements {
+                stops: Some(stops(0.1)),
+                rear_stops: Some(stops(0.1)),
+                ..CornerElements::default()
+            },
+            ..quarter
+        }
+        .run(|_, _| {})
+        .unwrap_err();
+        assert!(e.to_string().contains("rear_stops"), "{e}");
     }
 }

@@ -21,6 +21,7 @@
 //!       bump: {form: polynomial, k1_n_per_m: 2.0e5, k3_n_per_m3: 5.0e8}
 //!       rebound: {form: table, deflection_m: [0, 0.01, 0.02], force_n: [0, 2000, 8000]}
 //!       damping_ns_per_m: 500
+//!     rear_stops: {...}                 # half and full car: the rear axle's (default: stops)
 //!     tyre: unilateral                  # or bilateral (the thesis')
 //! ```
 //!
@@ -50,6 +51,9 @@ pub struct CornerSpec {
     /// Bump and rebound stops (none if absent).
     #[serde(default)]
     pub stops: Option<StopsSpec>,
+    /// The rear axle's stops on the half and full car (default: `stops`).
+    #[serde(default)]
+    pub rear_stops: Option<StopsSpec>,
     /// The tyre's contact.
     #[serde(default)]
     pub tyre: Tyre,
@@ -129,6 +133,18 @@ pub struct StopsSpec {
     /// Damping while engaged \[N·s/m\].
     #[serde(default)]
     pub damping_ns_per_m: f64,
+}
+
+impl StopsSpec {
+    /// The stops, the travel defaulting to `±rattle` \[m\].
+    fn stops(&self, rattle: f64) -> Stops {
+        Stops {
+            travel_m: self.travel_m.unwrap_or([-rattle, rattle]),
+            bump: self.bump.clone(),
+            rebound: self.rebound.clone(),
+            damping_ns_per_m: self.damping_ns_per_m,
+        }
+    }
 }
 
 impl CornerSpec {
@@ -214,12 +230,8 @@ impl CornerSpec {
                 variable: d.variable,
                 reference_velocity_m_per_s: d.reference_velocity_m_per_s,
             }),
-            stops: self.stops.as_ref().map(|s| Stops {
-                travel_m: s.travel_m.unwrap_or([-rattle, rattle]),
-                bump: s.bump.clone(),
-                rebound: s.rebound.clone(),
-                damping_ns_per_m: s.damping_ns_per_m,
-            }),
+            stops: self.stops.as_ref().map(|s| s.stops(rattle)),
+            rear_stops: self.rear_stops.as_ref().map(|s| s.stops(rattle)),
             tyre: self.tyre,
             max_substep_s: self.max_substep_s,
         }

@@ -1005,6 +1005,12 @@ impl Experiment {
         }
         if let Some(corner) = &c.corner {
             corner.validate(c.metrics.rattle_space_m)?;
+            if corner.rear_stops.is_some() && self.vehicle_model.is_none() {
+                return Err((
+                    "controllers.corner.rear_stops".into(),
+                    "the quarter car has one corner and no rear axle: give its stops as controllers.corner.stops, or run the laws on a half or full car (vehicle_model)".into(),
+                ));
+            }
         }
         // On a car (`vehicle_model`) the laws run per corner, each built for
         // its corner's quarter car; what that path cannot carry is refused

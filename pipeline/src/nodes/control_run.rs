@@ -134,8 +134,11 @@ pub const COLUMNS: [(&str, &str); 9] = [
 /// `stages::comparison::LAW_METRICS`, then `stages::shock::PART_SHOCK_METRICS`
 /// (VDV \[m/s^1.75\], MTVV \[m/s²\], MTVV/a_w, VDV/(a_w T^¼), the ISO 2631-1
 /// §6.3.3 flag for ratios above 1.5 or 1.75, peak sprung acceleration
-/// \[m/s²\], peak stroke \[m\], minimum tyre load \[N\]), then on the
-/// segment part of an event `stages::shock::SETTLING_METRIC` \[s\].
+/// \[m/s²\], peak stroke \[m\], minimum tyre load \[N\], floored at 0 on the
+/// unilateral tyre), then on the segment part of an event
+/// `stages::shock::SETTLING_METRIC` \[s\]; a run on a nonlinear corner
+/// (`controllers.corner`) adds [`CORNER_METRICS`] for every part after the
+/// rest ([`corner_rows`]).
 pub fn metric_list() -> Vec<(&'static str, &'static str)> {
     LAW_METRICS
         .iter()
@@ -254,6 +257,8 @@ pub struct CornerRun {
     pub name: &'static str,
     /// The corner's quarter car.
     pub vehicle: Vehicle,
+    /// Whether it runs behind another corner (a car's rear wheel).
+    pub rear: bool,
     /// The design the run started in.
     pub start: Suspension,
     /// Every sample.
@@ -313,6 +318,7 @@ pub fn simulate(
         out.push(CornerRun {
             name: ran.corners[c],
             vehicle: sc.model.corner_vehicle(c)?,
+            rear: sc.model.rear(c),
             start: designs[first.min(designs.len() - 1)],
             history,
         });
@@ -504,7 +510,7 @@ impl Stage for ControlRun {
                 corner.push(cr.name.to_string());
             };
             let watch = match &p.corner {
-                Some(el) => Some(CornerWatch::new(v, el)?),
+                Some(el) => Some(CornerWatch::new(v, el, cr.rear)?),
                 None => None,
             };
             // The unilateral tyre never pulls: its least load is 0.

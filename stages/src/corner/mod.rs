@@ -56,6 +56,10 @@ pub struct CornerElements {
     /// Bump and rebound stops (none if absent).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stops: Option<stops::Stops>,
+    /// The rear axle's stops on the half and full car, where they differ
+    /// from the front's (`stops` if absent); refused on a quarter car.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rear_stops: Option<stops::Stops>,
     /// The tyre's contact.
     #[serde(default)]
     pub tyre: Tyre,
@@ -72,6 +76,7 @@ impl Default for CornerElements {
         Self {
             damper: None,
             stops: None,
+            rear_stops: None,
             tyre: Tyre::Bilateral,
             max_substep_s: plant::DEFAULT_MAX_SUBSTEP_S,
         }
@@ -79,9 +84,21 @@ impl Default for CornerElements {
 }
 
 impl CornerElements {
+    /// The stops of a corner: the rear axle's where given, on a corner
+    /// behind another (`rear`), else `stops`.
+    pub fn stops_at(&self, rear: bool) -> Option<&stops::Stops> {
+        match (&self.rear_stops, rear) {
+            (Some(r), true) => Some(r),
+            _ => self.stops.as_ref(),
+        }
+    }
+
     /// Whether the corner is the thesis' linear one.
     pub fn is_linear(&self) -> bool {
-        self.damper.is_none() && self.stops.is_none() && self.tyre == Tyre::Bilateral
+        self.damper.is_none()
+            && self.stops.is_none()
+            && self.rear_stops.is_none()
+            && self.tyre == Tyre::Bilateral
     }
 
     /// Validates every element, naming the first bad field relative to the
@@ -92,6 +109,9 @@ impl CornerElements {
         }
         if let Some(s) = &self.stops {
             stops::StopModel::new(s).map_err(|e| e.under("stops"))?;
+        }
+        if let Some(s) = &self.rear_stops {
+            stops::StopModel::new(s).map_err(|e| e.under("rear_stops"))?;
         }
         let h = self.max_substep_s;
         if !(h.is_finite() && h > 0.0) {

@@ -85,9 +85,13 @@ pub struct CornerWatch {
 
 impl CornerWatch {
     /// The watch of `elements` on `vehicle`.
-    pub fn new(vehicle: &Vehicle, elements: &CornerElements) -> Result<Self, ModelError> {
+    pub fn new(
+        vehicle: &Vehicle,
+        elements: &CornerElements,
+        rear: bool,
+    ) -> Result<Self, ModelError> {
         Ok(Self {
-            stops: match &elements.stops {
+            stops: match elements.stops_at(rear) {
                 Some(s) => Some(StopModel::new(s).map_err(refused)?),
                 None => None,
             },
@@ -303,6 +307,15 @@ impl NonlinearQuarterPlant {
         dt: f64,
         elements: &CornerElements,
     ) -> Result<Self, ModelError> {
+        if elements.rear_stops.is_some() {
+            return Err(ModelError {
+                quantity: "rear axle's stops",
+                symbol: "rear_stops",
+                value: f64::NAN,
+                unit: "",
+                allowed: "a half or full car (a quarter car has one corner: give `stops`)".into(),
+            });
+        }
         let (damper, stops) = models(elements)?;
         let eff: Vec<Suspension> = designs
             .iter()

@@ -57,7 +57,7 @@ use super::halfcar::HalfCar;
 use super::mdof::Mdof;
 use super::track::Track;
 use crate::corner::damper::{DamperModel, Shape};
-use crate::corner::plant::{Resolved, delivered_cs, design_shapes, models};
+use crate::corner::plant::{Resolved, delivered_cs, design_shapes, models, refused};
 use crate::corner::stops::StopModel;
 use crate::corner::{CornerElements, Tyre};
 use crate::error::{ModelError, within};
@@ -534,8 +534,12 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
     /// for it (its equivalent coefficient for a nonlinear map).
     pub fn with_corner(mut self, elements: &CornerElements) -> Result<Self, ModelError> {
         let (damper, stops) = models(elements)?;
+        let rear_stops = match &elements.rear_stops {
+            Some(st) => Some(StopModel::new(st).map_err(|e| refused(e.under("rear_stops")))?),
+            None => None,
+        };
         let mut corners = Vec::with_capacity(C);
-        for c in 0..C {
+        for (c, ahead) in self.car.ahead().into_iter().enumerate() {
             let v = self.car.corner_vehicle(c)?;
             let shapes = design_shapes(damper.as_ref(), &self.designs[c]);
             for d in self.designs[c].iter_mut() {
@@ -544,7 +548,10 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
             corners.push(CornerNl {
                 damper: damper.clone(),
                 shapes,
-                stops: stops.clone(),
+                stops: match (&rear_stops, ahead) {
+                    (Some(r), Some(_)) => Some(r.clone()),
+                    _ => stops.clone(),
+                },
                 f_static: crate::shock::static_tire_load(&v),
                 kt: v.kt(),
             });

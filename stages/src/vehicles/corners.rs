@@ -501,7 +501,7 @@ mod tests {
         let mut corner = crate::invariant_points::digressive_corner();
         corner.stops.as_mut().unwrap().travel_m = [-0.01, 0.01];
         corner.tyre = crate::corner::Tyre::Unilateral;
-        let watch = CornerWatch::new(&v, &corner).unwrap();
+        let watch = CornerWatch::new(&v, &corner, false).unwrap();
         let hw = Hardware::IDEAL;
         for spec in all_laws([300.0, 4500.0]) {
             let law = spec.build(&v, Some(&parts)).unwrap();

@@ -404,7 +404,7 @@ fn drop_test(method: Integrator, tol: f64) {
     let mut plant = NonlinearQuarterPlant::new(v, &design, DT, &corner)
         .unwrap()
         .integrating(method, 2);
-    let watch = CornerWatch::new(&v, &corner).unwrap();
+    let watch = CornerWatch::new(&v, &corner, false).unwrap();
     let (ms, mus, g) = (v.ms(), v.mus(), STANDARD_GRAVITY);
     let mut x = [0.1, 0.0, 0.1, 0.0];
     let zcm0 = (ms * x[0] + mus * x[2]) / (ms + mus);
@@ -465,7 +465,7 @@ fn a_sharp_pothole_lifts_the_wheel_a_ramped_one_does_not() {
         ..CornerElements::default()
     };
     let design = [Suspension::new(26400.0, 3000.0).unwrap()];
-    let watch = CornerWatch::new(&v, &corner).unwrap();
+    let watch = CornerWatch::new(&v, &corner, false).unwrap();
     let depth = 2.1 * crate::shock::static_tire_load(&v) / v.kt();
     let airborne = |r: Vec<f64>| {
         let mut plant = NonlinearQuarterPlant::new(v, &design, DT, &corner).unwrap();
