@@ -19,7 +19,7 @@ use stages::corner::plant::NonlinearQuarterPlant;
 use stages::corner::stops::{StopSpring, Stops};
 use stages::hardware::Hardware;
 use stages::laws::{AnyLaw, DamperRange, Law, Passive, ShAdd, SkyhookContinuous};
-use stages::plant::QuarterCarPlant;
+use stages::plant::{QuarterCarPlant, QuarterPlant};
 use stages::road::{Band, Course, Profile, Segment, synthesize};
 use stages::vehicle::{Suspension, Vehicle};
 use std::hint::black_box;
@@ -115,6 +115,32 @@ fn laws() -> Vec<(&'static str, AnyLaw)> {
     ]
 }
 
+type Group<'a> = criterion::BenchmarkGroup<'a, criterion::measurement::WallTime>;
+
+/// One run of `law` on `plant` over `p`, timed.
+fn bench_one<P: QuarterPlant>(
+    g: &mut Group<'_>,
+    name: &str,
+    mut plant: P,
+    law: &AnyLaw,
+    p: &Profile,
+) {
+    g.bench_function(name, |b| {
+        b.iter_batched(
+            || law.clone(),
+            |mut l| {
+                let mut acc = 0.0;
+                run_any(&mut plant, p, &mut l, &Hardware::IDEAL, |_, s| {
+                    acc += s.signals.outputs.sprung_accel.powi(2)
+                })
+                .unwrap();
+                black_box(acc)
+            },
+            BatchSize::SmallInput,
+        )
+    });
+}
+
 fn bench(c: &mut Criterion) {
     let p = profile();
     let v = vehicle();
@@ -126,39 +152,12 @@ fn bench(c: &mut Criterion) {
             let name = format!("{law_name}/{corner_name}");
             match &corner {
                 None => {
-                    let mut plant = QuarterCarPlant::new(v, &law.designs(), p.dt).unwrap();
-                    g.bench_function(&name, |b| {
-                        b.iter_batched(
-                            || law.clone(),
-                            |mut l| {
-                                let mut acc = 0.0;
-                                run_any(&mut plant, &p, &mut l, &Hardware::IDEAL, |_, s| {
-                                    acc += s.signals.outputs.sprung_accel.powi(2)
-                                })
-                                .unwrap();
-                                black_box(acc)
-                            },
-                            BatchSize::SmallInput,
-                        )
-                    });
+                    let plant = QuarterCarPlant::new(v, &law.designs(), p.dt).unwrap();
+                    bench_one(&mut g, &name, plant, &law, &p);
                 }
                 Some(el) => {
-                    let mut plant =
-                        NonlinearQuarterPlant::new(v, &law.designs(), p.dt, el).unwrap();
-                    g.bench_function(&name, |b| {
-                        b.iter_batched(
-                            || law.clone(),
-                            |mut l| {
-                                let mut acc = 0.0;
-                                run_any(&mut plant, &p, &mut l, &Hardware::IDEAL, |_, s| {
-                                    acc += s.signals.outputs.sprung_accel.powi(2)
-                                })
-                                .unwrap();
-                                black_box(acc)
-                            },
-                            BatchSize::SmallInput,
-                        )
-                    });
+                    let plant = NonlinearQuarterPlant::new(v, &law.designs(), p.dt, el).unwrap();
+                    bench_one(&mut g, &name, plant, &law, &p);
                 }
             }
         }

@@ -423,6 +423,29 @@ mod tests {
     use crate::sim::rms;
     use crate::vehicles::car_plant::testkit::{QuarterCorner, course};
 
+    /// Sprung acceleration, stroke and tyre deflection of a one-corner
+    /// car's run against a quarter car's history, within `tol` of each
+    /// one's RMS at every sample.
+    fn close(name: &str, got: [&Vec<f64>; 3], want: &crate::closed_loop::LawHistory, tol: f64) {
+        for (got, want, what) in [
+            (got[0], &want.sprung_accel, "sprung accel"),
+            (got[1], &want.suspension_deflection, "stroke"),
+            (got[2], &want.tire_deflection, "tyre deflection"),
+        ] {
+            assert_eq!(got.len(), want.len());
+            let scale = rms(want);
+            let worst = got
+                .iter()
+                .zip(want)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                worst <= tol * scale,
+                "{name}: {what} {worst:e} vs {scale:e}"
+            );
+        }
+    }
+
     /// The corner loop on a one-corner car is the quarter car's loop
     /// ([`crate::closed_loop`] on [`crate::plant::QuarterCarPlant`]: another
     /// state order, another stationary solve, the force-input path in
@@ -454,23 +477,7 @@ mod tests {
                     design.push(u[0].design() as u8);
                 })
                 .unwrap();
-                for (got, want, what) in [
-                    (&acc, &want.sprung_accel, "sprung accel"),
-                    (&stroke, &want.suspension_deflection, "stroke"),
-                    (&tyre, &want.tire_deflection, "tyre deflection"),
-                ] {
-                    assert_eq!(got.len(), want.len());
-                    let scale = rms(want);
-                    let worst = got
-                        .iter()
-                        .zip(want)
-                        .map(|(a, b)| (a - b).abs())
-                        .fold(0.0, f64::max);
-                    assert!(
-                        worst <= 1e-8 * scale,
-                        "{name}: {what} {worst:e} vs {scale:e}"
-                    );
-                }
+                close(name, [&acc, &stroke, &tyre], &want, 1e-8);
                 assert_eq!(design, want.design, "{name}");
             }
         }
@@ -532,23 +539,7 @@ mod tests {
                 design.push(u[0].design() as u8);
             })
             .unwrap();
-            for (got, want, what) in [
-                (&acc, &want.sprung_accel, "sprung accel"),
-                (&stroke, &want.suspension_deflection, "stroke"),
-                (&tyre, &want.tire_deflection, "tyre deflection"),
-            ] {
-                assert_eq!(got.len(), want.len());
-                let scale = rms(want);
-                let worst = got
-                    .iter()
-                    .zip(want)
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max);
-                assert!(
-                    worst <= 1e-7 * scale,
-                    "{name}: {what} {worst:e} vs {scale:e}"
-                );
-            }
+            close(name, [&acc, &stroke, &tyre], &want, 1e-7);
             assert_eq!(design, want.design, "{name}");
         }
     }
