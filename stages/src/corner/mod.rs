@@ -20,6 +20,7 @@
 
 pub mod curve;
 pub mod damper;
+pub mod mr;
 pub mod plant;
 pub mod stops;
 

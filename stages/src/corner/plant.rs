@@ -186,7 +186,10 @@ pub struct NonlinearQuarterPlant {
     stops: Option<StopModel>,
     unilateral: bool,
     f_static: f64,
-    substeps: usize,
+    /// The sub-step \[s\] and each sub-step's start, midpoint and end as
+    /// fractions of the step (`j/m`, `(j + ½)/m`, `(j + 1)/m`).
+    substep: f64,
+    fractions: Vec<[f64; 3]>,
     inv_ms: f64,
     inv_mus: f64,
     linear_damper: bool,
@@ -254,6 +257,19 @@ fn input_column(car: &QuarterCar, h: f64, b: [f64; 4]) -> [f64; 4] {
     }
     let e = m.exp();
     std::array::from_fn(|i| e[(i, 4)])
+}
+
+/// Each of `m` sub-steps' start, midpoint and end as fractions of the step.
+pub(crate) fn fractions(m: usize) -> Vec<[f64; 3]> {
+    (0..m)
+        .map(|j| {
+            [
+                j as f64 / m as f64,
+                (j as f64 + 0.5) / m as f64,
+                (j + 1) as f64 / m as f64,
+            ]
+        })
+        .collect()
 }
 
 /// The validated damper map and stops of `elements` (every element
@@ -336,7 +352,8 @@ impl NonlinearQuarterPlant {
             stops,
             unilateral: elements.tyre == Tyre::Unilateral,
             f_static: crate::shock::static_tire_load(&vehicle),
-            substeps,
+            substep: dt / substeps as f64,
+            fractions: fractions(substeps),
             inv_ms: 1.0 / vehicle.ms(),
             inv_mus: 1.0 / vehicle.mus(),
             linear_damper,
@@ -356,7 +373,8 @@ impl NonlinearQuarterPlant {
             .map(|i| Columns::new(v, self.linear.design(i), h))
             .collect();
         self.forced = Some(method);
-        self.substeps = m;
+        self.substep = self.dt / m as f64;
+        self.fractions = fractions(m);
         self
     }
 
@@ -427,7 +445,11 @@ impl NonlinearQuarterPlant {
 
     #[inline]
     fn derivative(&self, x: &[f64; 4], r: f64, d: &Resolved<'_>, ks: f64) -> [f64; 4] {
-        let f = self.forces(x, r, d, ks);
+        self.derivative_of(x, self.forces(x, r, d, ks))
+    }
+
+    #[inline]
+    fn derivative_of(&self, x: &[f64; 4], f: Forces) -> [f64; 4] {
         [
             x[1],
             f.body * self.inv_ms,
@@ -449,16 +471,10 @@ impl NonlinearQuarterPlant {
         let d = self.resolve(u);
         let col = &self.columns[i];
         let c = col.cs;
-        let m = self.substeps;
-        let h = self.dt / m as f64;
+        let h = self.substep;
         let dr = r1 - r0;
         let kt = self.vehicle.kt();
-        for j in 0..m {
-            let (ta, tm, tb) = (
-                j as f64 / m as f64,
-                (j as f64 + 0.5) / m as f64,
-                (j + 1) as f64 / m as f64,
-            );
+        for &[ta, tm, tb] in &self.fractions {
             let (ra, rm, rb) = (r0 + dr * ta, r0 + dr * tm, r0 + dr * tb);
             // The midpoint, predicted with every force in force.
             let k1 = self.derivative(x, ra, &d, ks);
@@ -488,19 +504,13 @@ impl NonlinearQuarterPlant {
         let ks = self.stiffness(u);
         let d = self.resolve(u);
         let d = &d;
-        let m = self.substeps;
-        let h = self.dt / m as f64;
+        let h = self.substep;
         let dr = r1 - r0;
         let road = |t: f64| r0 + dr * t;
         let add = |x: &[f64; 4], k: &[f64; 4], a: f64| -> [f64; 4] {
             std::array::from_fn(|i| x[i] + a * k[i])
         };
-        for j in 0..m {
-            let (ta, tm, tb) = (
-                j as f64 / m as f64,
-                (j as f64 + 0.5) / m as f64,
-                (j + 1) as f64 / m as f64,
-            );
+        for &[ta, tm, tb] in &self.fractions {
             let k1 = self.derivative(x, road(ta), d, ks);
             let k2 = self.derivative(&add(x, &k1, 0.5 * h), road(tm), d, ks);
             let k3 = self.derivative(&add(x, &k2, 0.5 * h), road(tm), d, ks);
