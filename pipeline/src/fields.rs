@@ -550,6 +550,88 @@ pub const FIELDS: &[Field] = &[
         "half and full car: the rear axle's stops, as stops (default: stops; refused on the quarter car)",
     ),
     f(
+        "controllers.corner.mr",
+        "section",
+        "an MR damper instead of a map: the modified Bouc–Wen model with coil lag (Spencer et al. 1997), quarter car only; refused beside damper and with vehicle_model (default: none)",
+    ),
+    f(
+        "controllers.corner.mr.force_scale",
+        "-",
+        "κ, the factor on every force parameter (c0a, c0b, c1a, c1b, k0, k1, αa, αb): the same loops κ times the force, to scale the damper to a car's band (1)",
+    ),
+    f(
+        "controllers.corner.mr.max_voltage_v",
+        "V",
+        "the highest voltage the driver gives; a law's hard design and a saturated request get it (2.25, the top of the published identification)",
+    ),
+    f(
+        "controllers.corner.mr.parameters",
+        "section",
+        "the model's 14 parameters in SI, all given when the section is (default: Spencer et al. 1997, Table 1)",
+    ),
+    f(
+        "controllers.corner.mr.parameters.c0a_ns_per_m",
+        "N·s/m",
+        "c0 at 0 V (2100)",
+    ),
+    f(
+        "controllers.corner.mr.parameters.c0b_ns_per_m_v",
+        "N·s/(m·V)",
+        "c0's growth per volt (350)",
+    ),
+    f(
+        "controllers.corner.mr.parameters.k0_n_per_m",
+        "N/m",
+        "k0, the stiffness at high velocity (4690)",
+    ),
+    f(
+        "controllers.corner.mr.parameters.c1a_ns_per_m",
+        "N·s/m",
+        "c1 at 0 V, the viscous roll-off at low velocity (28300)",
+    ),
+    f(
+        "controllers.corner.mr.parameters.c1b_ns_per_m_v",
+        "N·s/(m·V)",
+        "c1's growth per volt (295)",
+    ),
+    f(
+        "controllers.corner.mr.parameters.k1_n_per_m",
+        "N/m",
+        "k1, the accumulator's stiffness (500)",
+    ),
+    f(
+        "controllers.corner.mr.parameters.x0_m",
+        "m",
+        "x0, the accumulator's initial displacement; its preload is part of the static balance (0.143)",
+    ),
+    f(
+        "controllers.corner.mr.parameters.alpha_a_n_per_m",
+        "N/m",
+        "α at 0 V, the hysteretic force's scale (14000)",
+    ),
+    f(
+        "controllers.corner.mr.parameters.alpha_b_n_per_m_v",
+        "N/(m·V)",
+        "α's growth per volt (69500)",
+    ),
+    f(
+        "controllers.corner.mr.parameters.gamma_per_m2",
+        "1/m²",
+        "γ, >= 0 (3.63e6)",
+    ),
+    f(
+        "controllers.corner.mr.parameters.beta_per_m2",
+        "1/m²",
+        "β, with β + γ > 0 (3.63e6)",
+    ),
+    f("controllers.corner.mr.parameters.a", "-", "A, > 0 (301)"),
+    f("controllers.corner.mr.parameters.n", "-", "n: 2 only (2)"),
+    f(
+        "controllers.corner.mr.parameters.eta_per_s",
+        "1/s",
+        "η, the coil's first-order lag rate (190)",
+    ),
+    f(
         "controllers.corner.tyre",
         "name",
         "bilateral (the thesis': pulls in tension) or unilateral (leaves the road) (bilateral)",

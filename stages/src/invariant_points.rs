@@ -83,7 +83,7 @@ use crate::metrics::{lift_off_count, static_tire_load};
 use crate::pneumatic::plant::testkit::{thesis_car, thesis_flow};
 use crate::pneumatic::simulate_pneumatic_any;
 use crate::road::{Harmonics, Profile};
-use crate::vehicle::Vehicle;
+use crate::vehicle::{Suspension, Vehicle};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 use std::f64::consts::TAU;
@@ -593,6 +593,7 @@ pub(crate) fn digressive_corner() -> crate::corner::CornerElements {
             rebound: stop,
             damping_ns_per_m: 0.0,
         }),
+        mr: None,
         rear_stops: None,
         tyre: crate::corner::Tyre::Bilateral,
         max_substep_s: crate::corner::plant::DEFAULT_MAX_SUBSTEP_S,
@@ -603,20 +604,52 @@ pub(crate) fn digressive_corner() -> crate::corner::CornerElements {
 /// ranges, under ideal and realistic hardware, on the thesis car with the
 /// digressive damper map and the stops of [`digressive_corner`]
 /// ([`crate::corner::plant::NonlinearQuarterPlant`], every step by its
-/// default integrator, the exponential midpoint step in two sub-steps). The damper's force is nonlinear and asymmetric,
-/// but it acts between the two bodies and the tyre stays linear and in
-/// contact, so both points hold within 1 % (module doc). The signal is
-/// taken as the mean of its left and right limits at each sample, the
-/// right limit from the plant's own equations with the command applied
-/// from that sample (the record and the limits' mean where nothing jumps).
+/// default integrator, the exponential midpoint step in two sub-steps).
+/// The damper's force is nonlinear and asymmetric, but it acts between the
+/// two bodies and the tyre stays linear and in contact, so both points
+/// hold within 1 % (module doc).
 #[test]
 fn invariant_points_hold_on_a_digressive_damper() {
-    use crate::closed_loop::run_any;
     use crate::corner::plant::NonlinearQuarterPlant;
-    use crate::laws::Law;
-    use crate::plant::Plant;
-    let v = vehicle();
     let corner = digressive_corner();
+    nonlinear_invariant_points(|v, d| NonlinearQuarterPlant::new(v, d, DT, &corner).unwrap());
+}
+
+/// The invariant points with an MR damper (the modified Bouc–Wen model
+/// with its coil lag, [`crate::corner::plant::MrQuarterPlant`]), scaled by
+/// 0.65 to about the thesis band (its equivalent coefficient 1500–4450
+/// N·s/m), with the stops of [`digressive_corner`] out of reach: the
+/// hysteretic force also acts between the bodies, so both points hold
+/// within 1 % for every law (each design's damping clipped to the MR
+/// damper's band, each request through its inverse model).
+#[test]
+fn invariant_points_hold_with_an_mr_damper() {
+    use crate::corner::mr::MrDamper;
+    use crate::corner::plant::MrQuarterPlant;
+    let corner = crate::corner::CornerElements {
+        damper: None,
+        mr: Some(MrDamper {
+            force_scale: 0.65,
+            ..MrDamper::default()
+        }),
+        ..digressive_corner()
+    };
+    nonlinear_invariant_points(|v, d| MrQuarterPlant::new(v, d, DT, &corner).unwrap());
+}
+
+/// Every law, both damper ranges, ideal and realistic hardware, both
+/// points, on the plant `make(vehicle, designs)` builds. The signal is
+/// taken as the mean of its left and right limits at each sample, the
+/// right limit from the plant's own equations at the sample's state with
+/// the command applied from that sample (the record and the limits' mean
+/// where nothing jumps).
+fn nonlinear_invariant_points<P>(make: impl Fn(Vehicle, &[Suspension]) -> P + Sync)
+where
+    P: crate::plant::QuarterPlant,
+{
+    use crate::closed_loop::run_observed;
+    use crate::laws::Law;
+    let v = vehicle();
     let mut jobs = vec![];
     for damper in [[1500.0, 4500.0], [300.0, 4500.0]] {
         for spec in all_laws(damper) {
@@ -638,15 +671,11 @@ fn invariant_points_hold_on_a_digressive_damper() {
             };
             let p = sine(w / TAU, SECONDS, DT);
             let mut law = spec.build(&v, Some(&lookup_parts(&v))).unwrap();
-            let mut plant = NonlinearQuarterPlant::new(v, &law.designs(), DT, &corner).unwrap();
-            let probe = plant.clone();
+            let mut plant = make(v, &law.designs());
             let (mut left, mut right, mut y_max) = (vec![], vec![], f64::MIN);
-            run_any(&mut plant, &p, &mut law, &hw.1, |n, s| {
-                let g = &s.signals;
-                let o = &g.outputs;
-                let xus = o.tire_deflection + p.elevation[n];
-                let x = [o.suspension_deflection + xus, g.body_vel, xus, g.wheel_vel];
-                let after = probe.signals(&x, p.elevation[n], &s.applied);
+            run_observed(&mut plant, &p, &mut law, &hw.1, |n, s, plant, x| {
+                let o = &s.signals.outputs;
+                let after = plant.signals(x, p.elevation[n], &s.applied);
                 let (l, r) = match point {
                     Point::Wheel => (o.sprung_accel, after.outputs.sprung_accel),
                     Point::Total => (o.suspension_deflection, o.suspension_deflection),

@@ -36,7 +36,7 @@
 
 use crate::closed_loop::{Sample, held_coefficient, run_any};
 use crate::corner::CornerElements;
-use crate::corner::plant::NonlinearQuarterPlant;
+use crate::corner::plant::{MrQuarterPlant, NonlinearQuarterPlant};
 use crate::error::ModelError;
 use crate::hardware::Hardware;
 use crate::laws::{AnyLaw, Law, LawSpec, LookupParts};
@@ -336,6 +336,9 @@ impl Scenario {
                 let observe = |n, s: &Sample| observe(n, std::slice::from_ref(s));
                 if self.corner.is_linear() {
                     let mut plant = QuarterCarPlant::new(*v, &designs, p.dt)?;
+                    run_any(&mut plant, &p, &mut law, &self.hardware, observe)?;
+                } else if self.corner.mr.is_some() {
+                    let mut plant = MrQuarterPlant::new(*v, &designs, p.dt, &self.corner)?;
                     run_any(&mut plant, &p, &mut law, &self.hardware, observe)?;
                 } else {
                     let mut plant = NonlinearQuarterPlant::new(*v, &designs, p.dt, &self.corner)?;

@@ -23,6 +23,10 @@
 //!       damping_ns_per_m: 500
 //!     rear_stops: {...}                 # half and full car: the rear axle's (default: stops)
 //!     tyre: unilateral                  # or bilateral (the thesis')
+//!     mr:                               # instead of `damper`: an MR damper (quarter car)
+//!       force_scale: 0.65               # κ on every force parameter (1)
+//!       max_voltage_v: 2.25             # the driver's highest voltage
+//!       parameters: {...}               # all 14, SI (default: Spencer et al. 1997)
 //! ```
 //!
 //! A `csv` setting is read at load from a file inside the experiment's
@@ -34,6 +38,7 @@
 use super::events::confined;
 use serde::{Deserialize, Serialize};
 use stages::corner::damper::{DamperMap, Setting, TwoSlope, Variable};
+use stages::corner::mr::MrDamper;
 use stages::corner::stops::{StopSpring, Stops};
 use stages::corner::{CornerElements, Tyre};
 use std::path::Path;
@@ -51,6 +56,9 @@ pub struct CornerSpec {
     /// Bump and rebound stops (none if absent).
     #[serde(default)]
     pub stops: Option<StopsSpec>,
+    /// An MR damper instead of a map (`stages::corner::mr`; quarter car).
+    #[serde(default)]
+    pub mr: Option<MrDamper>,
     /// The rear axle's stops on the half and full car (default: `stops`).
     #[serde(default)]
     pub rear_stops: Option<StopsSpec>,
@@ -230,6 +238,7 @@ impl CornerSpec {
                 variable: d.variable,
                 reference_velocity_m_per_s: d.reference_velocity_m_per_s,
             }),
+            mr: self.mr,
             stops: self.stops.as_ref().map(|s| s.stops(rattle)),
             rear_stops: self.rear_stops.as_ref().map(|s| s.stops(rattle)),
             tyre: self.tyre,

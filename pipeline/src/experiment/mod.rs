@@ -1011,6 +1011,12 @@ impl Experiment {
                     "the quarter car has one corner and no rear axle: give its stops as controllers.corner.stops, or run the laws on a half or full car (vehicle_model)".into(),
                 ));
             }
+            if corner.mr.is_some() && self.vehicle_model.is_some() {
+                return Err((
+                    "controllers.corner.mr".into(),
+                    "the MR damper runs on the quarter car only (its internal state is not yet carried per corner of the half and full car): remove vehicle_model to run it on the quarter car, or give the car a damper map (controllers.corner.damper)".into(),
+                ));
+            }
         }
         // On a car (`vehicle_model`) the laws run per corner, each built for
         // its corner's quarter car; what that path cannot carry is refused

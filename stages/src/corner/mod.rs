@@ -3,6 +3,8 @@
 //!
 //! - a damper's force–velocity characteristic per setting, with its own
 //!   rebound and compression branch ([`damper`]);
+//! - or an MR damper: the modified Bouc–Wen model with its coil's lag
+//!   ([`mr`]), on the quarter car ([`plant::MrQuarterPlant`]);
 //! - bump and rebound stops past a free travel ([`stops`]);
 //! - a tyre that leaves the road ([`Tyre::Unilateral`]): the tyre force
 //!   is `F_t = max(0, F_static + k_t·(z_r − z_us))` \[N\], `F_static` the
@@ -54,6 +56,9 @@ pub struct CornerElements {
     /// damper if absent).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damper: Option<damper::DamperMap>,
+    /// An MR damper instead of a map (quarter car only); absent if not.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mr: Option<mr::MrDamper>,
     /// Bump and rebound stops (none if absent).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stops: Option<stops::Stops>,
@@ -76,6 +81,7 @@ impl Default for CornerElements {
     fn default() -> Self {
         Self {
             damper: None,
+            mr: None,
             stops: None,
             rear_stops: None,
             tyre: Tyre::Bilateral,
@@ -97,6 +103,7 @@ impl CornerElements {
     /// Whether the corner is the thesis' linear one.
     pub fn is_linear(&self) -> bool {
         self.damper.is_none()
+            && self.mr.is_none()
             && self.stops.is_none()
             && self.rear_stops.is_none()
             && self.tyre == Tyre::Bilateral
@@ -107,6 +114,17 @@ impl CornerElements {
     pub fn validate(&self) -> Result<(), CornerError> {
         if let Some(d) = &self.damper {
             damper::DamperModel::new(d).map_err(|e| e.under("damper"))?;
+        }
+        if let Some(m) = &self.mr {
+            if self.damper.is_some() {
+                return Err(CornerError {
+                    field: "mr".into(),
+                    message: "a corner has one damper: give `damper` (a map) or `mr` (an MR \
+                              damper), not both"
+                        .into(),
+                });
+            }
+            mr::Mr::new(m).map_err(|e| e.under("mr"))?;
         }
         if let Some(s) = &self.stops {
             stops::StopModel::new(s).map_err(|e| e.under("stops"))?;

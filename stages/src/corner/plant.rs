@@ -323,6 +323,15 @@ impl NonlinearQuarterPlant {
         dt: f64,
         elements: &CornerElements,
     ) -> Result<Self, ModelError> {
+        if elements.mr.is_some() {
+            return Err(ModelError {
+                quantity: "MR damper",
+                symbol: "mr",
+                value: f64::NAN,
+                unit: "",
+                allowed: "the MR damper's own plant, MrQuarterPlant (it has a state)".into(),
+            });
+        }
         if elements.rear_stops.is_some() {
             return Err(ModelError {
                 quantity: "rear axle's stops",
@@ -598,6 +607,9 @@ impl QuarterPlant for NonlinearQuarterPlant {
         self.linear.stationary_state(profile, &self.as_linear(u))
     }
 }
+
+mod mr_plant;
+pub use mr_plant::{MrCornerState, MrQuarterPlant};
 
 #[cfg(test)]
 mod tests;

@@ -533,6 +533,17 @@ impl<M: CornerModel<N, C>, const N: usize, const NS: usize, const C: usize> CarP
     /// first step): each design's damping becomes what the map delivers
     /// for it (its equivalent coefficient for a nonlinear map).
     pub fn with_corner(mut self, elements: &CornerElements) -> Result<Self, ModelError> {
+        if elements.mr.is_some() {
+            return Err(ModelError {
+                quantity: "MR damper",
+                symbol: "mr",
+                value: f64::NAN,
+                unit: "",
+                allowed: "the quarter car (the MR damper's state is not yet carried per corner \
+                          on the half and full car)"
+                    .into(),
+            });
+        }
         let (damper, stops) = models(elements)?;
         let rear_stops = match &elements.rear_stops {
             Some(st) => Some(StopModel::new(st).map_err(|e| refused(e.under("rear_stops")))?),
