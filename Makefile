@@ -122,6 +122,14 @@ events: build
 	$(SUSPLAB) run experiments/events.yaml
 	@cat data/experiments/events/events_headline.md
 
+## The events on real hardware (experiments/events_hardware.yaml): the
+## pothole, kerb, bump and measured profile on stops, a unilateral tyre that
+## envelops the obstacle, and an MR damper; prints docs/studies/events.md's table.
+.PHONY: events-hardware
+events-hardware: build
+	$(SUSPLAB) run experiments/events_hardware.yaml
+	@python3 docs/studies/events_hardware.py || echo "(the table needs python3 with polars: pip install polars)"
+
 ## Rewrites experiments/profiles/generated.csv from its generator (a test).
 events-profile:
 	SUSPLAB_WRITE_PROFILE=1 $(CARGO) test $(CARGO_FLAGS) --lib -- shipped_profile_is_generated

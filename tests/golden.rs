@@ -735,6 +735,7 @@ golden!(
     full_car_laws,
     real_damper,
     full_car_corner,
+    events_hardware,
     estimation,
     robust,
     events,

@@ -550,6 +550,21 @@ pub const FIELDS: &[Field] = &[
         "half and full car: the rear axle's stops, as stops (default: stops; refused on the quarter car)",
     ),
     f(
+        "controllers.corner.enveloping",
+        "section",
+        "the road the tyre follows over the short obstacles (bump, pothole, step) and measured profiles: {contact: moving_average, length_m} or {contact: point}; random road and the chirp are always followed at a point (default with the section: the 0.25 m moving average of the IRI procedure)",
+    ),
+    f(
+        "controllers.corner.enveloping.contact",
+        "name",
+        "moving_average (the profile averaged over the contact patch) or point",
+    ),
+    f(
+        "controllers.corner.enveloping.length_m",
+        "m",
+        "the contact patch's length, > 0 and at most its segment's length (0.25)",
+    ),
+    f(
         "controllers.corner.mr",
         "section",
         "an MR damper instead of a map: the modified Bouc–Wen model with coil lag (Spencer et al. 1997), quarter car only; refused beside damper and with vehicle_model (default: none)",

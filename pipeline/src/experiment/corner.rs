@@ -23,11 +23,19 @@
 //!       damping_ns_per_m: 500
 //!     rear_stops: {...}                 # half and full car: the rear axle's (default: stops)
 //!     tyre: unilateral                  # or bilateral (the thesis')
+//!     enveloping: {contact: moving_average, length_m: 0.25}  # or {contact: point}
 //!     mr:                               # instead of `damper`: an MR damper (quarter car)
 //!       force_scale: 0.65               # κ on every force parameter (1)
 //!       max_voltage_v: 2.25             # the driver's highest voltage
 //!       parameters: {...}               # all 14, SI (default: Spencer et al. 1997)
 //! ```
+//!
+//! `enveloping`: the road the tyre follows over the short obstacles (bump,
+//! pothole, step) and measured profiles (`stages::events::envelope`): with
+//! the section present, the 250 mm moving average of the IRI procedure
+//! unless `{contact: point}` is given; random road and the chirp always
+//! take point contact. A run's key carries the length only where its
+//! course holds an enveloped event, so random-road runs do not move.
 //!
 //! A `csv` setting is read at load from a file inside the experiment's
 //! folder (the rules of a measured profile's file, at most
@@ -56,6 +64,9 @@ pub struct CornerSpec {
     /// Bump and rebound stops (none if absent).
     #[serde(default)]
     pub stops: Option<StopsSpec>,
+    /// The tyre's contact over the short obstacles (module doc).
+    #[serde(default)]
+    pub enveloping: Enveloping,
     /// An MR damper instead of a map (`stages::corner::mr`; quarter car).
     #[serde(default)]
     pub mr: Option<MrDamper>,
@@ -72,6 +83,35 @@ pub struct CornerSpec {
     /// `None` for a setting given in the file).
     #[serde(skip)]
     pub read: Vec<Option<Setting>>,
+}
+
+/// The tyre's contact over the short obstacles (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "contact", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Enveloping {
+    /// The contact point follows the profile.
+    Point,
+    /// The moving average over the contact patch.
+    MovingAverage {
+        /// The patch's length \[m\].
+        length_m: f64,
+    },
+}
+
+impl Default for Enveloping {
+    fn default() -> Self {
+        Enveloping::MovingAverage { length_m: 0.25 }
+    }
+}
+
+impl Enveloping {
+    /// The patch length \[m\], or `None` for point contact.
+    pub fn length(&self) -> Option<f64> {
+        match self {
+            Enveloping::Point => None,
+            Enveloping::MovingAverage { length_m } => Some(*length_m),
+        }
+    }
 }
 
 fn default_substep() -> f64 {

@@ -213,6 +213,18 @@ pub enum ShapeP {
 }
 
 impl ShapeP {
+    /// The shape's name, as `stages::events::Shape::name` gives it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ShapeP::Bump { .. } => "bump",
+            ShapeP::Pothole { .. } => "pothole",
+            ShapeP::Step { .. } => "step",
+            ShapeP::Ramp { .. } => "ramp",
+            ShapeP::Chirp { .. } => "chirp",
+            ShapeP::Measured { .. } => "measured",
+        }
+    }
+
     /// The domain shape (validated by its constructor); `measured` gives a
     /// measured shape's points, read from its file's node (moved in).
     pub fn shape(&self, measured: Option<MeasuredProfile>) -> Result<Shape, ModelError> {

@@ -1011,6 +1011,37 @@ impl Experiment {
                     "the quarter car has one corner and no rear axle: give its stops as controllers.corner.stops, or run the laws on a half or full car (vehicle_model)".into(),
                 ));
             }
+            if let corner::Enveloping::MovingAverage { length_m } = corner.enveloping {
+                if !(length_m.is_finite() && length_m > 0.0) {
+                    return Err((
+                        "controllers.corner.enveloping.length_m".into(),
+                        format!(
+                            "{length_m} m: the tyre's contact patch must be a length > 0 (0.25 m in the IRI procedure); for point contact give enveloping: {{contact: point}}"
+                        ),
+                    ));
+                }
+                for name in &self.sweep.course {
+                    let Some(segs) = self.courses.get(name) else {
+                        continue;
+                    };
+                    for (i, sg) in segs.iter().enumerate() {
+                        let Some(kind) = &sg.event else { continue };
+                        let kind = format!("{kind:?}").to_lowercase();
+                        let along = sg.speed_kmh / 3.6 * sg.duration_s;
+                        if stages::events::envelope::ENVELOPED.contains(&kind.as_str())
+                            && length_m > along
+                        {
+                            return Err((
+                                "controllers.corner.enveloping.length_m".into(),
+                                format!(
+                                    "{length_m} m: longer than the {kind} segment it envelops (courses.{name}[{i}]: {along:.2} m at {} km/h over {} s); give a patch of a tyre's contact length (about 0.1-0.3 m)",
+                                    sg.speed_kmh, sg.duration_s
+                                ),
+                            ));
+                        }
+                    }
+                }
+            }
             if corner.mr.is_some() && self.vehicle_model.is_some() {
                 return Err((
                     "controllers.corner.mr".into(),

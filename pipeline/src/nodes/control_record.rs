@@ -2,7 +2,9 @@
 //! `controllers.laws` on one recorded road (`outputs.rrd_seeds`), side by
 //! side: re-simulated from the same parameters and inputs as their
 //! `control_run` nodes (deterministic, milliseconds per run). Writes the
-//! histories at 100 Hz as Parquet (`time_s`, `road_m`, then
+//! histories at 100 Hz as Parquet (`time_s`, `road_m` — the road the
+//! tyre follows, with `road_raw_m` the profile beside it where the tyre
+//! envelops an obstacle — then
 //! `<controller>__<signal>` columns and `<controller>__design`, the index
 //! of the law's design in force, whose `ks` and damping are the `ks` and
 //! `damping` columns) and one rerun recording with an entity per
@@ -52,7 +54,14 @@ impl Stage for ControlRecord {
         "every controller's time histories on a recorded road: Parquet, .rrd";
     const COLUMNS: &'static [(&'static str, &'static str)] = &[
         ("time_s", "s"),
-        ("road_m", "m"),
+        (
+            "road_m",
+            "m (the road the tyre follows: enveloped where controllers.corner.enveloping applies)",
+        ),
+        (
+            "road_raw_m",
+            "m (with enveloping only: the profile under the contact point)",
+        ),
         (
             "<controller>__<signal>",
             "see control_record::SIGNALS (<controller>_<corner> on a car)",
@@ -100,16 +109,23 @@ impl Stage for ControlRecord {
         let Some((_, first)) = p.runs.first() else {
             return Err(NodeError::Other("control_record: no controller".into()));
         };
-        let (prof, _) = super::events::course_profile(inputs, &first.segments)?;
+        let (raw, spans) = super::events::course_profile(inputs, &first.segments)?;
+        let prof = super::events::followed(raw.clone(), &spans, &first.segments, first.envelope_m)?;
         let dt = prof.dt;
         let step = ((1.0 / (p.rate_hz * dt)).round() as usize).max(1);
         let idx: Vec<usize> = (0..prof.steps()).step_by(step).collect();
         let pick = |v: &[f64]| idx.iter().map(|&i| v[i]).collect::<Vec<f64>>();
         let time: Vec<f64> = idx.iter().map(|&i| i as f64 * dt).collect();
+        // The road channel is the road the tyre follows; with enveloping
+        // on, the profile under the contact point beside it.
         let mut b = Table::builder()
             .with_f64("time_s", time.clone())
             .with_f64("road_m", pick(&prof.elevation));
         let mut series = vec![Series::new("road/elevation", pick(&prof.elevation))];
+        if first.envelope_m.is_some() {
+            b = b.with_f64("road_raw_m", pick(&raw.elevation));
+            series.push(Series::new("road/profile", pick(&raw.elevation)));
+        }
         // On a car every corner is a trace of its own, `<entry>_<corner>`.
         let mut labels = vec![];
         for (name, run) in &p.runs {

@@ -23,6 +23,7 @@ use stages::controller::LookupSettings;
 use stages::corner::CornerElements;
 use stages::corner::plant::CornerWatch;
 use stages::evaluation;
+use stages::events::envelope::ENVELOPED;
 use stages::hardware::Hardware;
 use stages::laws::{LawSpec, LookupParts};
 use stages::road::Profile;
@@ -64,6 +65,11 @@ pub struct Params {
     /// linear corner, so its keys do not carry it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub corner: Option<CornerElements>,
+    /// The tyre's contact patch \[m\] over the course's short obstacles
+    /// (`controllers.corner.enveloping`); absent for point contact and on
+    /// courses without an enveloped event, so those keys do not carry it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub envelope_m: Option<f64>,
 }
 
 /// A car of `vehicle_model` as the laws see it: the whole vehicle at the
@@ -354,7 +360,23 @@ pub fn params_of(
             .corner
             .as_ref()
             .map(|c| c.elements(exp.controllers.metrics.rattle_space_m)),
+        envelope_m: envelope_of(exp, c),
     })
+}
+
+/// The contact patch \[m\] the tyre envelops course `c`'s short obstacles
+/// with: `controllers.corner.enveloping` where the course holds an
+/// enveloped event (`stages::events::envelope::ENVELOPED`), else none.
+pub fn envelope_of(exp: &Experiment, c: &str) -> Option<f64> {
+    let length = exp.controllers.corner.as_ref()?.enveloping.length()?;
+    segments_of(exp, c)
+        .iter()
+        .any(|s| {
+            s.event
+                .as_ref()
+                .is_some_and(|e| ENVELOPED.contains(&e.shape.name()))
+        })
+        .then_some(length)
 }
 
 /// The masses the laws run at: `controllers.mass_kg` (default
@@ -488,7 +510,8 @@ impl Stage for ControlRun {
         crate::dag::Work::simulated(p.segments.iter().map(|s| s.duration_s).sum())
     }
     fn run(p: Params, inputs: &Inputs, _progress: Progress) -> Result<Output, NodeError> {
-        let (prof, spans) = super::events::course_profile(inputs, &p.segments)?;
+        let (raw, spans) = super::events::course_profile(inputs, &p.segments)?;
+        let prof = super::events::followed(raw, &spans, &p.segments, p.envelope_m)?;
         let (model, corners) = simulate(&p, &prof, inputs)?;
         let parts = settled_parts(evaluation::parts(&prof), prof.dt, p.metrics.settle_s);
         let (mut part, mut metric, mut value, mut unit) = (vec![], vec![], vec![], vec![]);

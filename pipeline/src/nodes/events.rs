@@ -138,6 +138,23 @@ pub fn course_profile(
     Ok((profile, spans))
 }
 
+/// The road the tyre follows (`stages::events::envelope`): `prof` with its
+/// enveloped parts averaged over `envelope_m` \[m\] at each part's speed;
+/// `prof` itself for point contact.
+pub fn followed(
+    prof: Profile,
+    spans: &[Span],
+    segs: &[SegmentP],
+    envelope_m: Option<f64>,
+) -> Result<Profile, NodeError> {
+    let Some(length) = envelope_m else {
+        return Ok(prof);
+    };
+    let speeds: Vec<f64> = segs.iter().map(|s| s.speed_kmh / 3.6).collect();
+    stages::events::envelope::envelope(&prof, spans, &speeds, length)
+        .map_err(|e| NodeError::Other(format!("tyre enveloping: {e}")))
+}
+
 /// The shock rows of a run, `(part, metric, value, unit)` in part order:
 /// the [`PART_SHOCK_METRICS`] of every part (`a_w` the Wk-weighted sprung
 /// acceleration over the whole course), and for a segment part that is an

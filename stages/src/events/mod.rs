@@ -50,6 +50,7 @@
 //! with `s > 0` to the first with `s >= L`), for event metrics such as the
 //! settling time in [`crate::shock`].
 
+pub mod envelope;
 pub mod measured;
 pub mod shapes;
 
