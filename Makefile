@@ -231,10 +231,11 @@ viewerdeps:
 	@command -v rerun >/dev/null || \
 	  $(PYTHON) -m pip install --quiet --disable-pip-version-check '$(RERUN_SDK)'
 
-## Python readers used by the test suite.
+## Python readers used by the test suite, and scipy for the MR damper's
+## independent check.
 pydeps:
-	@$(PYTHON) -c 'import polars, pandas, pyarrow' 2>/dev/null || \
-	  $(PYTHON) -m pip install --quiet --disable-pip-version-check polars pandas pyarrow
+	@$(PYTHON) -c 'import polars, pandas, pyarrow, scipy' 2>/dev/null || \
+	  $(PYTHON) -m pip install --quiet --disable-pip-version-check polars pandas pyarrow scipy
 
 ## The whole test suite (unit, integration, Python readers). Tests that
 ## need a Slurm cluster or Chromium, or that are timed or read a full run's
@@ -245,12 +246,13 @@ test: pydeps
 ## The tests that need what a plain machine lacks: the Slurm executor's
 ## (a one-node cluster, `make slurm-up`), the report in headless Chromium
 ## (`make browserdeps`) and a recording in the pinned rerun viewer under
-## Xvfb (`make viewerdeps`); and the lake's own Python-reader test (polars,
-## pandas, pyarrow: `make pydeps`). Each fails when what it needs is missing.
+## Xvfb (`make viewerdeps`); the lake's own Python-reader test (polars,
+## pandas, pyarrow: `make pydeps`) and the MR damper's loops against scipy's
+## Radau (scipy: `make pydeps`). Each fails when what it needs is missing.
 .PHONY: test-external
 test-external: pydeps
 	$(CARGO) test $(CARGO_FLAGS) --test tests -- --ignored slurm:: report_html_renders_in_chromium \
-	  recording_draws_in_the_rerun_viewer
+	  recording_draws_in_the_rerun_viewer mr_loops_agree_with_scipy_radau
 	$(CARGO) test $(CARGO_FLAGS) --lib -- --ignored python_reader
 
 ## A one-node Slurm cluster on this machine (root; no systemd), for the

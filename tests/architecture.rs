@@ -409,6 +409,7 @@ fn scenario_counts() {
         plants,
         set(&[
             "CarPlant",
+            "MrQuarterPlant",
             "NonlinearQuarterPlant",
             "PneumaticPlant",
             "QuarterCarPlant"

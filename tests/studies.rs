@@ -557,3 +557,26 @@ fn the_controller_window_reaches_every_road_estimator() {
         );
     }
 }
+
+/// The MR damper's published loops (`susplab docs mr-loops`: Spencer et
+/// al.'s parameters, 2.5 Hz, 15 mm, at 0, 1.125 and 2.25 V) against the
+/// same equations integrated by scipy's implicit Radau IIA method at tight
+/// tolerances (`tests/python/mr_radau.py`): every force within 0.05 % of
+/// the loop's peak.
+#[test]
+#[ignore = "needs python3 with scipy (make pydeps): make test-external"]
+fn mr_loops_agree_with_scipy_radau() {
+    let loops = bin().args(["docs", "mr-loops"]).output().unwrap();
+    assert!(loops.status.success(), "{}", stderr(&loops));
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("loops.csv");
+    std::fs::write(&csv, &loops.stdout).unwrap();
+    let o = std::process::Command::new("python3")
+        .arg(repo().join("tests/python/mr_radau.py"))
+        .arg(&csv)
+        .output()
+        .expect("python3 on PATH");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{out}\n{}", stderr(&o));
+    assert!(out.contains("3 passed, 0 failed"), "{out}");
+}

@@ -139,12 +139,15 @@ pub enum Command {
         #[arg(long)]
         section: Option<String>,
     },
-    /// The reference documents as Markdown: `experiment` (every field,
+    /// The reference documents: `experiment` (every field,
     /// docs/experiment.md) or `outputs` (every table and column,
-    /// docs/outputs.md).
+    /// docs/outputs.md) as Markdown; the MR damper's published loops as
+    /// CSV (`mr-loops`), a Markdown table (`mr-table`) or SVG figures
+    /// (`mr-fx` force–displacement, `mr-fv` force–velocity;
+    /// docs/studies/mr_damper.md).
     Docs {
-        /// `experiment` or `outputs`.
-        #[arg(value_parser = ["experiment", "outputs"])]
+        /// `experiment`, `outputs`, `mr-loops`, `mr-table`, `mr-fx` or `mr-fv`.
+        #[arg(value_parser = ["experiment", "outputs", "mr-loops", "mr-table", "mr-fx", "mr-fv"])]
         which: String,
     },
 }
@@ -886,13 +889,16 @@ fn dispatch(cli: Cli) -> Result<(), Failure> {
             Ok(())
         }
         Command::Docs { which } => {
-            if which == "outputs" {
-                print!(
+            match which.as_str() {
+                "outputs" => print!(
                     "{}",
                     crate::nodes::docs::outputs_markdown(std::path::Path::new("experiments"))
-                );
-            } else {
-                print!("{}", crate::reference::markdown());
+                ),
+                "mr-loops" => print!("{}", crate::mr_loops::csv()),
+                "mr-table" => print!("{}", crate::mr_loops::table()),
+                "mr-fx" => print!("{}", crate::mr_loops::svg(false)),
+                "mr-fv" => print!("{}", crate::mr_loops::svg(true)),
+                _ => print!("{}", crate::reference::markdown()),
             }
             Ok(())
         }

@@ -17,6 +17,7 @@ pub mod fingerprint;
 pub mod fsutil;
 pub mod lake;
 pub mod montecarlo;
+pub mod mr_loops;
 pub mod nodes;
 pub mod planview;
 pub mod plot;

@@ -185,7 +185,13 @@ impl Stage for ControlRecord {
             "design",
             labels.iter().map(|n| format!("design/{n}")),
         ));
-        views.push(View::new("road", ["road/elevation"]));
+        // The followed road, and with enveloping the profile under the point.
+        let road: &[&str] = if first.envelope_m.is_some() {
+            &["road/elevation", "road/profile"]
+        } else {
+            &["road/elevation"]
+        };
+        views.push(View::new("road", road.iter().copied()));
         Ok(Output::table(b.build()?).with(
             "controllers.rrd",
             Side::Recording(rec, WriteOptions { stepped, views }),
