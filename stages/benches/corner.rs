@@ -9,13 +9,20 @@
 //!   same exact step behind the region check;
 //! - `nonlinear`: the same plant with `experiments/real_damper.yaml`'s
 //!   corner (asymmetric digressive map, stops, unilateral tyre): every
-//!   step RK4 in two 0.5 ms sub-steps.
+//!   step the exponential midpoint step in two 0.5 ms sub-steps;
+//! - `mr`: `corner::plant::MrQuarterPlant`, the MR damper of
+//!   `experiments/events_hardware.yaml` (κ = 0.65) with the same stops and
+//!   tyre: every step integrated, the damper advanced twice a sub-step.
+//!
+//! And `mr_build`: building an MR damper (its 13-point voltage table of
+//! steady cycles).
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use stages::closed_loop::run_any;
 use stages::corner::CornerElements;
 use stages::corner::damper::{DamperMap, Setting, TwoSlope, Variable};
-use stages::corner::plant::NonlinearQuarterPlant;
+use stages::corner::mr::{Mr, MrDamper};
+use stages::corner::plant::{MrQuarterPlant, NonlinearQuarterPlant};
 use stages::corner::stops::{StopSpring, Stops};
 use stages::hardware::Hardware;
 use stages::laws::{AnyLaw, DamperRange, Law, Passive, ShAdd, SkyhookContinuous};
@@ -60,7 +67,7 @@ fn stops(travel: [f64; 2]) -> Stops {
     }
 }
 
-fn corners() -> [(&'static str, Option<CornerElements>); 3] {
+fn corners() -> [(&'static str, Option<CornerElements>); 4] {
     let linear = CornerElements {
         damper: Some(DamperMap {
             settings: vec![
@@ -92,10 +99,19 @@ fn corners() -> [(&'static str, Option<CornerElements>); 3] {
         tyre: stages::corner::Tyre::Unilateral,
         ..CornerElements::default()
     };
+    let mr = CornerElements {
+        damper: None,
+        mr: Some(MrDamper {
+            force_scale: 0.65,
+            ..MrDamper::default()
+        }),
+        ..real.clone()
+    };
     [
         ("linear", None),
         ("exact_path", Some(linear)),
         ("nonlinear", Some(real)),
+        ("mr", Some(mr)),
     ]
 }
 
@@ -155,6 +171,10 @@ fn bench(c: &mut Criterion) {
                     let plant = QuarterCarPlant::new(v, &law.designs(), p.dt).unwrap();
                     bench_one(&mut g, &name, plant, &law, &p);
                 }
+                Some(el) if el.mr.is_some() => {
+                    let plant = MrQuarterPlant::new(v, &law.designs(), p.dt, el).unwrap();
+                    bench_one(&mut g, &name, plant, &law, &p);
+                }
                 Some(el) => {
                     let plant = NonlinearQuarterPlant::new(v, &law.designs(), p.dt, el).unwrap();
                     bench_one(&mut g, &name, plant, &law, &p);
@@ -163,6 +183,13 @@ fn bench(c: &mut Criterion) {
         }
     }
     g.finish();
+    let spec = MrDamper {
+        force_scale: 0.65,
+        ..MrDamper::default()
+    };
+    c.bench_function("corner/mr_build", |b| {
+        b.iter(|| Mr::new(black_box(&spec)).unwrap())
+    });
 }
 
 criterion_group!(benches, bench);
