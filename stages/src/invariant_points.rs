@@ -612,7 +612,10 @@ pub(crate) fn digressive_corner() -> crate::corner::CornerElements {
 fn invariant_points_hold_on_a_digressive_damper() {
     use crate::corner::plant::NonlinearQuarterPlant;
     let corner = digressive_corner();
-    nonlinear_invariant_points(|v, d| NonlinearQuarterPlant::new(v, d, DT, &corner).unwrap());
+    nonlinear_invariant_points(
+        |v, d| NonlinearQuarterPlant::new(v, d, DT, &corner).unwrap(),
+        None,
+    );
 }
 
 /// The invariant points with an MR damper (the modified Bouc–Wen model
@@ -634,7 +637,23 @@ fn invariant_points_hold_with_an_mr_damper() {
         }),
         ..digressive_corner()
     };
-    nonlinear_invariant_points(|v, d| MrQuarterPlant::new(v, d, DT, &corner).unwrap());
+    nonlinear_invariant_points(|v, d| MrQuarterPlant::new(v, d, DT, &corner).unwrap(), None);
+}
+
+/// With tyre enveloping (`crate::events::envelope`: a 0.25 m patch at
+/// 5 m/s: the wheel-hop frequency's wavelength is 0.51 m, and the patch
+/// takes 35 % of its amplitude off, 3 % of the total point's at 1.8 m), on
+/// the digressive corner: both
+/// invariant points hold for every law within 1 % with `Z` the amplitude
+/// of the road the tyre follows, `Z·sinc(L/λ)`.
+#[test]
+fn invariant_points_hold_on_the_road_the_tyre_follows() {
+    use crate::corner::plant::NonlinearQuarterPlant;
+    let corner = digressive_corner();
+    nonlinear_invariant_points(
+        |v, d| NonlinearQuarterPlant::new(v, d, DT, &corner).unwrap(),
+        Some((0.25, 5.0)),
+    );
 }
 
 /// Every law, both damper ranges, ideal and realistic hardware, both
@@ -643,8 +662,10 @@ fn invariant_points_hold_with_an_mr_damper() {
 /// right limit from the plant's own equations at the sample's state with
 /// the command applied from that sample (the record and the limits' mean
 /// where nothing jumps).
-fn nonlinear_invariant_points<P>(make: impl Fn(Vehicle, &[Suspension]) -> P + Sync)
-where
+fn nonlinear_invariant_points<P>(
+    make: impl Fn(Vehicle, &[Suspension]) -> P + Sync,
+    envelope: Option<(f64, f64)>,
+) where
     P: crate::plant::QuarterPlant,
 {
     use crate::closed_loop::run_observed;
@@ -669,7 +690,28 @@ where
                 Point::Wheel => ((kt / mus).sqrt(), kt / ms * Z),
                 Point::Total => ((kt / (ms + mus)).sqrt(), (ms + mus) / ms * Z),
             };
-            let p = sine(w / TAU, SECONDS, DT);
+            let mut p = sine(w / TAU, SECONDS, DT);
+            // With enveloping, the tyre follows the sine averaged over the
+            // patch `L` at speed `V`: `Z` becomes `Z·sinc(L/λ)`, `λ = 2πV/ω`.
+            let expected = match envelope {
+                None => expected,
+                Some((l, v)) => {
+                    use crate::events::{EventSpan, Span};
+                    let n = p.steps();
+                    let spans = [Span {
+                        start: 0,
+                        end: n,
+                        event: Some(EventSpan {
+                            name: "measured",
+                            first: 0,
+                            end: n,
+                        }),
+                    }];
+                    p = crate::events::envelope::envelope(&p, &spans, &[v], l).unwrap();
+                    let x = std::f64::consts::PI * l * w / (TAU * v);
+                    expected * x.sin() / x
+                }
+            };
             let mut law = spec.build(&v, Some(&lookup_parts(&v))).unwrap();
             let mut plant = make(v, &law.designs());
             let (mut left, mut right, mut y_max) = (vec![], vec![], f64::MIN);

@@ -291,7 +291,14 @@ impl CornerSpec {
     pub fn validate(&self, rattle: f64) -> Result<(), (String, String)> {
         self.elements(rattle)
             .validate()
-            .map_err(|e| (format!("controllers.corner.{}", e.field), e.message))
+            .map_err(|e| (format!("controllers.corner.{}", e.field), e.message))?;
+        // The MR damper's voltage table too (a damper no harder at a higher
+        // voltage cannot be commanded): the parameters alone pass above.
+        if let Some(m) = &self.mr {
+            stages::corner::mr::Mr::new(m)
+                .map_err(|e| (format!("controllers.corner.mr.{}", e.field), e.message))?;
+        }
+        Ok(())
     }
 }
 

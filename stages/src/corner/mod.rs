@@ -124,7 +124,7 @@ impl CornerElements {
                         .into(),
                 });
             }
-            mr::Mr::new(m).map_err(|e| e.under("mr"))?;
+            mr::Mr::check(m).map_err(|e| e.under("mr"))?;
         }
         if let Some(s) = &self.stops {
             stops::StopModel::new(s).map_err(|e| e.under("stops"))?;

@@ -304,6 +304,40 @@ fn arc(a: f64, b: f64, z0: f64, dq: f64, stop_at_zero: bool) -> (f64, f64) {
 impl Mr {
     /// Validates `d` (fields named relative to it, `parameters.a`).
     pub fn new(d: &MrDamper) -> Result<Self, CornerError> {
+        Self::check(d)?;
+        let q = &d.parameters;
+        let mut m = Self {
+            p: q.scaled(d.force_scale),
+            v_max: d.max_voltage_v,
+            c_eq: vec![],
+            voltages: vec![],
+        };
+        let v_max = m.v_max;
+        let n = 12;
+        m.voltages = (0..=n).map(|i| v_max * i as f64 / n as f64).collect();
+        m.c_eq = m
+            .voltages
+            .iter()
+            .map(|&v| {
+                m.equivalent_coefficient(v, REFERENCE_VELOCITY_M_PER_S, REFERENCE_FREQUENCY_HZ)
+            })
+            .collect();
+        if m.c_eq.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(err(
+                "parameters",
+                format!(
+                    "the equivalent coefficient does not grow with the voltage ({:?} N·s/m \
+                     at 0..{v_max} V): a damper harder at a lower voltage cannot be commanded",
+                    m.c_eq
+                ),
+            ));
+        }
+        Ok(m)
+    }
+
+    /// The parameter checks of [`Mr::new`] alone (no voltage table: what
+    /// a load-time validation needs), fields named as there.
+    pub fn check(d: &MrDamper) -> Result<(), CornerError> {
         let q = &d.parameters;
         let k = d.force_scale;
         if !(k.is_finite() && k > 0.0) {
@@ -370,32 +404,7 @@ impl Mr {
                 ),
             ));
         }
-        let mut m = Self {
-            p: q.scaled(k),
-            v_max,
-            c_eq: vec![],
-            voltages: vec![],
-        };
-        let n = 12;
-        m.voltages = (0..=n).map(|i| v_max * i as f64 / n as f64).collect();
-        m.c_eq = m
-            .voltages
-            .iter()
-            .map(|&v| {
-                m.equivalent_coefficient(v, REFERENCE_VELOCITY_M_PER_S, REFERENCE_FREQUENCY_HZ)
-            })
-            .collect();
-        if m.c_eq.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(err(
-                "parameters",
-                format!(
-                    "the equivalent coefficient does not grow with the voltage ({:?} N·s/m \
-                     at 0..{v_max} V): a damper harder at a lower voltage cannot be commanded",
-                    m.c_eq
-                ),
-            ));
-        }
-        Ok(m)
+        Ok(())
     }
 
     /// The scaled parameters.
