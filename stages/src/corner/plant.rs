@@ -482,7 +482,6 @@ impl NonlinearQuarterPlant {
         let c = col.cs;
         let h = self.substep;
         let dr = r1 - r0;
-        let kt = self.vehicle.kt();
         for &[ta, tm, tb] in &self.fractions {
             let (ra, rm, rb) = (r0 + dr * ta, r0 + dr * tm, r0 + dr * tb);
             // The midpoint, predicted with every force in force.
@@ -494,16 +493,33 @@ impl NonlinearQuarterPlant {
             // wheel.
             let (s, v) = (xm[0] - xm[2], xm[1] - xm[3]);
             let f_between = d.at(v) - c * v + self.stops.as_ref().map_or(0.0, |st| st.force(s, v));
-            let f_wheel = if self.unilateral {
-                let lin = kt * (rm - xm[2]);
-                (self.f_static + lin).max(0.0) - self.f_static - lin
-            } else {
-                0.0
-            };
-            col.exact.step(x, ra, rb);
-            for ((xn, gf), gt) in x.iter_mut().zip(&col.gf).zip(&col.gt) {
-                *xn += gf * f_between + gt * f_wheel;
-            }
+            self.held_step(col, x, (ra, rm, rb), &xm, f_between);
+        }
+    }
+
+    /// A sub-step's end (module doc): the design's linear car (`col`)
+    /// stepped exactly from `x` over the road from `ra` to `rb`, plus what
+    /// it leaves out held at the predicted midpoint `xm`: `f_between`
+    /// between the bodies, and the unilateral tyre's correction at the
+    /// midpoint's road `rm` on the wheel.
+    #[inline(always)]
+    fn held_step(
+        &self,
+        col: &Columns,
+        x: &mut [f64; 4],
+        (ra, rm, rb): (f64, f64, f64),
+        xm: &[f64; 4],
+        f_between: f64,
+    ) {
+        let f_wheel = if self.unilateral {
+            let lin = self.vehicle.kt() * (rm - xm[2]);
+            (self.f_static + lin).max(0.0) - self.f_static - lin
+        } else {
+            0.0
+        };
+        col.exact.step(x, ra, rb);
+        for ((xn, gf), gt) in x.iter_mut().zip(&col.gf).zip(&col.gt) {
+            *xn += gf * f_between + gt * f_wheel;
         }
     }
 

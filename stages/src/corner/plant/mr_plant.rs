@@ -174,7 +174,6 @@ impl Plant for MrQuarterPlant {
         let c = col.cs;
         let h = n.substep;
         let dr = r1 - r0;
-        let kt = n.vehicle.kt();
         for &[ta, tm, tb] in &n.fractions {
             let (ra, rm, rb) = (r0 + dr * ta, r0 + dr * tm, r0 + dr * tb);
             let car = &mut x.car;
@@ -188,16 +187,7 @@ impl Plant for MrQuarterPlant {
             let f_between = self.mr.force(&dm, sm, vm) + extra - c * vm
                 + n.stops.as_ref().map_or(0.0, |st| st.force(sm, vm))
                 + (ks - ks_design) * sm;
-            let f_wheel = if n.unilateral {
-                let lin = kt * (rm - xm[2]);
-                (n.f_static + lin).max(0.0) - n.f_static - lin
-            } else {
-                0.0
-            };
-            col.exact.step(car, ra, rb);
-            for ((xn, gf), gt) in car.iter_mut().zip(&col.gf).zip(&col.gt) {
-                *xn += gf * f_between + gt * f_wheel;
-            }
+            n.held_step(col, car, (ra, rm, rb), &xm, f_between);
             let (sb, vb) = (car[0] - car[2], car[1] - car[3]);
             self.mr.advance(&mut x.damper, (sa, va), (sb, vb), volt, h);
         }
