@@ -35,9 +35,9 @@
 //! 0.1–1 kN of yield force), but its band is not a given car's. A scale
 //! `κ` multiplies every force parameter (`c0a`, `c0b`, `c1a`, `c1b`, `k0`,
 //! `k1`, `αa`, `αb`) and leaves the displacement ones (`γ`, `β`, `A`, `n`,
-//! `x0`) and the lag: the same loops in shape, `κ` times the force. The
-//! plant reports the scaled damper's equivalent coefficient at 0 V and at
-//! the highest voltage ([`Mr::band`]), the band it stands in for.
+//! `x0`) and the lag: the same loops in shape, `κ` times the force.
+//! [`Mr::band`] gives the scaled damper's equivalent coefficient at 0 V and
+//! at the highest voltage, the band it stands in for.
 //!
 //! **The hysteretic state is stiff**: near saturation `z` relaxes at a rate
 //! of `n·(β + γ)·|ẋ − ẏ|·|z|^(n−1)`, about 10⁵ s⁻¹ at 1 m/s of stroke
@@ -69,7 +69,7 @@
 //!   LQR): the request `F* = c·v` at the present state goes through the
 //!   **inverse model**: the model's force at the present `(x, v, y, z)` is
 //!   evaluated with `u = 0` and `u = V_max` (it is nearly linear in `u`:
-//!   `c1/(c0 + c1)` stays within 1 % of 0.93 over the range), and the
+//!   `c1/(c0 + c1)` stays between 0.91 and 0.93 over 0–2.25 V), and the
 //!   voltage is the linear interpolation between them that meets `F*`,
 //!   clipped to `[0, V_max]` (a request of the wrong sign or below the
 //!   0-V force gets 0 V, one above the `V_max` force gets `V_max`). The

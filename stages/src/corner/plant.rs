@@ -467,7 +467,7 @@ impl NonlinearQuarterPlant {
         ]
     }
 
-    /// One step by the exponential midpoint method in `self.substeps`
+    /// One step by the exponential midpoint method in the plant's
     /// sub-steps (module doc); a [`Command::Spring`] (a stiffness no
     /// design holds) by RK4.
     fn integrate(&mut self, x: &mut [f64; 4], r0: f64, r1: f64, u: &Command) {
@@ -523,7 +523,7 @@ impl NonlinearQuarterPlant {
         }
     }
 
-    /// One step by RK4 in `self.substeps` sub-steps (module doc).
+    /// One step by RK4 in the plant's sub-steps (module doc).
     fn rk4(&mut self, x: &mut [f64; 4], r0: f64, r1: f64, u: &Command) {
         self.integrated += 1;
         let ks = self.stiffness(u);
