@@ -22,7 +22,7 @@
 //! for a requested coefficient `c`, the inverse model's for `c·v` at the
 //! step's start ([`Mr::voltage_for_force`]).
 
-use super::{NonlinearQuarterPlant, refused};
+use super::{Forces, NonlinearQuarterPlant, refused};
 use crate::corner::CornerElements;
 use crate::corner::mr::{Mr, MrState};
 use crate::error::ModelError;
@@ -113,10 +113,10 @@ impl MrQuarterPlant {
         }
     }
 
-    /// Spring, damper and body forces at the car's state `x`, the damper's
-    /// `d`, road `r` (the damper's force plus `extra`) \[N\].
+    /// The damper's, the body's and the tyre's force at the car's state
+    /// `x`, the damper's `d`, road `r` (the damper's force plus `extra`).
     #[inline]
-    fn forces(&self, x: &[f64; 4], d: &MrState, r: f64, ks: f64, extra: f64) -> (f64, f64, f64) {
+    fn forces(&self, x: &[f64; 4], d: &MrState, r: f64, ks: f64, extra: f64) -> Forces {
         let n = &self.inner;
         let (s, v) = (x[0] - x[2], x[1] - x[3]);
         let damper = self.mr.force(d, s, v) + extra;
@@ -127,7 +127,11 @@ impl MrQuarterPlant {
         } else {
             lin
         };
-        (damper, ks * (x[2] - x[0]) - damper - stop, tyre)
+        Forces {
+            damper,
+            body: ks * (x[2] - x[0]) - damper - stop,
+            tyre,
+        }
     }
 }
 
@@ -147,7 +151,7 @@ impl Plant for MrQuarterPlant {
             Command::Force { force, .. } => force,
             _ => 0.0,
         };
-        let (damper, body, tyre) = self.forces(c, &x.damper, r, self.stiffness(u), extra);
+        let Forces { damper, body, tyre } = self.forces(c, &x.damper, r, self.stiffness(u), extra);
         let v = &self.inner.vehicle;
         QuarterSignals {
             outputs: Outputs {
@@ -178,8 +182,7 @@ impl Plant for MrQuarterPlant {
             let (ra, rm, rb) = (r0 + dr * ta, r0 + dr * tm, r0 + dr * tb);
             let car = &mut x.car;
             let (sa, va) = (car[0] - car[2], car[1] - car[3]);
-            let (_, body, tyre) = self.forces(car, &x.damper, ra, ks, extra);
-            let k1 = [car[1], body * n.inv_ms, car[3], (tyre - body) * n.inv_mus];
+            let k1 = n.derivative_of(car, self.forces(car, &x.damper, ra, ks, extra));
             let xm: [f64; 4] = std::array::from_fn(|j| car[j] + 0.5 * h * k1[j]);
             let (sm, vm) = (xm[0] - xm[2], xm[1] - xm[3]);
             let mut dm = x.damper;
